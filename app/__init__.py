@@ -1,0 +1,1 @@
+"""LabPanel application: windows, workers, command line."""

@@ -1,0 +1,1 @@
+"""LabPanel reusable Qt widgets: front-panel controls, indicators, charts, diagram canvas, dialogs."""
