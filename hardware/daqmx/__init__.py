@@ -1,0 +1,1 @@
+"""The real NI-DAQmx backend (through the `nidaqmx` package, imported lazily)."""

@@ -1,0 +1,1 @@
+"""The simulated NI myDAQ and its virtual bench (the default backend, always present)."""

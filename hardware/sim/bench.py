@@ -1,0 +1,183 @@
+"""The virtual bench wired to a simulated myDAQ: regulated power supply, function generator, wiring.
+
+As in the manual, the 0-30 V regulated power supply (RPS) is wired to AI0+ / AI0-; the function
+generator drives AI1 unless AI1 is rewired to an analog output (loop-back). Every setter is
+thread-safe: a GUI knob may turn the supply while an acquisition thread samples it. Sources are
+evaluated at arrays of device times, so a hardware-timed acquisition sees the exact waveform.
+"""
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass
+from typing import Callable, Protocol
+
+import numpy as np
+
+from hardware.errors import ConfigurationError
+
+
+class Source(Protocol):
+    """Anything wired to an analog input: volts at the given device times (seconds)."""
+
+    def voltage_at(self, times: np.ndarray) -> np.ndarray: ...
+
+
+class RegulatedPowerSupply:
+    """A 0-30 V bench supply. `voltage` is settable from any thread."""
+
+    MAX_VOLTS = 30.0
+
+    def __init__(self, voltage: float = 0.0) -> None:
+        self._lock = threading.Lock()
+        self._voltage = 0.0
+        self.output_on = True
+        self.voltage = voltage
+
+    @property
+    def voltage(self) -> float:
+        with self._lock:
+            return self._voltage if self.output_on else 0.0
+
+    @voltage.setter
+    def voltage(self, volts: float) -> None:
+        volts = float(volts)
+        if not 0.0 <= volts <= self.MAX_VOLTS:
+            raise ConfigurationError(f"power supply voltage {volts:g} V is outside 0 to {self.MAX_VOLTS:g} V; set a value in that span")
+        with self._lock:
+            self._voltage = volts
+
+    def voltage_at(self, times: np.ndarray) -> np.ndarray:
+        return np.full(np.shape(times), self.voltage)
+
+
+WAVEFORMS = ("sine", "square", "triangle")
+
+
+@dataclass(frozen=True)
+class _Settings:
+    waveform: str
+    frequency: float
+    amplitude: float
+    offset: float
+    phase_ref: float  # phase (cycles) at t_ref, so a frequency change does not jump the phase
+    t_ref: float
+
+
+class FunctionGenerator:
+    """Sine, square or triangle: amplitude in volts peak, offset in volts, 0.1 Hz to 100 kHz."""
+
+    MAX_FREQUENCY = 100e3
+    MIN_FREQUENCY = 0.1
+    MAX_AMPLITUDE = 10.0
+    MAX_OFFSET = 10.0
+
+    def __init__(self, clock: Callable[[], float], waveform: str = "sine", frequency: float = 50.0,
+                 amplitude: float = 1.0, offset: float = 0.0) -> None:
+        self._clock = clock
+        self._lock = threading.Lock()
+        self._settings = _Settings("sine", 50.0, 1.0, 0.0, 0.0, 0.0)
+        self.configure(waveform=waveform, frequency=frequency, amplitude=amplitude, offset=offset)
+
+    @property
+    def settings(self) -> _Settings:
+        with self._lock:
+            return self._settings
+
+    def configure(self, *, waveform: str | None = None, frequency: float | None = None,
+                  amplitude: float | None = None, offset: float | None = None) -> None:
+        """Change any of the settings at once; the phase carries on where it was."""
+        with self._lock:
+            old = self._settings
+            waveform = old.waveform if waveform is None else str(waveform).strip().lower()
+            frequency = old.frequency if frequency is None else float(frequency)
+            amplitude = old.amplitude if amplitude is None else float(amplitude)
+            offset = old.offset if offset is None else float(offset)
+            if waveform not in WAVEFORMS:
+                raise ConfigurationError(f"waveform {waveform!r} is not offered; choose one of {', '.join(WAVEFORMS)}")
+            if not self.MIN_FREQUENCY <= frequency <= self.MAX_FREQUENCY:
+                raise ConfigurationError(f"frequency {frequency:g} Hz is outside {self.MIN_FREQUENCY:g} Hz to {self.MAX_FREQUENCY:g} Hz")
+            if not 0.0 <= amplitude <= self.MAX_AMPLITUDE:
+                raise ConfigurationError(f"amplitude {amplitude:g} V is outside 0 to {self.MAX_AMPLITUDE:g} V peak")
+            if abs(offset) > self.MAX_OFFSET:
+                raise ConfigurationError(f"offset {offset:g} V is outside ±{self.MAX_OFFSET:g} V")
+            now = self._clock()
+            phase_now = old.phase_ref + old.frequency * (now - old.t_ref)
+            self._settings = _Settings(waveform, frequency, amplitude, offset, phase_now % 1.0, now)
+
+    def voltage_at(self, times: np.ndarray) -> np.ndarray:
+        s = self.settings
+        cycles = s.phase_ref + s.frequency * (np.asarray(times, dtype=float) - s.t_ref)
+        frac = cycles - np.floor(cycles)
+        if s.waveform == "sine":
+            shape = np.sin(2.0 * np.pi * frac)
+        elif s.waveform == "square":
+            shape = np.where(frac < 0.5, 1.0, -1.0)
+        else:  # triangle: 0 -> +1 -> -1 -> 0 over one cycle, in phase with the sine
+            shape = np.where(frac < 0.25, 4 * frac, np.where(frac < 0.75, 2 - 4 * frac, 4 * frac - 4))
+        return s.offset + s.amplitude * shape
+
+
+class Ground:
+    """An input shorted to its own ground: 0 V."""
+
+    def voltage_at(self, times: np.ndarray) -> np.ndarray:
+        return np.zeros(np.shape(times))
+
+
+class VirtualBench:
+    """The instruments on the student's bench and which myDAQ input each one is wired to."""
+
+    def __init__(self, clock: Callable[[], float], ao_source: Callable[[int], Source], n_inputs: int = 2) -> None:
+        self.power_supply = RegulatedPowerSupply()
+        self.function_generator = FunctionGenerator(clock)
+        self._ao_source = ao_source
+        self._lock = threading.Lock()
+        self._n_inputs = n_inputs
+        self._wiring: dict[int, Source] = {0: self.power_supply, 1: self.function_generator}
+        self._digital_inputs = np.zeros(8, dtype=bool)
+
+    def connect(self, ai: str | int, source: "str | Source") -> None:
+        """Wire `source` to an analog input: "power supply", "function generator", "ao0", "ao1", "ground" or a Source."""
+        index = _input_index(ai, self._n_inputs)
+        if isinstance(source, str):
+            key = source.strip().lower().replace("_", " ")
+            named: dict[str, Source] = {"power supply": self.power_supply, "rps": self.power_supply,
+                                        "function generator": self.function_generator, "fgen": self.function_generator,
+                                        "ground": Ground()}
+            if key in ("ao0", "ao1"):
+                resolved = self._ao_source(int(key[2]))
+            elif key in named:
+                resolved = named[key]
+            else:
+                raise ConfigurationError(
+                    f"source {source!r} is not on the bench; choose power supply, function generator, ao0, ao1 or ground"
+                )
+        elif hasattr(source, "voltage_at"):
+            resolved = source
+        else:
+            raise ConfigurationError(f"{source!r} cannot drive an input; pass a source name or an object with voltage_at(times)")
+        with self._lock:
+            self._wiring[index] = resolved
+
+    def source_of(self, ai: int) -> Source:
+        with self._lock:
+            return self._wiring.get(ai) or Ground()
+
+    def set_digital_input(self, line: int, level: bool) -> None:
+        """What an external switch drives on a DIO line that no task is driving."""
+        if not 0 <= line < len(self._digital_inputs):
+            raise ConfigurationError(f"line {line} does not exist; the myDAQ has lines 0 to {len(self._digital_inputs) - 1}")
+        with self._lock:
+            self._digital_inputs[line] = bool(level)
+
+    def digital_inputs(self) -> np.ndarray:
+        with self._lock:
+            return self._digital_inputs.copy()
+
+
+def _input_index(ai: str | int, n_inputs: int) -> int:
+    text = str(ai).strip().lower().rsplit("/", 1)[-1]
+    text = text[2:] if text.startswith("ai") else text
+    if text.isdigit() and int(text) < n_inputs:
+        return int(text)
+    raise ConfigurationError(f"analog input {ai!r} does not exist; choose " + ", ".join(f"ai{i}" for i in range(n_inputs)))
