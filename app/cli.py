@@ -1,2 +1,47 @@
-def main(argv=None):
-    return 0
+"""The `labpanel` command line. Sub-commands live in `app/commands/`, one module each."""
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+import app.commands
+from app.errors import UserError
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="labpanel", description="LabPanel: a virtual lab bench.")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for info in sorted(pkgutil.iter_modules(app.commands.__path__), key=lambda m: m.name):
+        importlib.import_module(f"app.commands.{info.name}").add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        if args.command is None:
+            return _open_launcher()
+        parser.print_help()
+        return 2
+    try:
+        return int(args.func(args) or 0)
+    except UserError as exc:
+        print(f"labpanel: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("labpanel: interrupted", file=sys.stderr)
+        return 130
+
+
+def _open_launcher() -> int:
+    try:
+        launcher = importlib.import_module("app.launcher")
+    except ModuleNotFoundError:
+        # Until the app window exists, `labpanel` with no command runs the DC motor example.
+        from app.commands.run import run_default_example
+
+        return run_default_example()
+    return launcher.main()

@@ -1,0 +1,1 @@
+"""LabPanel benchmarks: `make bench` runs every `bench_*.py` module's `main()` and prints figures."""

@@ -1,0 +1,296 @@
+"""What a block type is: its parameters, ports, widths, states and the code it contributes.
+
+Each block type lives in its own module in this package and registers one `BlockType` instance.
+The compiler asks a block type for its ports and widths, packs its numeric parameters into the
+model's parameter array, and lets it emit the lines of Python (compiled by numba) that compute its
+outputs, its state derivatives and its once-per-step memory update.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable, Sequence
+
+
+@dataclass(frozen=True)
+class Param:
+    """A typed, unit-labelled, range-checked block parameter."""
+
+    name: str
+    kind: str  # float | int | bool | str | choice | vector | matrix | signs | ops
+    default: Any
+    unit: str = ""
+    description: str = ""
+    min: float | None = None
+    max: float | None = None
+    min_exclusive: bool = False
+    choices: tuple[str, ...] = ()
+    # Parameters whose value changes the model's structure (port count, state count) rather than
+    # a number in the parameter array.
+    structural: bool = False
+    # Limits may be infinite (an Integrator without a bound); other numbers must be finite.
+    allow_infinite: bool = False
+
+    def check(self, value: Any) -> str | None:
+        """Return what is wrong with `value` (with how to fix it), or None when it is valid."""
+        kind = self.kind
+        if kind in ("float", "int"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                return f"must be a number{self._unit_hint()}, not {value!r}"
+            if kind == "int" and not float(value).is_integer():
+                return f"must be a whole number, not {value!r}"
+            if math.isnan(value):
+                return "is NaN; enter a number"
+            return self._range_problem(float(value))
+        if kind == "bool":
+            return None if isinstance(value, bool) else f"must be true or false, not {value!r}"
+        if kind == "str":
+            return None if isinstance(value, str) else f"must be text, not {value!r}"
+        if kind == "choice":
+            if value not in self.choices:
+                return f"is {value!r}; choose one of: {', '.join(self.choices)}"
+            return None
+        if kind == "signs":
+            if not isinstance(value, str) or not value or set(value) - set("+-"):
+                return f"is {value!r}; give one sign per input, such as '+-' or '+-+'"
+            return None
+        if kind == "ops":
+            if not isinstance(value, str) or not value or set(value) - set("*/×÷"):
+                return f"is {value!r}; give one operation per input, '*' (×) or '/' (÷), such as '**/'"
+            return None
+        if kind == "vector":
+            if not isinstance(value, (list, tuple)) or not value:
+                return f"must be a non-empty list of numbers, not {value!r}"
+            for item in value:
+                if isinstance(item, bool) or not isinstance(item, (int, float)) or not math.isfinite(item):
+                    return f"holds {item!r}; every entry must be a finite number"
+            return None
+        if kind == "matrix":
+            if not isinstance(value, (list, tuple)):
+                return f"must be a list of rows, not {value!r}"
+            widths = set()
+            for row in value:
+                if not isinstance(row, (list, tuple)):
+                    return f"row {row!r} is not a list; write the matrix as a list of rows"
+                widths.add(len(row))
+                for item in row:
+                    if isinstance(item, bool) or not isinstance(item, (int, float)) or not math.isfinite(item):
+                        return f"holds {item!r}; every entry must be a finite number"
+            if len(widths) > 1:
+                return "has rows of different lengths; every row needs the same number of columns"
+            return None
+        if kind == "any":
+            return None
+        raise ValueError(f"unknown parameter kind {kind!r}")
+
+    def _unit_hint(self) -> str:
+        return f" in {self.unit}" if self.unit else ""
+
+    def _range_problem(self, value: float) -> str | None:
+        lo, hi = self.min, self.max
+        if lo is not None and (value < lo or (self.min_exclusive and value == lo)):
+            bound = f"greater than {lo:g}" if self.min_exclusive else f"at least {lo:g}"
+            return f"is {value:g}{self._unit_hint()}; it must be {bound}"
+        if hi is not None and value > hi:
+            return f"is {value:g}{self._unit_hint()}; it must be at most {hi:g}"
+        if not math.isfinite(value) and not self.allow_infinite:
+            return f"is {value}; enter a finite number"
+        return None
+
+
+class WidthError(Exception):
+    """A block cannot accept the widths of the signals wired to it; the message says why."""
+
+
+@dataclass
+class Emit:
+    """Collects the generated lines of one block and names the slots it reads and writes.
+
+    `u(port, k)` and `y(port, k)` are element k of an input or output signal; `p(k)` is the block's
+    k-th packed parameter; `x(k)`, `dx(k)` its k-th continuous state and derivative; `z(k)` its k-th
+    memory slot. The generated function bodies see `t` (the stage time), `tm` (the time the current
+    step started: signals that jump, such as a Step, change only there) and, in updates, `h`.
+    """
+
+    in_slots: list[list[int]]
+    out_slots: list[list[int]]
+    p_offset: int
+    x_offset: int
+    z_offset: int
+    lines: list[str] = field(default_factory=list)
+
+    def u(self, port: int, k: int = 0) -> str:
+        slots = self.in_slots[port]
+        return f"s[{slots[k if len(slots) > 1 else 0]}]"
+
+    def y(self, port: int, k: int = 0) -> str:
+        return f"s[{self.out_slots[port][k]}]"
+
+    def p(self, k: int) -> str:
+        return f"p[{self.p_offset + k}]"
+
+    def p_index(self, k: int) -> int:
+        return self.p_offset + k
+
+    def x(self, k: int = 0) -> str:
+        return f"x[{self.x_offset + k}]"
+
+    def dx(self, k: int = 0) -> str:
+        return f"dx[{self.x_offset + k}]"
+
+    def z(self, k: int = 0) -> str:
+        return f"z[{self.z_offset + k}]"
+
+    def z_index(self, k: int) -> int:
+        return self.z_offset + k
+
+    def in_width(self, port: int) -> int:
+        return len(self.in_slots[port])
+
+    def out_width(self, port: int) -> int:
+        return len(self.out_slots[port])
+
+    def line(self, text: str) -> None:
+        self.lines.append(text)
+
+
+class BlockType:
+    """Base of every block type. Subclasses set the class attributes and override what differs."""
+
+    name: str = ""
+    category: str = ""
+    description: str = ""
+    params: tuple[Param, ...] = ()
+    #: Outputs depend on the inputs at the same instant (an algebraic path through the block).
+    direct_feedthrough: bool = True
+    #: Terminal blocks that are also front-panel objects: "control", "indicator", "chart" or "".
+    panel_kind: str = ""
+    #: The helper functions (from engines.sim.kernel_lib) its generated code calls.
+    kernel_helpers: tuple[str, ...] = ()
+
+    # -- parameters -------------------------------------------------------------------------
+    def param(self, name: str) -> Param:
+        for p in self.params:
+            if p.name == name:
+                return p
+        raise KeyError(name)
+
+    def defaults(self) -> dict[str, Any]:
+        return {p.name: _copy(p.default) for p in self.params}
+
+    def resolved(self, params: dict[str, Any]) -> dict[str, Any]:
+        """The block's parameters with defaults filled in for those not given."""
+        merged = self.defaults()
+        merged.update(params)
+        return merged
+
+    def check_params(self, params: dict[str, Any]) -> list[tuple[str, str]]:
+        """(parameter, problem) pairs: unknown names, wrong types, values out of range."""
+        problems: list[tuple[str, str]] = []
+        known = {p.name for p in self.params}
+        for name in params:
+            if name not in known:
+                choices = ", ".join(sorted(known)) or "none"
+                problems.append((name, f"is not a parameter of {self.name}; its parameters are: {choices}"))
+        merged = self.resolved(params)
+        for p in self.params:
+            problem = p.check(merged[p.name])
+            if problem:
+                problems.append((p.name, problem))
+        if not problems:
+            problems.extend(self.check_consistency(merged))
+        return problems
+
+    def check_consistency(self, params: dict[str, Any]) -> list[tuple[str, str]]:
+        """Problems that involve several parameters together (override where needed)."""
+        return []
+
+    def has_feedthrough(self, params: dict[str, Any]) -> bool:
+        """Whether outputs depend on inputs at the same instant (the default: the class's flag)."""
+        return self.direct_feedthrough
+
+    # -- ports and widths ------------------------------------------------------------------------
+    def inputs(self, params: dict[str, Any]) -> list[str]:
+        return []
+
+    def outputs(self, params: dict[str, Any]) -> list[str]:
+        return []
+
+    def output_widths(self, params: dict[str, Any], in_widths: Sequence[int]) -> list[int]:
+        """Widths of the outputs given the input widths; elementwise by default."""
+        width = common_width(in_widths)
+        return [width for _ in self.outputs(params)]
+
+    def default_output_widths(self, params: dict[str, Any]) -> list[int] | None:
+        """Output widths known without looking at inputs (sources, states), else None."""
+        return None if self.inputs(params) else [1 for _ in self.outputs(params)]
+
+    # -- states and packed values -----------------------------------------------------------------
+    def n_states(self, params: dict[str, Any], in_widths: Sequence[int]) -> int:
+        return 0
+
+    def initial_states(self, params: dict[str, Any], in_widths: Sequence[int]) -> list[float]:
+        return [0.0] * self.n_states(params, in_widths)
+
+    def n_memory(self, params: dict[str, Any], in_widths: Sequence[int]) -> int:
+        return 0
+
+    def initial_memory(self, params: dict[str, Any], in_widths: Sequence[int]) -> list[float]:
+        return [0.0] * self.n_memory(params, in_widths)
+
+    def pack(self, params: dict[str, Any], in_widths: Sequence[int]) -> list[float]:
+        """The numeric values the generated code reads from the parameter array, in order."""
+        return []
+
+    def breakpoints(self, params: dict[str, Any], t0: float, t1: float) -> list[float]:
+        """Times in (t0, t1] where the block's output jumps; solvers never step over them."""
+        return []
+
+    # -- generated code ------------------------------------------------------------------------------
+    def emit_outputs(self, e: Emit, params: dict[str, Any]) -> None:
+        pass
+
+    def emit_derivatives(self, e: Emit, params: dict[str, Any]) -> None:
+        pass
+
+    def emit_update(self, e: Emit, params: dict[str, Any]) -> None:
+        pass
+
+    # -- display -------------------------------------------------------------------------------------
+    def icon_text(self, params: dict[str, Any]) -> str:
+        """The short text drawn on the block's icon: its key parameter."""
+        return self.name
+
+
+def common_width(widths: Sequence[int]) -> int:
+    """The width of an elementwise result: inputs are all one width, or scalars beside vectors."""
+    wide = {w for w in widths if w != 1}
+    if len(wide) > 1:
+        raise WidthError(f"inputs have different widths {sorted(wide)}; wire signals of one width (or scalars)")
+    return wide.pop() if wide else 1
+
+
+def _copy(value: Any) -> Any:
+    if isinstance(value, list):
+        return [_copy(v) for v in value]
+    return value
+
+
+REGISTRY: dict[str, BlockType] = {}
+
+
+def register(block_type: type[BlockType] | BlockType) -> Any:
+    """Class decorator (or call) adding a block type to the library."""
+    instance = block_type() if isinstance(block_type, type) else block_type
+    if instance.name in REGISTRY:
+        raise ValueError(f"block type {instance.name!r} registered twice")
+    REGISTRY[instance.name] = instance
+    return block_type
+
+
+def fmt(value: float) -> str:
+    """A number as a literal the generated code can carry (for structural constants only)."""
+    return repr(float(value))
+
+
+ElementwiseFn = Callable[[str], str]

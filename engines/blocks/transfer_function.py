@@ -1,0 +1,89 @@
+"""Transfer Function: num(s)/den(s), realised in controllable canonical form."""
+from engines.blocks.base import BlockType, Param, WidthError, register
+
+
+def _normalised(params):
+    num = [float(v) for v in params["numerator"]]
+    den = [float(v) for v in params["denominator"]]
+    a0 = den[0]
+    n = len(den) - 1
+    b = [0.0] * (n + 1 - len(num)) + num
+    a = [v / a0 for v in den[1:]]
+    b = [v / a0 for v in b]
+    return n, a, b
+
+
+def _poly(coefficients, var="s"):
+    n = len(coefficients) - 1
+    terms = []
+    for k, c in enumerate(coefficients):
+        power = n - k
+        if c == 0:
+            continue
+        mono = "" if power == 0 else var if power == 1 else f"{var}^{power}"
+        coef = f"{c:g}" if (c != 1 or not mono) else ""
+        terms.append(f"{coef}{mono}")
+    return " + ".join(terms) or "0"
+
+
+@register
+class TransferFunction(BlockType):
+    name = "Transfer Function"
+    category = "Continuous Linear Systems"
+    description = "A continuous transfer function num(s)/den(s), coefficients in descending powers of s."
+    params = (
+        Param("numerator", "vector", [1.0], structural=True, description="numerator coefficients, highest power first"),
+        Param("denominator", "vector", [1.0, 1.0], structural=True, description="denominator coefficients, highest power first"),
+    )
+
+    def check_consistency(self, params):
+        num, den = params["numerator"], params["denominator"]
+        if den[0] == 0:
+            return [("denominator", "has a zero leading coefficient; drop leading zeros")]
+        if len(num) > len(den):
+            return [("numerator", f"has degree {len(num) - 1} above the denominator's {len(den) - 1}; "
+                     "the transfer function must be proper")]
+        return []
+
+    def has_feedthrough(self, params):
+        return len(params["numerator"]) == len(params["denominator"]) and params["numerator"][0] != 0
+
+    def inputs(self, params):
+        return ["in"]
+
+    def outputs(self, params):
+        return ["out"]
+
+    def output_widths(self, params, in_widths):
+        if in_widths[0] != 1:
+            raise WidthError("a Transfer Function takes a scalar signal; use a Demux to split a vector")
+        return [1]
+
+    def default_output_widths(self, params):
+        return [1]
+
+    def n_states(self, params, in_widths):
+        return len(params["denominator"]) - 1
+
+    def pack(self, params, in_widths):
+        n, a, b = _normalised(params)
+        c = [b[k] - b[0] * a[k - 1] for k in range(1, n + 1)]
+        return a + c + [b[0]]
+
+    def emit_outputs(self, e, params):
+        n = len(params["denominator"]) - 1
+        # q_j = w^(j), y = b0 u + sum_k c_k q_(n-k)
+        terms = [f"{e.p(n + k - 1)} * {e.x(n - k)}" for k in range(1, n + 1)]
+        terms.append(f"{e.p(2 * n)} * {e.u(0)}")
+        e.line(f"{e.y(0)} = {' + '.join(terms)}")
+
+    def emit_derivatives(self, e, params):
+        n = len(params["denominator"]) - 1
+        for j in range(n - 1):
+            e.line(f"{e.dx(j)} = {e.x(j + 1)}")
+        if n:
+            feedback = " - ".join(f"{e.p(k - 1)} * {e.x(n - k)}" for k in range(1, n + 1))
+            e.line(f"{e.dx(n - 1)} = {e.u(0)} - {feedback}")
+
+    def icon_text(self, params):
+        return f"({_poly(params['numerator'])}) / ({_poly(params['denominator'])})"

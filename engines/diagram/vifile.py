@@ -1,0 +1,265 @@
+"""`.lpvi` files: JSON `{"format": "labpanel-vi", "version": N, ...}`, read strictly, written atomically.
+
+Reading never executes anything from the file. Every way a file can be wrong (not JSON, cut
+short, another format, a version from a newer LabPanel, a missing or mistyped field) raises
+`VIFormatError` naming the file, the place in it and what to do.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from pathlib import Path
+from typing import Any, Callable
+
+from engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire
+from engines.sim.params import SimulationParams
+
+FORMAT = "labpanel-vi"
+VERSION = 1
+# version -> function upgrading a file's data from that version to the next one.
+MIGRATIONS: dict[int, Callable[[dict[str, Any]], dict[str, Any]]] = {}
+
+
+class VIFormatError(Exception):
+    """A VI file that cannot be read; the message says where and what to do."""
+
+
+def load(path: str | os.PathLike[str]) -> VI:
+    """Read a VI file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise VIFormatError(f"{path}: no such file; check the path") from None
+    except IsADirectoryError:
+        raise VIFormatError(f"{path} is a folder; give a .lpvi file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise VIFormatError(f"{path}: cannot be read ({exc}); check the file") from None
+    vi = loads(text, source=str(path))
+    vi.path = path.resolve()
+    return vi
+
+
+def loads(text: str, source: str = "<VI>") -> VI:
+    """Parse a VI from the text of a file."""
+    try:
+        data = json.loads(text)
+    except json.JSONDecodeError as exc:
+        hint = "the file is cut short" if exc.pos >= len(text.rstrip()) else "the JSON is malformed"
+        raise VIFormatError(f"{source}: not a readable VI file: {hint} at line {exc.lineno}, column "
+                            f"{exc.colno} ({exc.msg}); restore it from a copy or re-save it from LabPanel") from None
+    except RecursionError:
+        raise VIFormatError(f"{source}: the JSON is nested too deeply to be a VI file") from None
+    return from_json(data, source)
+
+
+def from_json(data: Any, source: str = "<VI>") -> VI:
+    """Build a VI from parsed JSON data (a whole file's object)."""
+    r = _Reader(source)
+    r.require(isinstance(data, dict), "", "the file must hold a JSON object")
+    fmt = data.get("format")
+    r.require(fmt == FORMAT, "format", f"is {fmt!r}, not {FORMAT!r}: this is not a LabPanel VI file")
+    version = data.get("version")
+    r.require(isinstance(version, int) and not isinstance(version, bool) and version >= 1, "version",
+              f"is {version!r}; a VI file carries a whole version number")
+    if version > VERSION:
+        raise VIFormatError(f"{source}: written by a newer LabPanel (file version {version}; this one reads "
+                            f"up to {VERSION}); update LabPanel to open it")
+    while version < VERSION:
+        data = MIGRATIONS[version](data)
+        version += 1
+    return r.vi(data)
+
+
+class _Reader:
+    """Typed access to the parsed JSON that reports the JSON path of any problem."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, where: str, what: str) -> None:
+        place = f" at {where}" if where else ""
+        raise VIFormatError(f"{self.source}: invalid VI file{place}: {what}; re-save it from LabPanel or fix that entry")
+
+    def require(self, ok: bool, where: str, what: str) -> None:
+        if not ok:
+            self.fail(where, what)
+
+    def obj(self, value: Any, where: str) -> dict[str, Any]:
+        self.require(isinstance(value, dict), where, f"expected an object, found {_kind(value)}")
+        return value
+
+    def lst(self, value: Any, where: str) -> list[Any]:
+        self.require(isinstance(value, list), where, f"expected a list, found {_kind(value)}")
+        return value
+
+    def text(self, value: Any, where: str) -> str:
+        self.require(isinstance(value, str), where, f"expected text, found {_kind(value)}")
+        return value
+
+    def number(self, value: Any, where: str) -> float:
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+        self.require(ok, where, f"expected a finite number, found {_kind(value)}")
+        return float(value)
+
+    def point(self, value: Any, where: str, n: int = 2) -> tuple[float, ...]:
+        items = self.lst(value, where)
+        self.require(len(items) == n, where, f"expected {n} numbers, found {len(items)}")
+        return tuple(self.number(v, f"{where}[{k}]") for k, v in enumerate(items))
+
+    def vi(self, data: dict[str, Any]) -> VI:
+        known = {"format", "version", "name", "description", "diagram", "panel", "simulation"}
+        extra = set(data) - known
+        self.require(not extra, "", f"unknown field(s) {sorted(extra)}")
+        name = self.text(data.get("name", "Untitled"), "name")
+        description = self.text(data.get("description", ""), "description")
+        diagram = self.diagram(self.obj(data.get("diagram", {}), "diagram"))
+        panel = self.panel(self.obj(data.get("panel", {}), "panel"))
+        sim = self.simulation(self.obj(data.get("simulation", {}), "simulation"))
+        return VI(name=name, description=description, diagram=diagram, panel=panel, simulation=sim)
+
+    def diagram(self, data: dict[str, Any]) -> Diagram:
+        blocks = [self.block(self.obj(b, f"diagram.blocks[{k}]"), f"diagram.blocks[{k}]")
+                  for k, b in enumerate(self.lst(data.get("blocks", []), "diagram.blocks"))]
+        wires = [self.wire(self.obj(w, f"diagram.wires[{k}]"), f"diagram.wires[{k}]")
+                 for k, w in enumerate(self.lst(data.get("wires", []), "diagram.wires"))]
+        ids = [b.id for b in blocks]
+        dup = next((i for i in ids if ids.count(i) > 1), None)
+        self.require(dup is None, "diagram.blocks", f"two blocks share the id {dup!r}")
+        bounds = data.get("loop_bounds")
+        diagram = Diagram(blocks=blocks, wires=wires)
+        if bounds is not None:
+            diagram.loop_bounds = self.point(bounds, "diagram.loop_bounds", 4)
+        return diagram
+
+    def block(self, data: dict[str, Any], where: str) -> Block:
+        extra = set(data) - {"id", "type", "params", "position", "label"}
+        self.require(not extra, where, f"unknown field(s) {sorted(extra)}")
+        block_id = self.text(data.get("id"), f"{where}.id")
+        self.require(bool(block_id) and "/" not in block_id and "." not in block_id, f"{where}.id",
+                     f"{block_id!r} is not a usable id (non-empty, without '/' or '.')")
+        params = self.obj(data.get("params", {}), f"{where}.params")
+        return Block(id=block_id, type=self.text(data.get("type"), f"{where}.type"), params=params,
+                     position=self.point(data.get("position", [0, 0]), f"{where}.position"),
+                     label=self.text(data.get("label", ""), f"{where}.label"))
+
+    def wire(self, data: dict[str, Any], where: str) -> Wire:
+        extra = set(data) - {"from", "to", "points"}
+        self.require(not extra, where, f"unknown field(s) {sorted(extra)}")
+        ends = []
+        for key in ("from", "to"):
+            end = self.obj(data.get(key), f"{where}.{key}")
+            ends.append(Endpoint(self.text(end.get("block"), f"{where}.{key}.block"),
+                                 self.text(end.get("port"), f"{where}.{key}.port")))
+        points = [self.point(p, f"{where}.points[{k}]") for k, p in enumerate(self.lst(data.get("points", []), f"{where}.points"))]
+        return Wire(ends[0], ends[1], points)
+
+    def panel(self, data: dict[str, Any]) -> Panel:
+        items = []
+        for k, raw in enumerate(self.lst(data.get("items", []), "panel.items")):
+            where = f"panel.items[{k}]"
+            item = self.obj(raw, where)
+            size = item.get("size")
+            items.append(PanelItem(id=self.text(item.get("id"), f"{where}.id"),
+                                   position=self.point(item.get("position", [0, 0]), f"{where}.position"),
+                                   size=None if size is None else self.point(size, f"{where}.size")))
+        panel = Panel(items=items)
+        if "size" in data:
+            panel.size = self.point(data["size"], "panel.size")
+        return panel
+
+    def simulation(self, data: dict[str, Any]) -> SimulationParams:
+        try:
+            params = SimulationParams.from_json(data)
+        except (KeyError, TypeError) as exc:
+            self.fail("simulation", str(exc).strip("'\""))
+        for name, value in vars(params).items():
+            default = getattr(SimulationParams(), name)
+            expected = bool if isinstance(default, bool) else str if isinstance(default, str) else (int, float)
+            ok = isinstance(value, expected) and (expected is bool or not isinstance(value, bool))
+            self.require(ok, f"simulation.{name}", f"expected {_kind(default)}, found {_kind(value)}")
+        return params
+
+
+def _kind(value: Any) -> str:
+    if isinstance(value, bool):
+        return "true/false"
+    if isinstance(value, (int, float)):
+        return "a number"
+    if isinstance(value, str):
+        return "text"
+    if isinstance(value, list):
+        return "a list"
+    if isinstance(value, dict):
+        return "an object"
+    return "nothing" if value is None else type(value).__name__
+
+
+def to_json(vi: VI) -> dict[str, Any]:
+    """The JSON object of a VI file."""
+    d = vi.diagram
+    return {
+        "format": FORMAT,
+        "version": VERSION,
+        "name": vi.name,
+        "description": vi.description,
+        "diagram": {
+            "blocks": [_block_json(b) for b in d.blocks],
+            "wires": [_wire_json(w) for w in d.wires],
+            "loop_bounds": list(d.loop_bounds),
+        },
+        "panel": {
+            "size": list(vi.panel.size),
+            "items": [{"id": i.id, "position": list(i.position), **({"size": list(i.size)} if i.size else {})}
+                      for i in vi.panel.items],
+        },
+        "simulation": vi.simulation.to_json(),
+    }
+
+
+def _block_json(b: Block) -> dict[str, Any]:
+    data: dict[str, Any] = {"id": b.id, "type": b.type}
+    if b.label:
+        data["label"] = b.label
+    data["params"] = b.params
+    data["position"] = list(b.position)
+    return data
+
+
+def _wire_json(w: Wire) -> dict[str, Any]:
+    data: dict[str, Any] = {"from": {"block": w.source.block, "port": w.source.port},
+                            "to": {"block": w.target.block, "port": w.target.port}}
+    if w.points:
+        data["points"] = [list(p) for p in w.points]
+    return data
+
+
+def dumps(vi: VI) -> str:
+    return json.dumps(to_json(vi), indent=1, ensure_ascii=False) + "\n"
+
+
+def save(vi: VI, path: str | os.PathLike[str]) -> Path:
+    """Write a VI file atomically: a failed write leaves any previous file untouched."""
+    path = Path(path)
+    text = dumps(vi)
+    write_text_atomic(path, text)
+    vi.path = path.resolve()
+    return path
+
+
+def write_text_atomic(path: Path, text: str) -> None:
+    """Write text to a temporary file beside `path`, then move it into place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise

@@ -1,0 +1,1 @@
+"""Plant models with closed-form results, for examples and for checking simulations."""

@@ -1,0 +1,18 @@
+"""Simulation: Simulation Loop parameters, the compiler to one numba kernel, solvers, runs.
+
+Names are loaded on first use, so the diagram model can import the parameters without the solver.
+"""
+from engines.sim.params import SOLVERS, SimulationParams
+
+_RUN_NAMES = {"Chunk", "Result", "Simulation", "SimulationError", "InvalidModel", "Diverged", "simulate"}
+
+
+def __getattr__(name):
+    if name in _RUN_NAMES:
+        from engines.sim import run
+
+        return getattr(run, name)
+    raise AttributeError(name)
+
+
+__all__ = ["SOLVERS", "SimulationParams", *sorted(_RUN_NAMES)]

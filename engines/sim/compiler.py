@@ -1,0 +1,315 @@
+"""Compile an analysed VI into one numba kernel for the whole model.
+
+The generated module holds four compiled functions: `outputs` (every signal, in feedthrough
+order), `derivatives` (every continuous state's rate), `update` (once per step: memories such as
+the Derivative block's last input) and `run_fixed` (the fixed-step Runge-Kutta loop, which records
+the charted signals). Parameter values live in the array `p`: a change of a value never
+recompiles. The source depends only on the model's structure; its hash names the module, which is
+written to the kernel cache folder so numba's on-disk cache serves any later process.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import threading
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+import numpy as np
+
+from engines.blocks import Emit
+from engines.diagram.validate import Analysis, Node
+
+CODEGEN_VERSION = "1"
+
+
+def cache_dir() -> Path:
+    """Where compiled kernels are kept: $LABPANEL_CACHE_DIR, else the user's cache folder."""
+    root = os.environ.get("LABPANEL_CACHE_DIR")
+    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "labpanel"
+    return base / "kernels"
+
+
+@dataclass
+class Layout:
+    """Where each node's outputs, states, memory and packed values sit in the kernel's arrays."""
+
+    out_slots: dict[str, list[list[int]]] = field(default_factory=dict)
+    in_slots: dict[str, list[list[int]]] = field(default_factory=dict)
+    p_offset: dict[str, int] = field(default_factory=dict)
+    x_offset: dict[str, int] = field(default_factory=dict)
+    z_offset: dict[str, int] = field(default_factory=dict)
+    n_signals: int = 0
+    n_states: int = 0
+    n_memory: int = 0
+    n_params: int = 0
+
+
+@dataclass
+class CompiledModel:
+    """A model ready to run: its kernel module and the arrays the kernel works on."""
+
+    analysis: Analysis
+    layout: Layout
+    source: str
+    key: str
+    kernel: ModuleType
+    p: np.ndarray
+    x0: np.ndarray
+    z0: np.ndarray
+    records: list[tuple[str, int]]  # (signal name, slot) of every charted trace and indicator
+    state_names: list[str]
+    units: dict[str, str]
+
+    @property
+    def record_slots(self) -> np.ndarray:
+        return np.array([slot for _, slot in self.records], dtype=np.int64)
+
+    @property
+    def record_names(self) -> list[str]:
+        return [name for name, _ in self.records]
+
+    def pack_node(self, node: Node) -> None:
+        """Copy a node's current parameter values into `p` (after a live change of a value)."""
+        values = node.kind.pack(node.params, node.in_widths)
+        start = self.layout.p_offset[node.id]
+        self.p[start:start + len(values)] = values
+
+    def breakpoints(self, t0: float, t1: float) -> np.ndarray:
+        times: set[float] = set()
+        for node in self.analysis.nodes.values():
+            times.update(node.kind.breakpoints(node.params, t0, t1))
+        return np.array(sorted(times), dtype=np.float64)
+
+
+def plan(analysis: Analysis) -> Layout:
+    layout = Layout()
+    nodes = analysis.nodes
+    for node_id in analysis.order:
+        node = nodes[node_id]
+        slots = []
+        for width in node.out_widths or []:
+            slots.append(list(range(layout.n_signals, layout.n_signals + width)))
+            layout.n_signals += width
+        layout.out_slots[node_id] = slots
+    for node_id in analysis.order:
+        node = nodes[node_id]
+        layout.in_slots[node_id] = [layout.out_slots[src][port] for src, port in node.sources]  # type: ignore[misc]
+        layout.p_offset[node_id] = layout.n_params
+        layout.n_params += len(node.kind.pack(node.params, node.in_widths))
+        layout.x_offset[node_id] = layout.n_states
+        layout.n_states += node.kind.n_states(node.params, node.in_widths)
+        layout.z_offset[node_id] = layout.n_memory
+        layout.n_memory += node.kind.n_memory(node.params, node.in_widths)
+    return layout
+
+
+def generate(analysis: Analysis, layout: Layout) -> str:
+    """The kernel module's source for this model's structure."""
+    nodes = analysis.nodes
+    outputs, derivs, update = [], [], []
+    helpers: set[str] = set()
+    for node_id in analysis.order:
+        node = nodes[node_id]
+        helpers.update(node.kind.kernel_helpers)
+        for target, method in ((outputs, node.kind.emit_outputs), (derivs, node.kind.emit_derivatives),
+                               (update, node.kind.emit_update)):
+            e = Emit(layout.in_slots[node_id], layout.out_slots[node_id], layout.p_offset[node_id],
+                     layout.x_offset[node_id], layout.z_offset[node_id])
+            method(e, node.params)
+            if e.lines:
+                target.append(f"    # {node.kind.name} {node_id}")
+                target.extend("    " + line for line in e.lines)
+    has_update = bool(update)
+    body = lambda lines: "\n".join(lines) if lines else "    pass"  # noqa: E731
+    imports = f"from engines.sim.kernel_lib import {', '.join(sorted(helpers))}\n" if helpers else ""
+    return (f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
+            "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports + "\n\n"
+            "@njit(cache=True)\ndef outputs(t, tm, x, z, p, s):\n" + body(outputs) + "\n\n\n"
+            "@njit(cache=True)\ndef rates(t, tm, x, z, p, s, dx):\n" + body(derivs) + "\n\n\n"
+            "@njit(cache=True)\ndef derivatives(t, tm, x, z, p, s, dx):\n"
+            "    outputs(t, tm, x, z, p, s)\n    rates(t, tm, x, z, p, s, dx)\n\n\n"
+            "@njit(cache=True)\ndef update(t, h, x, z, p, s):\n" + body(update) + "\n\n\n"
+            f"HAS_UPDATE = {has_update}\n" + _SOLVER_TEMPLATE)
+
+
+# The fixed-step loop. `fresh` says the signals in `s` were computed at (t, tm, x) already, so the
+# first stage need not compute them again.
+_SOLVER_TEMPLATE = '''
+
+@njit(cache=True)
+def advance(order, t, tm, h, x, z, p, s, fresh, k1, k2, k3, k4, xt):
+    n = x.shape[0]
+    if fresh:
+        rates(t, tm, x, z, p, s, k1)
+    else:
+        derivatives(t, tm, x, z, p, s, k1)
+    if order == 1:
+        for i in range(n):
+            x[i] += h * k1[i]
+    elif order == 2:
+        for i in range(n):
+            xt[i] = x[i] + h * k1[i]
+        derivatives(t + h, tm, xt, z, p, s, k2)
+        for i in range(n):
+            x[i] += 0.5 * h * (k1[i] + k2[i])
+    elif order == 3:
+        for i in range(n):
+            xt[i] = x[i] + 0.5 * h * k1[i]
+        derivatives(t + 0.5 * h, tm, xt, z, p, s, k2)
+        for i in range(n):
+            xt[i] = x[i] - h * k1[i] + 2.0 * h * k2[i]
+        derivatives(t + h, tm, xt, z, p, s, k3)
+        for i in range(n):
+            x[i] += h * (k1[i] + 4.0 * k2[i] + k3[i]) / 6.0
+    else:
+        for i in range(n):
+            xt[i] = x[i] + 0.5 * h * k1[i]
+        derivatives(t + 0.5 * h, tm, xt, z, p, s, k2)
+        for i in range(n):
+            xt[i] = x[i] + 0.5 * h * k2[i]
+        derivatives(t + 0.5 * h, tm, xt, z, p, s, k3)
+        for i in range(n):
+            xt[i] = x[i] + h * k3[i]
+        derivatives(t + h, tm, xt, z, p, s, k4)
+        for i in range(n):
+            x[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+
+
+@njit(cache=True)
+def run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y, check):
+    """Steps k0 .. k1_end-1 from t0 + k*h; records every `every`-th step.
+
+    Returns (next k, samples recorded, status): status 1 NaN/Inf, 2 a state beyond 1e12, with the
+    state as it was when the check failed.
+    """
+    n = x.shape[0]
+    ka = np.empty(n)
+    kb = np.empty(n)
+    kc = np.empty(n)
+    kd = np.empty(n)
+    xt = np.empty(n)
+    nb = bps.shape[0]
+    nr = rec.shape[0]
+    eps = 1e-9 * h
+    jb = 0
+    n_rec = 0
+    for k in range(k0, k1_end):
+        t = t0 + k * h
+        tm = t
+        while jb < nb and bps[jb] <= t + eps:
+            if bps[jb] > tm:
+                tm = bps[jb]
+            jb += 1
+        outputs(t, tm, x, z, p, s)
+        if k % every == 0:
+            out_t[n_rec] = t
+            for j in range(nr):
+                v = s[rec[j]]
+                out_y[n_rec, j] = v
+                if check and not math.isfinite(v):
+                    return k, n_rec + 1, 1
+            n_rec += 1
+        if k == n_total:
+            return k + 1, n_rec, 0
+        fresh = not HAS_UPDATE
+        update(t, h, x, z, p, s)
+        t_end = t0 + (k + 1) * h
+        ta = t
+        while jb < nb and bps[jb] < t_end - eps:
+            advance(order, ta, tm, bps[jb] - ta, x, z, p, s, fresh, ka, kb, kc, kd, xt)
+            fresh = False
+            ta = bps[jb]
+            tm = bps[jb]
+            jb += 1
+        advance(order, ta, tm, t_end - ta, x, z, p, s, fresh, ka, kb, kc, kd, xt)
+        if check:
+            for i in range(n):
+                if not math.isfinite(x[i]):
+                    return k + 1, n_rec, 1
+                if abs(x[i]) > 1e12:
+                    return k + 1, n_rec, 2
+    return k1_end, n_rec, 0
+'''
+
+_loaded: dict[str, ModuleType] = {}
+_lock = threading.Lock()
+
+
+def load_kernel(source: str) -> tuple[str, ModuleType]:
+    """The compiled kernel module for this source: from this process, from disk, or newly written."""
+    key = hashlib.sha256(source.encode()).hexdigest()[:20]
+    with _lock:
+        if key in _loaded:
+            return key, _loaded[key]
+        folder = cache_dir()
+        folder.mkdir(parents=True, exist_ok=True)
+        path = folder / f"lpk_{key}.py"
+        if not path.exists() or path.read_text(encoding="utf-8") != source:
+            tmp = path.with_suffix(f".{os.getpid()}.tmp")
+            tmp.write_text(source, encoding="utf-8")
+            os.replace(tmp, path)
+        name = f"labpanel_kernel_{key}"
+        spec = importlib.util.spec_from_file_location(name, path)
+        assert spec and spec.loader
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)  # codegen-ok: our own generated kernel, never a user's file
+        _loaded[key] = module
+        return key, module
+
+
+def compile_model(analysis: Analysis) -> CompiledModel:
+    """Lay out, generate and load the kernel of a valid analysed model."""
+    if analysis.errors:
+        raise ValueError("compile_model needs a valid analysis")
+    layout = plan(analysis)
+    source = generate(analysis, layout)
+    key, kernel = load_kernel(source)
+    nodes = analysis.nodes
+    p = np.zeros(layout.n_params)
+    x0 = np.zeros(layout.n_states)
+    z0 = np.zeros(layout.n_memory)
+    state_names: list[str] = []
+    records: list[tuple[str, int]] = []
+    units: dict[str, str] = {}
+    for node_id in analysis.order:
+        node = nodes[node_id]
+        values = node.kind.pack(node.params, node.in_widths)
+        p[layout.p_offset[node_id]:layout.p_offset[node_id] + len(values)] = values
+        xs = node.kind.initial_states(node.params, node.in_widths)
+        x0[layout.x_offset[node_id]:layout.x_offset[node_id] + len(xs)] = xs
+        state_names += [node_id if len(xs) == 1 else f"{node_id}[{k}]" for k in range(len(xs))]
+        zs = node.kind.initial_memory(node.params, node.in_widths)
+        z0[layout.z_offset[node_id]:layout.z_offset[node_id] + len(zs)] = zs
+        records += _records_of(node, layout)
+        for name, _ in _records_of(node, layout):
+            unit = node.params.get("units") or node.params.get("unit") or ""
+            if unit:
+                units[name] = unit
+    return CompiledModel(analysis, layout, source, key, kernel, p, x0, z0, records, state_names, units)
+
+
+def _records_of(node: Node, layout: Layout) -> list[tuple[str, int]]:
+    kind = node.kind.panel_kind
+    if kind not in ("chart", "indicator"):
+        return []
+    names = node.inputs if kind == "chart" else [node.block.name]
+    out = []
+    for name, slots in zip(names, layout.in_slots[node.id]):
+        if len(slots) == 1:
+            out.append((name, slots[0]))
+        else:
+            out += [(f"{name} {k}", slot) for k, slot in enumerate(slots)]
+    return out
+
+
+def structure_of(model: CompiledModel) -> dict[str, Any]:
+    """A summary for people: sizes of the arrays and the kernel's key."""
+    lay = model.layout
+    return {"key": model.key, "signals": lay.n_signals, "states": lay.n_states, "memory": lay.n_memory,
+            "parameters": lay.n_params}

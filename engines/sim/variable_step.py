@@ -1,0 +1,113 @@
+"""Variable-step runs: scipy's RK23, RK45 and BDF, and our Rosenbrock, driven step by step.
+
+Signals are recorded on the grid initial time + k·step size·decimation, from each step's dense
+output. The solver restarts at every breakpoint (a Step's edge), so no edge is stepped over.
+"""
+from __future__ import annotations
+
+import math
+import time
+from typing import TYPE_CHECKING, Iterator
+
+import numpy as np
+from scipy.integrate import BDF, RK23, RK45
+
+from engines.sim.rosenbrock import Rosenbrock
+
+if TYPE_CHECKING:
+    from engines.sim.run import Chunk, Simulation
+
+METHODS = {"Runge-Kutta 23": RK23, "Runge-Kutta 45": RK45, "BDF": BDF, "Rosenbrock": Rosenbrock}
+HORIZON_STEPS = 10_000  # an Inf run restarts the solver every this many output steps
+
+
+def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
+    from engines.sim.run import CHUNK_SECONDS, STATE_LIMIT, Chunk, SimulationError
+
+    prm, model = sim.params, sim.model
+    kernel = model.kernel
+    method = METHODS[prm.solver]
+    t0, tf = prm.initial_time, prm.final_time
+    dt_out = prm.step_size * prm.every
+    x = model.x0.copy()
+    z, p = model.z0.copy(), model.p
+    s = np.zeros(max(1, model.layout.n_signals))
+    rec = model.record_slots
+    names = model.record_names
+    tm = t0
+    k_out = 0  # next output index: time t0 + k_out*dt_out
+    rows_t: list[float] = []
+    rows_y: list[np.ndarray] = []
+    last_yield = time.perf_counter()
+    wall0 = last_yield
+
+    def rates(t: float, y: np.ndarray) -> np.ndarray:
+        dx = np.empty(y.size)
+        kernel.derivatives(t, tm, y, z, p, s, dx)
+        return dx
+
+    def record(t: float, y: np.ndarray) -> None:
+        xs = y.copy()
+        kernel.outputs(t, tm, xs, z, p, s)
+        rows_t.append(t)
+        rows_y.append(s[rec].copy())
+        kernel.update(t, dt_out, xs, z, p, s)
+
+    def flush() -> Chunk:
+        chunk = Chunk(np.array(rows_t), np.array(rows_y).reshape(len(rows_t), len(rec)), names)
+        rows_t.clear()
+        rows_y.clear()
+        return chunk
+
+    seg_start = t0
+    while not sim.aborted:
+        sim._apply_pending()
+        horizon = tf if math.isfinite(tf) else seg_start + HORIZON_STEPS * dt_out
+        bps = model.breakpoints(seg_start, horizon)
+        seg_end = float(bps[0]) if bps.size and bps[0] < horizon else horizon
+        tm = seg_start
+        # Samples due exactly at the segment's start take the value after any edge there.
+        while k_out * dt_out + t0 <= seg_start + 1e-12 * max(1.0, abs(seg_start)) and (
+                t0 + k_out * dt_out <= tf):
+            record(t0 + k_out * dt_out, x)
+            k_out += 1
+        if x.size == 0:
+            while t0 + k_out * dt_out < seg_end or (seg_end == tf and t0 + k_out * dt_out <= tf):
+                record(t0 + k_out * dt_out, x)
+                k_out += 1
+        else:
+            solver = method(rates, seg_start, x, seg_end, rtol=prm.relative_tolerance, atol=prm.absolute_tolerance,
+                            first_step=min(prm.step_size, seg_end - seg_start), max_step=prm.maximum_step_size)
+            while solver.status == "running" and not sim.aborted:
+                message = solver.step()
+                if solver.status == "failed":
+                    raise SimulationError(f"the {prm.solver} solver failed at t = {solver.t:.6g} s ({message}); "
+                                          f"{sim.stability_hint()}")
+                taken = solver.t - solver.t_old
+                if taken < prm.minimum_step_size and solver.t < seg_end:
+                    raise SimulationError(f"the {prm.solver} solver needed a step of {taken:.3g} s at "
+                                          f"t = {solver.t:.6g} s, below the minimum step size "
+                                          f"({prm.minimum_step_size:g} s): lower the minimum step size, loosen the "
+                                          "tolerances, or choose BDF or Rosenbrock for a stiff model")
+                if prm.nan_inf_check and (not np.all(np.isfinite(solver.y)) or np.any(np.abs(solver.y) > STATE_LIMIT)):
+                    raise sim._diverged(1 if not np.all(np.isfinite(solver.y)) else 2, solver.t, solver.y)
+                dense = None
+                at_end = solver.t >= seg_end
+                while True:
+                    tk = t0 + k_out * dt_out
+                    if tk > tf or tk > solver.t or (at_end and tk >= seg_end and seg_end < tf):
+                        break
+                    dense = dense or solver.dense_output()
+                    record(tk, dense(tk))
+                    k_out += 1
+                if time.perf_counter() - last_yield > CHUNK_SECONDS and rows_t:
+                    yield flush()
+                    last_yield = time.perf_counter()
+                    if prm.synchronize_to_timing_source:
+                        sim._pace(wall0, (rows_t[-1] if rows_t else solver.t - t0) / prm.speed_factor)
+            x = solver.y.copy()
+        seg_start = seg_end
+        if seg_end >= tf:
+            break
+    if rows_t:
+        yield flush()
