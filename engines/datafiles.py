@@ -35,6 +35,7 @@ __all__ = [
     "write_tdms",
     "read_tdms",
     "TIME_COLUMN",
+    "atomic_target",
 ]
 
 TIME_COLUMN = "t"
@@ -112,12 +113,16 @@ def _check_target(path: Path) -> None:
 
 
 @contextlib.contextmanager
-def _atomic_target(path: str | os.PathLike) -> Iterator[Path]:
-    """Yield a temporary path beside ``path``; on success rename it over ``path``, else delete it."""
+def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
+    """Yield a temporary path beside ``path``; on success rename it over ``path``, else delete it.
+
+    For writers outside this module (chart images): write the whole file to the yielded path.
+    The temporary keeps the target's suffix, for libraries that pick a format by suffix.
+    """
     target = Path(path)
     _check_target(target)
     try:
-        handle, temp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+        handle, temp_name = tempfile.mkstemp(prefix=f".{target.stem}.tmp.", suffix=target.suffix, dir=target.parent)
     except OSError as exc:
         raise DataFileError(f"Cannot write '{target}': {exc.strerror}. Choose a folder you can write to.") from None
     os.close(handle)
@@ -134,7 +139,7 @@ def _atomic_target(path: str | os.PathLike) -> Iterator[Path]:
 
 
 def _write_text_atomically(path: str | os.PathLike, write: Callable[[IO[str]], None]) -> None:
-    with _atomic_target(path) as temp:
+    with atomic_target(path) as temp:
         with open(temp, "w", encoding="utf-8", newline="\n") as stream:
             write(stream)
             stream.flush()
@@ -438,7 +443,7 @@ def write_tdms(
     ]
     for name, column in columns.items():
         objects.append(ChannelObject(group, name, column, properties={**waveform, "unit_string": unit_map[name]}))
-    with _atomic_target(path) as temp:
+    with atomic_target(path) as temp:
         with TdmsWriter(str(temp)) as writer:
             writer.write_segment(objects)
 

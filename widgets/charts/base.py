@@ -1,0 +1,461 @@
+"""What every LabPanel chart and graph shares: the plot, scales, legend, cursor, menu, export, config.
+
+Subclasses say what data they hold and how it is shown (:meth:`_display`), and may add menu
+entries; the axis behaviour (autoscale, fixed ranges, double-click an end number to type a
+new limit), the right-click menu, export and the ``configChanged`` signal live here once.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import time
+from typing import Any, ClassVar
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt, QTimer, Signal
+from PySide6.QtGui import QContextMenuEvent, QMouseEvent
+from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox, QSizePolicy, QVBoxLayout, QWidget
+
+from engines.datafiles import DataFileError
+from widgets.charts import export
+from widgets.charts.axis import AxisLimitEditor, ScaleAxis
+from widgets.charts.config import ChartConfigError, normalise_config
+from widgets.style import CHART_AXIS_TEXT, CHART_BACKGROUND, CHART_CURSOR, PANEL_GREY, plot_colour
+
+REFRESH_INTERVAL_MS = 16  # redraw at most ~60 times a second however fast data arrives
+AXIS_END_FRACTION = 0.25  # a double-click in the outer quarter of an axis edits that end
+
+
+class ConfigAttribute:
+    """A chart attribute backed by its config: reading gives the value, assigning applies it."""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.key = name
+
+    def __get__(self, chart: "ChartBase | None", owner: type) -> Any:
+        if chart is None:
+            return self
+        return copy.deepcopy(chart._config[self.key])
+
+    def __set__(self, chart: "ChartBase", value: Any) -> None:
+        chart.apply_config({self.key: value})
+
+
+class ChartBase(QWidget):
+    """A labelled pyqtgraph plot with LabVIEW's scale, menu and export behaviour."""
+
+    configChanged = Signal(dict)
+    DEFAULTS: ClassVar[dict[str, Any]]
+    KIND: ClassVar[str] = "chart"
+    DEFAULT_X_UNIT: ClassVar[str] = "s"  # a chart's x is time unless it says otherwise
+    SORTED_X: ClassVar[bool] = True  # x rises with the sample number, so clipping to view is valid
+
+    label = ConfigAttribute()
+    traces = ConfigAttribute()
+    x_range = ConfigAttribute()
+    y_range = ConfigAttribute()
+    autoscale_x = ConfigAttribute()
+    autoscale_y = ConfigAttribute()
+    x_label = ConfigAttribute()
+    y_label = ConfigAttribute()
+    units = ConfigAttribute()
+
+    def __init__(self, parent: QWidget | None = None, **config: Any) -> None:
+        super().__init__(parent)
+        self._config: dict[str, Any] = copy.deepcopy(self.DEFAULTS)
+        self._config.update(normalise_config(config, self.DEFAULTS, where=self.KIND))
+        self._config["units"] = self._units_for(self._config["units"], self._config["traces"])
+        self.setObjectName(self._config["label"])
+        self._curves: list[pg.PlotDataItem] = []
+        self._last_refresh = -math.inf
+        self._refresh_timer = QTimer(self)
+        self._refresh_timer.setSingleShot(True)
+        self._refresh_timer.timeout.connect(self.refresh)
+        self._editor: AxisLimitEditor | None = None
+        self._build()
+        self._rebuild_traces()
+        self._apply_labels()
+
+    # ---------------------------------------------------------------- construction
+    def _build(self) -> None:
+        self.setAutoFillBackground(True)
+        self.setStyleSheet(f"ChartBase, QLabel {{ background: {PANEL_GREY}; color: black; }}")
+        self.plot_widget = pg.PlotWidget(
+            self,
+            background=CHART_BACKGROUND,
+            axisItems={"bottom": ScaleAxis("bottom"), "left": ScaleAxis("left")},
+        )
+        self.plot_widget.setBackground(CHART_BACKGROUND)
+        self.plot_widget.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.plot_widget.setMinimumSize(200, 120)
+        self.plot_item: pg.PlotItem = self.plot_widget.getPlotItem()
+        self.plot_item.setMenuEnabled(False)
+        self.plot_item.hideButtons()
+        self.plot_item.setMouseEnabled(x=False, y=False)  # LabVIEW charts do not pan on drag
+        self.plot_item.showGrid(x=True, y=True, alpha=0.3)
+        self.plot_item.layout.setContentsMargins(2, 2, 24, 2)  # room for the x max label
+        self.plot_item.getViewBox().setBorder(pg.mkPen("#808080"))
+        # The PNG/SVG exporters draw the scene, so the axes' surround must be panel grey too.
+        self.plot_widget.setBackground(PANEL_GREY)
+        self.plot_item.getViewBox().setBackgroundColor(CHART_BACKGROUND)
+        for name in ("bottom", "left"):
+            axis = self.plot_item.getAxis(name)
+            axis.setPen(pg.mkPen(CHART_AXIS_TEXT))
+            axis.setTextPen(pg.mkPen(CHART_AXIS_TEXT))
+        # The label is the plot's title (so exported pictures carry it); the legend sits in the
+        # title row at the right, outside the plot area as LabVIEW's plot legend does.
+        self.plot_item.setTitle(self._config["label"], justify="left", color=CHART_AXIS_TEXT, size="10pt")
+        self.legend = pg.LegendItem(offset=None, labelTextColor=CHART_AXIS_TEXT, brush=None,
+                                    pen=None, verSpacing=-8, colCount=1)
+        self.legend.setParentItem(self.plot_item)
+        self.legend.anchor(itemPos=(1, 0), parentPos=(1, 0), offset=(-6, -2))
+        self.plot_item.legend = self.legend  # plot(name=...) adds curves to it
+        cursor_pen = pg.mkPen(CHART_CURSOR, width=1, style=Qt.PenStyle.DashLine)
+        self._cursor_x = pg.InfiniteLine(angle=90, movable=False, pen=cursor_pen)
+        self._cursor_y = pg.InfiniteLine(angle=0, movable=False, pen=cursor_pen)
+        for line in (self._cursor_x, self._cursor_y):
+            line.setVisible(False)
+            line.setZValue(20)
+            self.plot_item.addItem(line, ignoreBounds=True)
+        self.readout = QLabel(" ", self)
+        self.readout.setObjectName(f"{self._config['label']}.cursor")
+        self.readout.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 2, 4, 2)
+        layout.setSpacing(2)
+        layout.addWidget(self.plot_widget, 1)
+        layout.addWidget(self.readout)
+        self.plot_item.scene().sigMouseMoved.connect(self._mouse_moved)
+        self.plot_widget.viewport().installEventFilter(self)
+        self.plot_widget.viewport().setMouseTracking(True)
+
+    def _rebuild_traces(self) -> None:
+        for curve in self._curves:
+            self.plot_item.removeItem(curve)
+        self.legend.clear()
+        self.legend.setColumnCount(max(1, len(self._config["traces"])))  # one row, beside the title
+        self._curves = []
+        for index, name in enumerate(self._config["traces"]):
+            curve = self.plot_item.plot(name=name, pen=pg.mkPen(plot_colour(index), width=1), connect="finite")
+            # Draw only what is on screen, decimated to min/max per pixel: 50k points stay cheap.
+            if self.SORTED_X:
+                curve.setClipToView(True)
+                curve.setDownsampling(auto=True, method="peak")
+            self._curves.append(curve)
+
+    def _apply_labels(self) -> None:
+        units = self._config["units"]
+        x_unit = units.get("t", self.DEFAULT_X_UNIT)
+        trace_units = {units.get(name, "") for name in self._config["traces"]}
+        y_unit = trace_units.pop() if len(trace_units) == 1 else ""
+        x_text = f"{self._config['x_label']} ({x_unit})" if x_unit and self._config["x_label"] else self._config["x_label"]
+        y_text = f"{self._config['y_label']} ({y_unit})" if y_unit and self._config["y_label"] else self._config["y_label"]
+        self.plot_item.setLabel("bottom", x_text, color=CHART_AXIS_TEXT)
+        self.plot_item.setLabel("left", y_text, color=CHART_AXIS_TEXT)
+        self.plot_item.setTitle(self._config["label"], justify="left", color=CHART_AXIS_TEXT, size="10pt")
+
+    @staticmethod
+    def _units_for(units: dict[str, str] | str, traces: list[str]) -> dict[str, str]:
+        if isinstance(units, str):
+            return {name: units for name in traces} if units else {}
+        return dict(units)
+
+    # ---------------------------------------------------------------- configuration
+    def config(self) -> dict[str, Any]:
+        """Every setting, by its attribute name, ready to store in the VI file."""
+        return copy.deepcopy(self._config)
+
+    def apply_config(self, values: dict[str, Any]) -> None:
+        """Change any settings; emits ``configChanged`` with the whole config if one changed.
+
+        Raises :class:`ChartConfigError` naming the bad setting; nothing changes then.
+        """
+        checked = normalise_config(values, self.DEFAULTS, where=self._config["label"])
+        if "units" in checked:
+            checked["units"] = self._units_for(checked["units"], checked.get("traces", self._config["traces"]))
+        changed = {key: value for key, value in checked.items() if self._config[key] != value}
+        if not changed:
+            return
+        self._config.update(changed)
+        self._config_changed(changed)
+        self.configChanged.emit(self.config())
+
+    def _config_changed(self, changed: dict[str, Any]) -> None:
+        """React to changed settings; subclasses extend for their own keys."""
+        if "label" in changed:
+            self.setObjectName(changed["label"])
+        if "traces" in changed:
+            self._traces_changed()
+            self._rebuild_traces()
+        if changed.keys() & {"label", "x_label", "y_label", "units", "traces"}:
+            self._apply_labels()
+        self.refresh()
+
+    def _traces_changed(self) -> None:
+        """The number or names of traces changed: subclasses reset their data store."""
+
+    def set_autoscale(self, axis: str, enabled: bool) -> None:
+        """Turn autoscale of ``axis`` ("x" or "y") on or off, as the menu's AutoScale X/Y do.
+
+        Turning it off keeps the range now shown as the fixed range, as LabVIEW does.
+        """
+        key = f"autoscale_{_axis_name(axis)}"
+        values: dict[str, Any] = {key: bool(enabled)}
+        if not enabled and self._config[key]:
+            shown = self.shown_range(axis)
+            if shown[0] < shown[1]:
+                values[f"{_axis_name(axis)}_range"] = shown
+        self.apply_config(values)
+
+    def edit_axis_limit(self, axis: str, end: str, value: float) -> None:
+        """Set the ``end`` ("min" or "max") of ``axis`` ("x" or "y") to ``value``; autoscale goes off.
+
+        This is what typing into a double-clicked scale end does. The other end keeps the
+        value now shown. Raises :class:`ChartConfigError` if min would not be below max.
+        """
+        name = _axis_name(axis)
+        if end not in ("min", "max"):
+            raise ChartConfigError(f"Axis end must be 'min' or 'max', got {end!r}.")
+        if not math.isfinite(value):
+            raise ChartConfigError(f"The {name} {end} must be a finite number, got {value}.")
+        low, high = self.shown_range(name)
+        low, high = (value, high) if end == "min" else (low, value)
+        if not low < high:
+            raise ChartConfigError(
+                f"The {name} {end} {value:g} must be {'below the max' if end == 'min' else 'above the min'} "
+                f"{high if end == 'min' else low:g}."
+            )
+        self.apply_config({f"{name}_range": (low, high), f"autoscale_{name}": False})
+
+    def shown_range(self, axis: str) -> tuple[float, float]:
+        """The range the axis shows now (the configured range, or the autoscaled one)."""
+        index = 0 if _axis_name(axis) == "x" else 1
+        low, high = self.plot_item.getViewBox().viewRange()[index]
+        return (float(low), float(high))
+
+    # ---------------------------------------------------------------- data (subclasses)
+    def data(self) -> tuple[np.ndarray, np.ndarray]:
+        """Exactly what is held: ``t`` (n,) and ``ys`` (n, n_traces)."""
+        raise NotImplementedError
+
+    def export_columns(self) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, str]]:
+        """The held data as file columns: ``t``, one signal per trace, units."""
+        t, ys = self.data()
+        signals = {name: ys[:, k] for k, name in enumerate(self._config["traces"])}
+        units = {"t": self._config["units"].get("t", "s")}
+        units.update({name: self._config["units"].get(name, "") for name in signals})
+        return t, signals, units
+
+    def _display(self) -> tuple[np.ndarray, np.ndarray, tuple[float, float] | None]:
+        """What to draw: x (n,), values (n_traces, n), and the x range to show (None: autoscale)."""
+        raise NotImplementedError
+
+    # ---------------------------------------------------------------- drawing
+    def schedule_refresh(self) -> None:
+        """Redraw soon, coalescing bursts of data into one redraw per frame."""
+        if self._refresh_timer.isActive():
+            return
+        elapsed_ms = (time.perf_counter() - self._last_refresh) * 1000
+        self._refresh_timer.start(int(max(0, REFRESH_INTERVAL_MS - elapsed_ms)))
+
+    def refresh(self) -> None:
+        """Redraw the curves and apply the axis ranges now."""
+        self._refresh_timer.stop()
+        self._last_refresh = time.perf_counter()
+        x, values, x_view = self._display()
+        for curve, y in zip(self._curves, values):
+            curve.setData(x, y, connect="finite")
+        view_box = self.plot_item.getViewBox()
+        if x_view is None:
+            if x.size and np.isfinite(x[[0, -1]]).all() and x[-1] > x[0]:
+                x_view = (float(x[0]), float(x[-1]))
+            else:
+                x_view = self._config["x_range"]
+        if tuple(view_box.viewRange()[0]) != x_view:
+            view_box.setXRange(*x_view, padding=0)
+        if self._config["autoscale_y"]:
+            view_box.setAutoVisible(y=True)
+            view_box.enableAutoRange(axis="y", enable=True)
+        else:
+            view_box.enableAutoRange(axis="y", enable=False)
+            if tuple(view_box.viewRange()[1]) != self._config["y_range"]:
+                view_box.setYRange(*self._config["y_range"], padding=0)
+        self._after_refresh(x, values)
+
+    def _after_refresh(self, x: np.ndarray, values: np.ndarray) -> None:
+        """Hook for extra items (the sweep line)."""
+
+    # ---------------------------------------------------------------- cursor readout
+    def _mouse_moved(self, scene_pos: QPointF) -> None:
+        view_box = self.plot_item.getViewBox()
+        if not view_box.sceneBoundingRect().contains(scene_pos):
+            self._hide_cursor()
+            return
+        point = view_box.mapSceneToView(scene_pos)
+        self.show_cursor(point.x(), point.y())
+
+    def show_cursor(self, x: float, y: float) -> str:
+        """Put the crosshair at (x, y) and show t and each trace's value there; returns the text."""
+        self._cursor_x.setPos(x)
+        self._cursor_y.setPos(y)
+        self._cursor_x.setVisible(True)
+        self._cursor_y.setVisible(True)
+        text = self.cursor_text(x, y)
+        self.readout.setText(text)
+        return text
+
+    def cursor_text(self, x: float, y: float) -> str:
+        units = self._config["units"]
+        x_unit = units.get("t", self.DEFAULT_X_UNIT)
+        parts = [f"{self._config['x_label'] or 'x'} = {x:.6g} {x_unit}".rstrip(), f"y = {y:.6g}"]
+        t, ys = self._display_for_cursor()
+        if t.size:
+            index = int(np.clip(np.searchsorted(t, x), 1, t.size - 1)) if t.size > 1 else 0
+            if t.size > 1 and abs(t[index - 1] - x) <= abs(t[index] - x):
+                index -= 1
+            for k, name in enumerate(self._config["traces"]):
+                parts.append(f"{name} = {ys[k, index]:.6g} {units.get(name, '')}".rstrip())
+        return "   ".join(parts)
+
+    def _display_for_cursor(self) -> tuple[np.ndarray, np.ndarray]:
+        x, values, _ = self._display()
+        order_ok = x.size < 2 or bool(np.all(np.diff(x[np.isfinite(x)]) >= 0))
+        if not order_ok:  # XY data: nearest by x needs sorted x
+            order = np.argsort(x, kind="stable")
+            return x[order], values[:, order]
+        return x, values
+
+    def _hide_cursor(self) -> None:
+        self._cursor_x.setVisible(False)
+        self._cursor_y.setVisible(False)
+
+    # ---------------------------------------------------------------- axis end editing
+    def axis_end_at(self, pos: QPoint) -> tuple[str, str] | None:
+        """Which scale end number (axis, end) is at viewport position ``pos``, if any."""
+        for axis_name, item_name in (("x", "bottom"), ("y", "left")):
+            rect = self._axis_rect(item_name).adjusted(-6, -6, 6, 6)
+            if not rect.contains(pos):
+                continue
+            if axis_name == "x":
+                along = (pos.x() - rect.left()) / max(1, rect.width())
+            else:
+                along = (rect.bottom() - pos.y()) / max(1, rect.height())
+            if along <= AXIS_END_FRACTION:
+                return axis_name, "min"
+            if along >= 1 - AXIS_END_FRACTION:
+                return axis_name, "max"
+        return None
+
+    def _axis_rect(self, item_name: str) -> QRect:
+        axis = self.plot_item.getAxis(item_name)
+        return self.plot_widget.mapFromScene(axis.sceneBoundingRect()).boundingRect()
+
+    def open_axis_limit_editor(self, axis: str, end: str) -> AxisLimitEditor:
+        """Open the inline editor over the ``end`` number of ``axis``, as a double-click does."""
+        if self._editor is not None:
+            self._editor.hide()
+            self._editor.deleteLater()
+        low, high = self.shown_range(axis)
+        rect = self._axis_rect("bottom" if axis == "x" else "left")
+        if axis == "x":
+            centre_x = rect.left() + 4 if end == "min" else rect.right() - 4
+            at = QRect(centre_x - 35, rect.top() + 2, 70, 20)
+        else:
+            centre_y = rect.bottom() - 8 if end == "min" else rect.top() + 8
+            at = QRect(rect.left(), centre_y - 10, max(60, rect.width()), 20)
+
+        def apply(value: float) -> str | None:
+            try:
+                self.edit_axis_limit(axis, end, value)
+            except ChartConfigError as exc:
+                return str(exc)
+            return None
+
+        editor = AxisLimitEditor(self.plot_widget.viewport(), axis, end, low if end == "min" else high, apply)
+        editor.closed.connect(self._editor_closed)
+        self._editor = editor
+        editor.place_over(at)
+        return editor
+
+    def _editor_closed(self) -> None:
+        self._editor = None
+
+    def axis_limit_editor(self) -> AxisLimitEditor | None:
+        return self._editor
+
+    # ---------------------------------------------------------------- events
+    def eventFilter(self, watched: QObject, event: QEvent) -> bool:  # noqa: N802 (Qt override)
+        if watched is self.plot_widget.viewport():
+            kind = event.type()
+            if kind == QEvent.Type.MouseButtonDblClick and isinstance(event, QMouseEvent):
+                hit = self.axis_end_at(event.position().toPoint())
+                if hit and event.button() == Qt.MouseButton.LeftButton:
+                    self.open_axis_limit_editor(*hit)
+                    return True
+            elif kind == QEvent.Type.ContextMenu and isinstance(event, QContextMenuEvent):
+                self.context_menu().exec(event.globalPos())
+                return True
+            elif kind == QEvent.Type.Leave:
+                self._hide_cursor()
+        return super().eventFilter(watched, event)
+
+    # ---------------------------------------------------------------- menu
+    def context_menu(self) -> QMenu:
+        """The right-click menu: the subclass's entries, AutoScale X/Y and Export."""
+        menu = QMenu(self)
+        menu.setObjectName(f"{self._config['label']}.menu")
+        self._add_menu_entries(menu)
+        for axis in ("x", "y"):
+            action = menu.addAction(f"AutoScale {axis.upper()}")
+            action.setCheckable(True)
+            action.setChecked(self._config[f"autoscale_{axis}"])
+            action.toggled.connect(lambda on, a=axis: self.set_autoscale(a, on))
+        export_menu = menu.addMenu("Export")
+        for fmt, title in (("csv", "CSV..."), ("lvm", "LabVIEW .lvm..."), ("tdms", "TDMS..."),
+                           ("png", "PNG..."), ("svg", "SVG...")):
+            export_menu.addAction(title).triggered.connect(lambda _=False, f=fmt: self._export_with_dialog(f))
+        export_menu.addAction("Copy to Clipboard").triggered.connect(lambda _=False: self.copy_to_clipboard())
+        return menu
+
+    def _add_menu_entries(self, menu: QMenu) -> None:
+        """Subclasses put their own entries at the top of the menu."""
+
+    # ---------------------------------------------------------------- export
+    def export(self, path: str, fmt: str | None = None, width: int | None = None) -> None:
+        """Write the chart's data (csv, lvm, tdms) or picture (png, svg) to ``path``.
+
+        The format comes from ``fmt`` or the suffix. Raises :class:`DataFileError` with a
+        message to show the user.
+        """
+        chosen = export.format_of(path, fmt)
+        if chosen in export.DATA_FORMATS:
+            export.write_data(path, chosen, *self.export_columns())
+        else:
+            self.refresh()
+            export.write_image(path, chosen, self.plot_item, width)
+
+    def copy_to_clipboard(self) -> None:
+        self.refresh()
+        export.copy_to_clipboard(self.plot_item, *self.export_columns())
+
+    def _export_with_dialog(self, fmt: str) -> None:
+        name = f"{self._config['label']}.{fmt}".replace("/", "_")
+        path, _ = QFileDialog.getSaveFileName(self, f"Export {self._config['label']}", name, export.FORMAT_NAMES[fmt])
+        if not path:
+            return
+        if not path.lower().endswith(f".{fmt}"):
+            path += f".{fmt}"
+        try:
+            self.export(path, fmt)
+        except (DataFileError, OSError) as exc:
+            QMessageBox.warning(self, "Export failed", str(exc))
+
+
+def _axis_name(axis: str) -> str:
+    if axis not in ("x", "y"):
+        raise ChartConfigError(f"Axis must be 'x' or 'y', got {axis!r}.")
+    return axis
+
+
+__all__ = ["ChartBase", "ConfigAttribute"]
