@@ -152,6 +152,8 @@ class PacedAcquisition:
                 if self._overflowed:
                     raise self.error
                 available = self.produced - self.read_position
+                if self._finished and available == 0 and self.error is not None:
+                    raise self.error  # everything acquired has been handed over
                 if available >= wanted:
                     return self._take(wanted)
                 if self._finished:  # unplugged or stopped: hand over what there is, then the error

@@ -1,0 +1,14 @@
+"""Fixtures for the device layer: a fresh simulated myDAQ per test."""
+from __future__ import annotations
+
+import pytest
+
+from hardware.sim.mydaq import SimulatedMyDAQ, forget_simulated_devices, simulated_device
+
+
+@pytest.fixture
+def mydaq() -> SimulatedMyDAQ:
+    forget_simulated_devices()
+    device = simulated_device("myDAQ1")
+    yield device
+    forget_simulated_devices()
