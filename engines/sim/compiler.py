@@ -1,15 +1,17 @@
 """Compile an analysed VI into one numba kernel for the whole model.
 
-The generated module holds four compiled functions: `outputs` (every signal, in feedthrough
-order), `derivatives` (every continuous state's rate), `update` (once per step: memories such as
-the Derivative block's last input) and `run_fixed` (the fixed-step Runge-Kutta loop, which records
-the charted signals). Parameter values live in the array `p`: a change of a value never
+The generated module holds `outputs` (every signal, in feedthrough order), `derivatives` (every
+continuous state's rate), `update` (once per step: memories such as the Derivative block's last
+input), used by the variable-step solvers, and `run_fixed_1` .. `run_fixed_4`, the fixed-step
+Runge-Kutta loops with the model's code pasted into them (numba compiles only the one a run
+uses). Parameter values live in the array `p`: a change of a value never
 recompiles. The source depends only on the model's structure; its hash names the module, which is
 written to the kernel cache folder so numba's on-disk cache serves any later process.
 """
 from __future__ import annotations
 
 import hashlib
+import re
 import importlib.util
 import os
 import sys
@@ -24,7 +26,7 @@ import numpy as np
 from engines.blocks import Emit
 from engines.diagram.validate import Analysis, Node
 
-CODEGEN_VERSION = "1"
+CODEGEN_VERSION = "3"
 
 
 def cache_dir() -> Path:
@@ -122,119 +124,148 @@ def generate(analysis: Analysis, layout: Layout) -> str:
                      layout.x_offset[node_id], layout.z_offset[node_id])
             method(e, node.params)
             if e.lines:
-                target.append(f"    # {node.kind.name} {node_id}")
-                target.extend("    " + line for line in e.lines)
-    has_update = bool(update)
-    body = lambda lines: "\n".join(lines) if lines else "    pass"  # noqa: E731
+                target.append(f"# {node.kind.name} {node_id}")
+                target.extend(e.lines)
     imports = f"from engines.sim.kernel_lib import {', '.join(sorted(helpers))}\n" if helpers else ""
-    return (f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
-            "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports + "\n\n"
-            "@njit(cache=True)\ndef outputs(t, tm, x, z, p, s):\n" + body(outputs) + "\n\n\n"
-            "@njit(cache=True)\ndef rates(t, tm, x, z, p, s, dx):\n" + body(derivs) + "\n\n\n"
-            "@njit(cache=True)\ndef derivatives(t, tm, x, z, p, s, dx):\n"
-            "    outputs(t, tm, x, z, p, s)\n    rates(t, tm, x, z, p, s, dx)\n\n\n"
-            "@njit(cache=True)\ndef update(t, h, x, z, p, s):\n" + body(update) + "\n\n\n"
-            f"HAS_UPDATE = {has_update}\n" + _SOLVER_TEMPLATE)
+    parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
+             "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports,
+             _function("outputs(t, tm, x, z, p, s)", outputs),
+             _function("rates(t, tm, x, z, p, s, dx)", derivs),
+             _function("derivatives(t, tm, x, z, p, s, dx)", outputs + derivs),
+             _function("update(t, h, x, z, p, s)", update)]
+    parts += [_run_fixed(order, outputs, derivs, update) for order in (1, 2, 3, 4)]
+    return "\n\n".join(parts) + "\n"
 
 
-# The fixed-step loop. `fresh` says the signals in `s` were computed at (t, tm, x) already, so the
-# first stage need not compute them again.
-_SOLVER_TEMPLATE = '''
-
-@njit(cache=True)
-def advance(order, t, tm, h, x, z, p, s, fresh, k1, k2, k3, k4, xt):
-    n = x.shape[0]
-    if fresh:
-        rates(t, tm, x, z, p, s, k1)
-    else:
-        derivatives(t, tm, x, z, p, s, k1)
-    if order == 1:
-        for i in range(n):
-            x[i] += h * k1[i]
-    elif order == 2:
-        for i in range(n):
-            xt[i] = x[i] + h * k1[i]
-        derivatives(t + h, tm, xt, z, p, s, k2)
-        for i in range(n):
-            x[i] += 0.5 * h * (k1[i] + k2[i])
-    elif order == 3:
-        for i in range(n):
-            xt[i] = x[i] + 0.5 * h * k1[i]
-        derivatives(t + 0.5 * h, tm, xt, z, p, s, k2)
-        for i in range(n):
-            xt[i] = x[i] - h * k1[i] + 2.0 * h * k2[i]
-        derivatives(t + h, tm, xt, z, p, s, k3)
-        for i in range(n):
-            x[i] += h * (k1[i] + 4.0 * k2[i] + k3[i]) / 6.0
-    else:
-        for i in range(n):
-            xt[i] = x[i] + 0.5 * h * k1[i]
-        derivatives(t + 0.5 * h, tm, xt, z, p, s, k2)
-        for i in range(n):
-            xt[i] = x[i] + 0.5 * h * k2[i]
-        derivatives(t + 0.5 * h, tm, xt, z, p, s, k3)
-        for i in range(n):
-            xt[i] = x[i] + h * k3[i]
-        derivatives(t + h, tm, xt, z, p, s, k4)
-        for i in range(n):
-            x[i] += h * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) / 6.0
+def _function(signature: str, lines: list[str]) -> str:
+    return f"@njit(cache=True)\ndef {signature}:\n" + _indent(lines or ["pass"], 1)
 
 
-@njit(cache=True)
-def run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y, check):
-    """Steps k0 .. k1_end-1 from t0 + k*h; records every `every`-th step.
+def _indent(lines: list[str], level: int) -> str:
+    pad = "    " * level
+    return "\n".join(pad + line for line in lines)
 
-    Returns (next k, samples recorded, status): status 1 NaN/Inf, 2 a state beyond 1e12, with the
-    state as it was when the check failed.
+
+def _stage(outputs: list[str], derivs: list[str], t_expr: str, x_name: str, dx_name: str,
+           compute_outputs: bool = True) -> list[str]:
+    """Lines evaluating the rates at (t_expr, x_name) into dx_name, with the block code pasted in.
+
+    The block code names `t`, `x[` and `dx[`; a stage rebinds them by name, so the whole model
+    sits in one function: no calls, nothing for numba to reference-count per step.
     """
-    n = x.shape[0]
-    ka = np.empty(n)
-    kb = np.empty(n)
-    kc = np.empty(n)
-    kd = np.empty(n)
-    xt = np.empty(n)
+    sub = lambda line: re.sub(r"\bdx\[", f"{dx_name}[", re.sub(r"\bx\[", f"{x_name}[", line))  # noqa: E731
+    lines = [f"t = {t_expr}"]
+    if compute_outputs:
+        lines += [sub(line) for line in outputs]
+    lines += [sub(line) for line in derivs]
+    return lines
+
+
+def _advance(order: int, outputs: list[str], derivs: list[str]) -> list[str]:
+    """Lines taking one (sub)step of length hh from (ta, x) by Runge-Kutta of this order."""
+    lines = ["if fresh:"]
+    lines += ["    " + l for l in _stage([], derivs, "ta", "x", "ka", compute_outputs=False)]
+    lines += ["else:"]
+    lines += ["    " + l for l in _stage(outputs, derivs, "ta", "x", "ka")]
+    loop = lambda expr, target="xt": [f"for i in range(nx):", f"    {target}[i] = {expr}"]  # noqa: E731
+    if order == 1:
+        lines += loop("x[i] + hh * ka[i]", "x")
+    elif order == 2:
+        lines += loop("x[i] + hh * ka[i]")
+        lines += _stage(outputs, derivs, "ta + hh", "xt", "kb")
+        lines += loop("x[i] + 0.5 * hh * (ka[i] + kb[i])", "x")
+    elif order == 3:
+        lines += loop("x[i] + 0.5 * hh * ka[i]")
+        lines += _stage(outputs, derivs, "ta + 0.5 * hh", "xt", "kb")
+        lines += loop("x[i] - hh * ka[i] + 2.0 * hh * kb[i]")
+        lines += _stage(outputs, derivs, "ta + hh", "xt", "kc")
+        lines += loop("x[i] + hh * (ka[i] + 4.0 * kb[i] + kc[i]) / 6.0", "x")
+    else:
+        lines += loop("x[i] + 0.5 * hh * ka[i]")
+        lines += _stage(outputs, derivs, "ta + 0.5 * hh", "xt", "kb")
+        lines += loop("x[i] + 0.5 * hh * kb[i]")
+        lines += _stage(outputs, derivs, "ta + 0.5 * hh", "xt", "kc")
+        lines += loop("x[i] + hh * kc[i]")
+        lines += _stage(outputs, derivs, "ta + hh", "xt", "kd")
+        lines += loop("x[i] + hh * (ka[i] + 2.0 * kb[i] + 2.0 * kc[i] + kd[i]) / 6.0", "x")
+    return lines
+
+
+def _run_fixed(order: int, outputs: list[str], derivs: list[str], update: list[str]) -> str:
+    """The fixed-step loop of one Runge-Kutta order, the model's code pasted in."""
+    step_outputs = ["t = tk"] + outputs
+    body = _indent(step_outputs, 2)
+    upd = _indent(["t = tk"] + update, 2) if update else ""
+    adv = _indent(_advance(order, outputs, derivs), 3)
+    fresh = "False" if update else "True"
+    return _RUN_FIXED_TEMPLATE.format(order=order, outputs=body, update=upd, advance=adv, fresh=fresh)
+
+
+# Steps k0 .. k1_end-1 from t0 + k*h, recording every `every`-th step. Returns (next k, samples
+# recorded, status): status 1 NaN/Inf, 2 a state beyond 1e12. A step that a breakpoint (a Step's
+# edge) falls inside is split there; `tm`, the time the (sub)step started, is what jumping
+# signals read, so they are constant inside every (sub)step. `fresh` says the signals were just
+# computed at the step's start, so the first stage need not compute them again.
+_RUN_FIXED_TEMPLATE = """@njit(cache=True)
+def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y, check):
+    nx = x.shape[0]
+    ka = np.empty(nx)
+    kb = np.empty(nx)
+    kc = np.empty(nx)
+    kd = np.empty(nx)
+    xt = np.empty(nx)
     nb = bps.shape[0]
     nr = rec.shape[0]
     eps = 1e-9 * h
     jb = 0
     n_rec = 0
+    countdown = k0 % every
+    if countdown:
+        countdown = every - countdown
     for k in range(k0, k1_end):
-        t = t0 + k * h
-        tm = t
-        while jb < nb and bps[jb] <= t + eps:
+        tk = t0 + k * h
+        tm = tk
+        while jb < nb and bps[jb] <= tk + eps:
             if bps[jb] > tm:
                 tm = bps[jb]
             jb += 1
-        outputs(t, tm, x, z, p, s)
-        if k % every == 0:
-            out_t[n_rec] = t
+{outputs}
+        if countdown == 0:
+            countdown = every
+            out_t[n_rec] = tk
             for j in range(nr):
                 v = s[rec[j]]
                 out_y[n_rec, j] = v
                 if check and not math.isfinite(v):
                     return k, n_rec + 1, 1
             n_rec += 1
+        countdown -= 1
         if k == n_total:
             return k + 1, n_rec, 0
-        fresh = not HAS_UPDATE
-        update(t, h, x, z, p, s)
+{update}
+        fresh = {fresh}
         t_end = t0 + (k + 1) * h
-        ta = t
-        while jb < nb and bps[jb] < t_end - eps:
-            advance(order, ta, tm, bps[jb] - ta, x, z, p, s, fresh, ka, kb, kc, kd, xt)
-            fresh = False
-            ta = bps[jb]
-            tm = bps[jb]
+        ta = tk
+        while True:
+            split = jb < nb and bps[jb] < t_end - eps
+            tb = bps[jb] if split else t_end
+            hh = tb - ta
+{advance}
+            if not split:
+                break
             jb += 1
-        advance(order, ta, tm, t_end - ta, x, z, p, s, fresh, ka, kb, kc, kd, xt)
+            ta = tb
+            tm = tb
+            fresh = False
         if check:
-            for i in range(n):
+            for i in range(nx):
                 if not math.isfinite(x[i]):
                     return k + 1, n_rec, 1
                 if abs(x[i]) > 1e12:
                     return k + 1, n_rec, 2
     return k1_end, n_rec, 0
-'''
+"""
+
 
 _loaded: dict[str, ModuleType] = {}
 _lock = threading.Lock()

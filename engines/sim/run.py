@@ -222,6 +222,7 @@ class Simulation:
         x, z, p = model.x0.copy(), model.z0.copy(), model.p
         s = np.zeros(max(1, model.layout.n_signals))
         rec = model.record_slots
+        run_fixed = getattr(model.kernel, f"run_fixed_{order}")
         steps = 1000
         k = 0
         wall0 = time.perf_counter()
@@ -235,8 +236,8 @@ class Simulation:
             out_y = np.empty((n_rows, len(rec)))
             bps = model.breakpoints(t0 + (k - 1) * h, t0 + k_end * h)
             started = time.perf_counter()
-            k_next, n_rec, status = model.kernel.run_fixed(order, t0, h, k, k_end, n_total, x, z, p, s, bps, every,
-                                                           rec, out_t, out_y, prm.nan_inf_check)
+            k_next, n_rec, status = run_fixed(t0, h, k, k_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y,
+                                              prm.nan_inf_check)
             elapsed = time.perf_counter() - started
             if n_rec:
                 yield Chunk(out_t[:n_rec], out_y[:n_rec], model.record_names)

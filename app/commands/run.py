@@ -1,0 +1,138 @@
+"""`labpanel run FILE.lpvi ... --out OUT.csv [--plot OUT.png]`: run a VI headless."""
+from __future__ import annotations
+
+import argparse
+import math
+from pathlib import Path
+
+from app.errors import UserError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("run", help="run a VI headless and write its charted signals",
+                       description="Run a VI's Simulation Loop headless. The CSV has a t column and one "
+                                   "column per chart trace or indicator, named as on the front panel.")
+    p.add_argument("vi", metavar="FILE.lpvi", help="the VI to run (or the name of a built-in example)")
+    p.add_argument("--set", dest="values", metavar="NAME=VALUE", action="append", default=[],
+                   help="set a control or constant (by label or id, or BLOCK_ID.PARAMETER); repeatable")
+    p.add_argument("--final-time", type=_number, metavar="T", help="final time in seconds (Inf runs until Ctrl+C)")
+    p.add_argument("--step", type=_number, metavar="H", help="step size in seconds")
+    p.add_argument("--solver", metavar="NAME", help="ODE solver, such as 'Runge-Kutta 4', rk4, euler, rk45, bdf")
+    p.add_argument("--decimation", type=int, metavar="N", help="record every N-th step")
+    p.add_argument("--out", required=True, metavar="OUT.csv", help="where to write the signals")
+    p.add_argument("--plot", metavar="OUT.png", help="also draw the charts, with their axis ranges, to a PNG")
+    p.add_argument("--metrics", action="store_true", help="print step-response metrics of each setpoint-tracking chart")
+    p.set_defaults(func=run_command)
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+
+
+def _parse_values(pairs: list[str]) -> dict[str, float]:
+    values = {}
+    for pair in pairs:
+        name, eq, text = pair.partition("=")
+        if not eq or not name.strip():
+            raise UserError(f"--set {pair!r}: write NAME=VALUE, such as --set Vapp=12")
+        try:
+            value = float(text)
+        except ValueError:
+            raise UserError(f"--set {pair!r}: {text!r} is not a number") from None
+        if math.isnan(value):
+            raise UserError(f"--set {pair!r}: NaN is not a value a block can take; give a number")
+        values[name.strip()] = value
+    return values
+
+
+def resolve_vi_path(text: str) -> Path:
+    """A path to a VI file, or the file of a built-in example of that name."""
+    path = Path(text)
+    if path.exists() or path.suffix == ".lpvi" or "/" in text:
+        return path
+    from engines.examples import example_path
+
+    try:
+        return example_path(text)
+    except KeyError as exc:
+        raise UserError(f"{text!r} is neither a file nor a built-in example: {exc.args[0]}") from None
+
+
+def run_command(args: argparse.Namespace) -> int:
+    from engines.datafiles import write_csv
+    from engines.diagram import VIFormatError
+    from engines.sim.run import Diverged, Simulation, SimulationError
+
+    overrides = {}
+    if args.final_time is not None:
+        overrides["final_time"] = args.final_time
+    if args.step is not None:
+        overrides["step_size"] = args.step
+    if args.solver is not None:
+        overrides["solver"] = args.solver
+    if args.decimation is not None:
+        overrides["decimation"] = args.decimation
+    out = Path(args.out)
+    if out.suffix.lower() != ".csv":
+        raise UserError(f"--out {out}: the signals are written as CSV; give a file name ending in .csv")
+    if not out.parent.exists():
+        raise UserError(f"--out {out}: the folder {out.parent} does not exist; create it or choose another")
+    if args.plot and not args.plot.lower().endswith(".png"):
+        raise UserError(f"--plot {args.plot}: give a file name ending in .png")
+    values = _parse_values(args.values)
+    try:
+        sim = Simulation(resolve_vi_path(args.vi), values=values, **overrides)
+        if math.isinf(sim.params.final_time):
+            result = _run_until_interrupted(sim)
+        else:
+            result = sim.run()
+    except Diverged as exc:
+        if exc.result is not None and exc.result.t.size:
+            write_csv(out, exc.result.t, exc.result.signals, exc.result.units)
+            raise UserError(f"{exc} (the {exc.result.t.size} samples before it are in {out})") from None
+        raise UserError(str(exc)) from None
+    except (SimulationError, VIFormatError) as exc:
+        raise UserError(str(exc)) from None
+    write_csv(out, result.t, result.signals, result.units)
+    print(f"wrote {result.t.size} samples of {', '.join(result.signals) or 'no signals'} to {out}")
+    if args.plot:
+        from widgets.charts import render_charts_png
+
+        render_charts_png(result.charts, result.t, result.signals, args.plot)
+        print(f"drew {len(result.charts)} chart(s) to {args.plot}")
+    if args.metrics:
+        from engines.analysis.vi_metrics import result_metrics_table
+
+        print(result_metrics_table(result))
+    return 0
+
+
+def _run_until_interrupted(sim):
+    """An Inf final time runs until Ctrl+C; what ran until then is the result."""
+    import numpy as np
+
+    from engines.sim.run import Result
+
+    ts, vs = [], []
+    try:
+        for chunk in sim.chunks():
+            ts.append(chunk.t)
+            vs.append(chunk.values)
+    except KeyboardInterrupt:
+        sim.abort()
+    names = sim.model.record_names
+    values = np.concatenate(vs) if vs else np.zeros((0, len(names)))
+    return Result(np.concatenate(ts) if ts else np.zeros(0), {n: values[:, k] for k, n in enumerate(names)},
+                  sim.params, dict(sim.model.units), sim.chart_configs(), aborted=True)
+
+
+def run_default_example() -> int:
+    """What `make run` does until the app window exists: run the DC motor and say where the files went."""
+    out = Path("out")
+    out.mkdir(exist_ok=True)
+    ns = argparse.Namespace(vi="dc_motor", values=[], final_time=None, step=None, solver=None, decimation=None,
+                            out=str(out / "dc_motor.csv"), plot=str(out / "dc_motor.png"), metrics=False)
+    return run_command(ns)
