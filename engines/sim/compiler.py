@@ -126,7 +126,7 @@ def generate(analysis: Analysis, layout: Layout) -> str:
             if e.lines:
                 target.append(f"# {node.kind.name} {node_id}")
                 target.extend(e.lines)
-    imports = f"from engines.sim.kernel_lib import {', '.join(sorted(helpers))}\n" if helpers else ""
+    imports = _helper_imports(helpers)
     parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
              "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports,
              _function("outputs(t, tm, x, z, p, s)", outputs),
@@ -135,6 +135,16 @@ def generate(analysis: Analysis, layout: Layout) -> str:
              _function("update(t, h, x, z, p, s)", update)]
     parts += [_run_fixed(order, outputs, derivs, update) for order in (1, 2, 3, 4)]
     return "\n\n".join(parts) + "\n"
+
+
+def _helper_imports(helpers: set[str]) -> str:
+    """Import lines for the helpers blocks call: 'name' comes from engines.sim.kernel_lib and
+    'package.module:name' from that module (a block's own njit helpers, the compiled FIS)."""
+    by_module: dict[str, set[str]] = {}
+    for entry in helpers:
+        module, _, name = entry.rpartition(":")
+        by_module.setdefault(module or "engines.sim.kernel_lib", set()).add(name)
+    return "".join(f"from {module} import {', '.join(sorted(names))}\n" for module, names in sorted(by_module.items()))
 
 
 def _function(signature: str, lines: list[str]) -> str:
