@@ -94,6 +94,7 @@ class ChartBase(QWidget):
         self.plot_item.hideButtons()
         self.plot_item.setMouseEnabled(x=False, y=False)  # LabVIEW charts do not pan on drag
         self.plot_item.showGrid(x=True, y=True, alpha=0.3)
+        self.plot_item.getViewBox().setDefaultPadding(0.0)  # LabVIEW autoscale fits the data tightly
         self.plot_item.layout.setContentsMargins(2, 2, 24, 2)  # room for the x max label
         self.plot_item.getViewBox().setBorder(pg.mkPen("#808080"))
         # The PNG/SVG exporters draw the scene, so the axes' surround must be panel grey too.
@@ -277,6 +278,7 @@ class ChartBase(QWidget):
         if self._config["autoscale_y"]:
             view_box.setAutoVisible(y=True)
             view_box.enableAutoRange(axis="y", enable=True)
+            view_box.updateAutoRange()  # now, not at the next paint: shown_range() must be current
         else:
             view_box.enableAutoRange(axis="y", enable=False)
             if tuple(view_box.viewRange()[1]) != self._config["y_range"]:
@@ -348,8 +350,9 @@ class ChartBase(QWidget):
         return None
 
     def _axis_rect(self, item_name: str) -> QRect:
+        """The axis's own area in viewport pixels (its geometry, not its label-overhang bounds)."""
         axis = self.plot_item.getAxis(item_name)
-        return self.plot_widget.mapFromScene(axis.sceneBoundingRect()).boundingRect()
+        return self.plot_widget.mapFromScene(axis.mapRectToScene(axis.rect())).boundingRect()
 
     def open_axis_limit_editor(self, axis: str, end: str) -> AxisLimitEditor:
         """Open the inline editor over the ``end`` number of ``axis``, as a double-click does."""

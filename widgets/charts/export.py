@@ -12,8 +12,9 @@ from pathlib import Path
 import numpy as np
 import pyqtgraph as pg
 import pyqtgraph.exporters as pg_exporters
-from PySide6.QtCore import QMimeData
-from PySide6.QtGui import QGuiApplication, QImage
+from PySide6.QtCore import QMimeData, QRectF
+from PySide6.QtGui import QGuiApplication, QImage, QPainter
+from PySide6.QtSvg import QSvgGenerator
 
 from engines import datafiles
 from engines.datafiles import DataFileError
@@ -51,7 +52,26 @@ def write_image(path: str | os.PathLike, fmt: str, plot_item: pg.PlotItem, width
             if not image.save(str(temp), "PNG"):
                 raise OSError(f"the PNG encoder could not write {temp.name}")
         else:
-            pg_exporters.SVGExporter(plot_item).export(fileName=str(temp))
+            write_svg(temp, plot_item)
+
+
+def write_svg(path: Path, plot_item: pg.PlotItem) -> None:
+    """Draw the plot with Qt's SVG generator.
+
+    pyqtgraph's SVGExporter cannot parse the closed paths ("Z") that Qt 6.12 writes, so the
+    scene is rendered straight into a QSvgGenerator: vector output with the same look.
+    """
+    source = plot_item.sceneBoundingRect()
+    generator = QSvgGenerator()
+    generator.setFileName(str(path))
+    generator.setSize(source.size().toSize())
+    generator.setViewBox(QRectF(0, 0, source.width(), source.height()))
+    generator.setTitle(plot_item.titleLabel.text or "LabPanel chart")
+    painter = QPainter(generator)
+    try:
+        plot_item.scene().render(painter, QRectF(0, 0, source.width(), source.height()), source)
+    finally:
+        painter.end()
 
 
 def render_image(plot_item: pg.PlotItem, width: int | None = None) -> QImage:
