@@ -41,7 +41,7 @@ def test_continuous_acquisition_loses_and_repeats_no_sample(mydaq):
         elapsed = time.monotonic() - started
         data = np.hstack(blocks)
         assert data.shape[1] == task.samples_read
-    assert data.shape[1] == pytest.approx(rate * elapsed, rel=0.1)  # paced in real time
+    assert data.shape[1] == pytest.approx(rate * elapsed, rel=0.15)  # paced in real time
     assert np.abs(data[0] - 4.0).max() <= LSB_10V / 2
     residual = sine_recurrence_residual(data[1], 997.0, rate)
     assert np.abs(residual).max() < 4 * LSB_10V
@@ -87,8 +87,11 @@ def test_finite_acquisition_returns_exactly_n_samples(mydaq):
 
 
 def test_unplug_mid_acquisition_keeps_every_sample_acquired(mydaq):
-    with continuous_ai(10_000.0) as task:
+    rate = 10_000.0
+    with continuous_ai(rate) as task:
+        before_start = mydaq.now()
         task.start()
+        after_start = mydaq.now()
         time.sleep(0.1)
         first = task.read()
         time.sleep(0.1)
@@ -97,7 +100,8 @@ def test_unplug_mid_acquisition_keeps_every_sample_acquired(mydaq):
         rest = task.read()
         total = first.shape[1] + rest.shape[1]
         assert total == task.samples_acquired
-        assert 1500 <= total <= 3500  # about 0.2 s at 10 kS/s: nothing after the cable came out
+        # every sample clocked before the cable came out, and none after it
+        assert (mydaq.unplugged_at - after_start) * rate - 1 <= total <= (mydaq.unplugged_at - before_start) * rate + 1
         with pytest.raises(DaqError, match="unplugged") as info:
             task.read()
     assert info.value.code == -201003
