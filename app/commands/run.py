@@ -62,7 +62,7 @@ def resolve_vi_path(text: str) -> Path:
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from engines.datafiles import write_csv
+    from engines.datafiles import DataFileError, write_csv
     from engines.diagram import VIFormatError
     from engines.sim.run import Diverged, Simulation, SimulationError
 
@@ -94,9 +94,12 @@ def run_command(args: argparse.Namespace) -> int:
             write_csv(out, exc.result.t, exc.result.signals, exc.result.units)
             raise UserError(f"{exc} (the {exc.result.t.size} samples before it are in {out})") from None
         raise UserError(str(exc)) from None
-    except (SimulationError, VIFormatError) as exc:
+    except (SimulationError, VIFormatError, DataFileError) as exc:
         raise UserError(str(exc)) from None
-    write_csv(out, result.t, result.signals, result.units)
+    try:
+        write_csv(out, result.t, result.signals, result.units)
+    except DataFileError as exc:
+        raise UserError(str(exc)) from None
     print(f"wrote {result.t.size} samples of {', '.join(result.signals) or 'no signals'} to {out}")
     if args.plot:
         from widgets.charts import render_charts_png

@@ -55,11 +55,11 @@ def analyse(vi: VI) -> Analysis:
     errors = list(flat.errors)
     nodes = _resolve_nodes(flat, errors)
     _connect(flat, nodes, errors)
-    if not errors:
-        _propagate_widths(nodes, errors)
     order: list[str] = []
     if not errors:
         order = _order(nodes, errors)
+    if not errors:
+        _propagate_widths(nodes, errors)
     if not errors:
         errors.extend(_duplicate_names(nodes))
     return Analysis(nodes, order, errors)
