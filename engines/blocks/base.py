@@ -165,8 +165,12 @@ class BlockType:
     direct_feedthrough: bool = True
     #: Terminal blocks that are also front-panel objects: "control", "indicator", "chart" or "".
     panel_kind: str = ""
-    #: The helper functions (from engines.sim.kernel_lib) its generated code calls.
+    #: The helper functions its generated code calls: 'name' from engines.sim.kernel_lib, or
+    #: 'package.module:name' from another module.
     kernel_helpers: tuple[str, ...] = ()
+    #: Parameters holding a file path relative to the VI's folder (as a subsystem's path); the
+    #: flattening makes them absolute, so the block need not know where its VI is.
+    file_params: tuple[str, ...] = ()
 
     # -- parameters -------------------------------------------------------------------------
     def param(self, name: str) -> Param:

@@ -56,6 +56,19 @@ def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None
         return None, str(exc)
 
 
+def _with_files_located(block: Block, folder: Path) -> dict[str, Any]:
+    """The block's parameters with its relative file paths (its type's `file_params`) made absolute
+    against the folder of the VI it sits in, as a subsystem's path is."""
+    from engines.blocks import get_block_type
+
+    kind = get_block_type(block.type)
+    names = [n for n in (kind.file_params if kind else ()) if isinstance(block.params.get(n), str)
+             and block.params[n] and not Path(block.params[n]).is_absolute()]
+    if not names:
+        return block.params
+    return {**block.params, **{n: str((folder / block.params[n]).resolve()) for n in names}}
+
+
 def flatten(vi: VI) -> FlatDiagram:
     """The VI's diagram with every subsystem expanded; problems found on the way are listed."""
     flat = FlatDiagram()
@@ -72,7 +85,8 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
     for block in d.blocks:
         full = prefix + block.id
         if block.type != "Subsystem":
-            flat.blocks.append(Block(full, block.type, block.params, block.position, block.label))
+            flat.blocks.append(Block(full, block.type, _with_files_located(block, vi.folder), block.position,
+                                     block.label))
             continue
         child, problem = resolve_subsystem(block, vi.folder)
         if child is not None and child.path is not None and child.path.resolve() in ancestry:

@@ -113,6 +113,154 @@ def dc_motor_load_step() -> VI:
         d, _panel(d), MANUAL_LOOP)
 
 
+# -- speed control: the manual's Step 9 and its Simulink steps 3-12 ------------------------------------
+
+SUPPLY = 12.0  # volts: the supply rail the controllers are limited to; see _SUPPLY_WHY
+SETPOINT = 100.0  # rad/s
+_SUPPLY_WHY = (
+    f"The supply is limited to ±{SUPPLY:g} V: at {SUPPLY:g} V the motor's no-load speed is "
+    f"{MANUAL.steady_speed(SUPPLY):.0f} rad/s and its stall current {SUPPLY / MANUAL.R:.1f} A, a small {SUPPLY:g} V "
+    f"motor, so the {SETPOINT:g} rad/s setpoint (inside the manual's 0–150 rad/s axis) needs "
+    f"{SETPOINT / MANUAL.steady_speed(1.0):.2f} V and leaves room to accelerate and to carry the load.")
+
+# PID: a PI zero on the slow (mechanical) pole, Kp for ζ ≈ 0.7 against the fast (electrical) one.
+PID_KP, PID_KI, PID_KD = 0.14, 19.0, 0.0
+# Fuzzy (PI type): the FIS output is the rate of change of the voltage, integrated; its linear core
+# u = e + de gives Ki = G_u·G_e and Kp = G_u·G_de.
+FUZZY_GE, FUZZY_GDE, FUZZY_GU = 0.01, 7.4e-5, 1900.0
+# Fuzzy PID: base gains (those of the PID) adjusted by ±share of the FIS's dKp, dKi, dKd.
+FPID_GE, FPID_GDE = 0.01, 1e-4
+FPID_DKP, FPID_DKI, FPID_DKD = 0.05, 8.0, 0.0
+
+
+def electrical_subsystem_driven() -> VI:
+    """The electrical subsystem with Vapp a control: the subsystem's input, driven by a controller."""
+    vi = electrical_subsystem()
+    d = vi.diagram
+    vapp = d.block("Vapp")
+    assert vapp is not None
+    vapp.type, vapp.params = "Control", {"value": VAPP, "unit": "V"}
+    for wire in d.wires:
+        if wire.source.block == "Vapp":
+            wire.source = type(wire.source)("Vapp", "value")
+    vi.name = "Electrical subsystem (driven)"
+    vi.description = (
+        "di/dt = (Vapp − R·i − Kemf·θ̇) / L as in the electrical subsystem, with Vapp a control, so Vapp and "
+        "'Theta dot' are the subsystem's inputs: the manual's Step 9 replaces the input voltage by a controller. "
+        f"Unwired, Vapp keeps its value {VAPP:g} V.")
+    vi.panel = _panel(d)
+    return vi
+
+
+def _speed_loop(d: Diagram) -> None:
+    """The motor, its setpoint, the load step and the three charts; the controller drives 'Vapp'."""
+    d.add(Block("setpoint", "Control", {"value": SETPOINT, "unit": "rad/s", "minimum": 0.0, "maximum": 250.0},
+                (40.0, 120.0), label="Setpoint"))
+    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem_driven.lpvi"}, (420.0, 120.0),
+                label="Electrical"))
+    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (600.0, 120.0), label="Mechanical"))
+    d.add(Block("load", "Step", {"step_time": LOAD_TIME, "initial_value": 0.0, "final_value": LOAD_TORQUE},
+                (420.0, 300.0), label="Load torque"))
+    omega = _chart("omega_chart", "omega", [0.0, 150.0], "rad/s", (800.0, 60.0))
+    omega.params["traces"] = ["omega", "Setpoint"]
+    d.add(omega)
+    d.add(_chart("i_chart", "i(t)", [-2.0, 8.0], "A", (800.0, 220.0)))
+    d.add(_chart("v_chart", "Vapp", [-SUPPLY - 1.0, SUPPLY + 1.0], "V", (800.0, 380.0)))
+    d.connect("electrical.i", "mechanical.i")
+    d.connect("mechanical.Theta dot", "electrical.Theta dot")
+    d.connect("load.out", "mechanical.T_load")
+    d.connect("mechanical.Theta dot", "omega_chart.omega")
+    d.connect("setpoint.value", "omega_chart.Setpoint")
+    d.connect("electrical.i", "i_chart.i(t)")
+
+
+def _limits() -> dict:
+    return {"output_low": -SUPPLY, "output_high": SUPPLY}
+
+
+def dc_motor_pid() -> VI:
+    d = Diagram()
+    _speed_loop(d)
+    d.add(Block("pid", "PID", {"Kp": PID_KP, "Ki": PID_KI, "Kd": PID_KD, "anti_windup": "clamping", **_limits()},
+                (230.0, 120.0), label="PID"))
+    d.connect("setpoint.value", "pid.setpoint")
+    d.connect("mechanical.Theta dot", "pid.process variable")
+    d.connect("pid.output", "electrical.Vapp")
+    d.connect("pid.output", "v_chart.Vapp")
+    tau_e, tau_m = MANUAL.time_constants()
+    return VI("DC motor speed control: PID", (
+        "The manual's Step 9 and Simulink steps 1–3: the input voltage replaced by a PID controller of the speed, "
+        f"setpoint {SETPOINT:g} rad/s (charted beside omega), a load torque of {LOAD_TORQUE:g} N·m stepped on at "
+        f"t = {LOAD_TIME:g} s, the control voltage charted as Vapp. {_SUPPLY_WHY} Defaults: the motor's modes "
+        f"have time constants {tau_e * 1e3:.2f} ms (electrical) and {tau_m * 1e3:.2f} ms (mechanical); a PI zero "
+        f"at Ti = Kp/Ki ≈ {PID_KP / PID_KI * 1e3:.1f} ms cancels the slow mode and Kp = {PID_KP:g} V·s/rad gives "
+        f"the loop left with the fast mode a damping of about 0.7, so the speed settles in about 15 ms without "
+        f"overshoot (the first volts clip at {SUPPLY:g} V; clamping anti-windup keeps the integral from winding up) "
+        f"and the integral restores the speed after the load step in about 20 ms. Kd = 0: the derivative adds "
+        "little to a loop this fast. Try other gains with --set pid.Kp=..., pid.Ki=..., pid.Kd=...; "
+        "Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
+
+
+def dc_motor_fuzzy() -> VI:
+    d = Diagram()
+    _speed_loop(d)
+    d.add(Block("error", "Summation", {"signs": "+-"}, (150.0, 120.0), label="e = setpoint − ω"))
+    d.add(Block("de", "Derivative", {}, (150.0, 220.0), label="de/dt"))
+    d.add(Block("mux", "Mux", {"inputs": 2}, (230.0, 160.0), label="[e, de]"))
+    d.add(Block("flc", "Fuzzy Logic Controller", {
+        "fis_file": "speed_controller.fis", "input_gains": [FUZZY_GE, FUZZY_GDE],
+        "output_gains": [FUZZY_GU]}, (300.0, 160.0), label="Fuzzy Logic Controller"))
+    d.add(Block("integrate", "Integrator", {"limited": True, "lower_limit": -SUPPLY, "upper_limit": SUPPLY},
+                (360.0, 160.0), label="∫ du"))
+    d.connect("setpoint.value", "error.in1")
+    d.connect("mechanical.Theta dot", "error.in2")
+    d.connect("error.out", "de.in")
+    d.connect("error.out", "mux.in1")
+    d.connect("de.out", "mux.in2")
+    d.connect("mux.out", "flc.in")
+    d.connect("flc.out", "integrate.in")
+    d.connect("integrate.out", "electrical.Vapp")
+    d.connect("integrate.out", "v_chart.Vapp")
+    return VI("DC motor speed control: fuzzy", (
+        "Simulink steps 4–9: the error e = setpoint − ω and its change de/dt, multiplexed into [e, de] and given to "
+        "a Fuzzy Logic Controller running the built-in 7×7 speed controller (speed_controller.fis, a copy of "
+        "engines/fuzzy/systems/speed_controller.fis, inputs e and de, output u, all on [−1, 1]). The controller is of PI type: its output "
+        "is the rate of change of the voltage, integrated (limited to the supply, which also keeps it from winding "
+        f"up), so the load step leaves no steady error. {_SUPPLY_WHY} Defaults: near zero the rule table is u ≈ "
+        f"G_e·e + G_de·de, so the integrated output acts as a PI controller with Ki = G_u·G_e = {FUZZY_GU * FUZZY_GE:g} "
+        f"and Kp = G_u·G_de = {FUZZY_GU * FUZZY_GDE:.3g}, close to the PID example's; G_e = {FUZZY_GE:g} 1/(rad/s) "
+        f"puts the full {SETPOINT:g} rad/s step at the edge of the e universe, so large errors ramp the voltage at "
+        f"G_u = {FUZZY_GU:g} V/s. Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
+
+
+def dc_motor_fuzzy_pid() -> VI:
+    d = Diagram()
+    _speed_loop(d)
+    d.add(Block("fpid", "Fuzzy PID", {
+        "fis_file": "fuzzy_pid.fis", "input_gains": [FPID_GE, FPID_GDE],
+        "Kp": PID_KP, "Ki": PID_KI, "Kd": PID_KD, "dKp": FPID_DKP, "dKi": FPID_DKI, "dKd": FPID_DKD,
+        "anti_windup": "clamping", **_limits()}, (230.0, 120.0), label="Fuzzy PID"))
+    d.connect("setpoint.value", "fpid.setpoint")
+    d.connect("mechanical.Theta dot", "fpid.process variable")
+    d.connect("fpid.output", "electrical.Vapp")
+    d.connect("fpid.output", "v_chart.Vapp")
+    return VI("DC motor speed control: fuzzy PID", (
+        "Simulink steps 10–12: one FIS (fuzzy_pid.fis, a copy of the built-in gain scheduler, inputs e "
+        "and de, outputs dKp, dKi, dKd on [−1, 1]) adjusts the gains of a PID controller, Kp = Kp0 + ΔKp·dKp and so "
+        "on, and the block conditions them into the PID control signal u = Kp·e + ∫Ki·e dt + Kd·de/dt, limited to "
+        f"the supply with clamping anti-windup. {_SUPPLY_WHY} Defaults: the base gains are the PID example's "
+        f"(Kp0 = {PID_KP:g}, Ki0 = {PID_KI:g}, Kd0 = {PID_KD:g}); the FIS may move Kp by ±{FPID_DKP:g} and Ki by "
+        f"±{FPID_DKI:g}, less than half of each, so the gains stay positive and the loop stays stable while the "
+        "rules raise Kp and lower Ki for large errors (less overshoot from the clipped start) and the reverse "
+        f"near the setpoint (faster removal of the load step's error). Input gains G_e = {FPID_GE:g} and "
+        f"G_de = {FPID_GDE:g} map the {SETPOINT:g} rad/s step and the fastest speed changes onto the universes. "
+        "Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
+
+
+SPEED_CONTROL_BUILDERS = {"electrical_subsystem_driven": electrical_subsystem_driven, "dc_motor_pid": dc_motor_pid,
+                          "dc_motor_fuzzy": dc_motor_fuzzy, "dc_motor_fuzzy_pid": dc_motor_fuzzy_pid}
+
+
 def _panel(d: Diagram) -> Panel:
     """Front-panel placements for every terminal, top to bottom."""
     items = []
@@ -128,7 +276,9 @@ def _panel(d: Diagram) -> Panel:
 
 
 BUILDERS = {"dc_motor": dc_motor, "dc_motor_load_step": dc_motor_load_step,
-            "electrical_subsystem": electrical_subsystem, "mechanical_subsystem": mechanical_subsystem}
+            "electrical_subsystem": electrical_subsystem, "mechanical_subsystem": mechanical_subsystem,
+            **SPEED_CONTROL_BUILDERS}
+ORDER += ["dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid", "electrical_subsystem_driven"]
 
 
 def texts() -> dict[str, str]:
@@ -136,10 +286,21 @@ def texts() -> dict[str, str]:
     return {name: dumps(build()) for name, build in BUILDERS.items()}
 
 
+def fis_texts() -> dict[str, str]:
+    """The fuzzy systems the examples use, copied beside them (so `examples --copy` takes them along)."""
+    from engines.fuzzy import format_fis
+    from engines.fuzzy.builtin import BUILDERS as FIS_BUILDERS
+
+    return {f"{name}.fis": format_fis(build()) for name, build in FIS_BUILDERS.items()}
+
+
 def main() -> None:
     for name, text in texts().items():
         (FOLDER / f"{name}.lpvi").write_text(text, encoding="utf-8")
         print(f"wrote {FOLDER / name}.lpvi")
+    for name, text in fis_texts().items():
+        (FOLDER / name).write_text(text, encoding="utf-8")
+        print(f"wrote {FOLDER / name}")
 
 
 if __name__ == "__main__":
