@@ -70,6 +70,7 @@ class Result:
     units: dict[str, str] = field(default_factory=dict)
     charts: list[dict[str, Any]] = field(default_factory=list)  # chart configurations, for plots
     aborted: bool = False
+    vi: VI | None = None  # the VI that ran (its values as run), for analyses such as the load-step time
 
 
 def simulate(vi_or_path: VI | str | os.PathLike[str], *, values: dict[str, float] | None = None,
@@ -195,7 +196,7 @@ class Simulation:
         t = np.concatenate(ts) if ts else np.zeros(0)
         values = np.concatenate(vs) if vs else np.zeros((0, len(names)))
         return Result(t, {n: values[:, k].copy() for k, n in enumerate(names)}, self.params,
-                      dict(self.model.units), self.chart_configs(), self.aborted)
+                      dict(self.model.units), self.chart_configs(), self.aborted, self.vi)
 
     def chart_configs(self) -> list[dict[str, Any]]:
         """Each top-level chart's configuration (label, traces, history, axis ranges...)."""
