@@ -1,0 +1,145 @@
+"""The front panel of a VI: its controls, indicators and charts, placed where the VI file puts them.
+
+Each object is built from its terminal block: a Control as a NumericControl, SliderControl or
+KnobControl (its `style`), an Indicator as a NumericIndicator, a Chart as a WaveformChart
+configured from the block's parameters. Every widget's objectName is its label.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import QLabel, QWidget
+
+from engines.blocks import get_block_type
+from engines.diagram import VI, Block
+from widgets.charts import CHART_DEFAULTS, WaveformChart
+from widgets.panel import KnobControl, NumericControl, NumericIndicator, SliderControl
+from widgets.style import apply_panel_style
+
+# Chart block parameters the chart's gestures change (history, axes, autoscale, mode, names).
+STORED_CHART_KEYS = ("history_length", "x_range", "y_range", "autoscale_x", "autoscale_y", "update_mode",
+                     "x_label", "y_label")
+HUGE = 1e299  # a Control's default data range is ±1e300: "no limit"
+MARGIN = 20
+
+
+def _finite_range(params: dict) -> tuple[float, float]:
+    lo, hi = float(params["minimum"]), float(params["maximum"])
+    if abs(lo) < HUGE and abs(hi) < HUGE:
+        return lo, hi
+    value = float(params["value"])
+    return (lo if abs(lo) < HUGE else min(0.0, value)), (hi if abs(hi) < HUGE else max(10.0, 2 * abs(value)))
+
+
+def make_control(block: Block) -> QWidget:
+    params = get_block_type("Control").resolved(block.params)
+    style = params["style"]
+    increment = float(params["increment"]) or 1.0
+    if style in ("slider", "knob"):
+        lo, hi = _finite_range(params)
+        cls = SliderControl if style == "slider" else KnobControl
+        return cls(block.name, float(params["value"]), params["unit"], lo, hi, increment if params["increment"] else (hi - lo) / 100)
+    lo, hi = float(params["minimum"]), float(params["maximum"])
+    return NumericControl(block.name, float(params["value"]), params["unit"],
+                          lo if abs(lo) < HUGE else -math.inf, hi if abs(hi) < HUGE else math.inf,
+                          increment, params["out_of_range"])
+
+
+def make_chart(block: Block) -> WaveformChart:
+    params = get_block_type("Chart").resolved(block.params)
+    config = {key: value for key, value in params.items() if key in CHART_DEFAULTS}
+    return WaveformChart(label=block.name, **config)
+
+
+class FrontPanel(QWidget):
+    """The panel canvas. `controlChanged(block id, value)` and `chartChanged(block id, config)`."""
+
+    controlChanged = Signal(str, float)
+    chartChanged = Signal(str, dict)
+
+    def __init__(self, vi: VI, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.setObjectName("PanelBackground")
+        apply_panel_style(self)
+        self.vi = vi
+        self.controls: dict[str, QWidget] = {}
+        self.indicators: dict[str, NumericIndicator] = {}
+        self.charts: dict[str, WaveformChart] = {}
+        self.message = QLabel(self)  # why a run stopped (diverged, failed), over the panel's top edge
+        self.message.setObjectName("run message")
+        self.message.setWordWrap(True)
+        self.message.setStyleSheet("background: #fff2c0; color: #800000; border: 1px solid #c08000; padding: 4px;")
+        self.message.hide()
+        self._build()
+
+    def _build(self) -> None:
+        vi = self.vi
+        free_y = MARGIN
+        width, height = vi.panel.size
+        for block in vi.diagram.blocks:
+            kind = get_block_type(block.type)
+            if kind is None or not kind.panel_kind:
+                continue
+            if kind.panel_kind == "control":
+                widget = make_control(block)
+                widget.valueChanged.connect(lambda value, bid=block.id: self.controlChanged.emit(bid, float(value)))
+                self.controls[block.id] = widget
+            elif kind.panel_kind == "indicator":
+                widget = NumericIndicator(block.name, unit=block.params.get("unit", ""))
+                self.indicators[block.id] = widget
+            else:
+                try:
+                    widget = make_chart(block)
+                except ValueError as exc:  # a bad chart setting: show it, and let the Error List say why
+                    widget = QLabel(f"{block.name}: {exc}")
+                    widget.setObjectName(block.name)
+                else:
+                    widget.configChanged.connect(lambda config, bid=block.id: self.chartChanged.emit(bid, config))
+                    self.charts[block.id] = widget
+            widget.setParent(self)
+            item = vi.panel.item(block.id)
+            if item is not None:
+                x, y = item.position
+                w, h = item.size if item.size else (widget.sizeHint().width(), widget.sizeHint().height())
+            else:  # no placement stored: stack it down the left edge
+                hint = widget.sizeHint()
+                big = kind.panel_kind == "chart"
+                x, y, w, h = MARGIN, free_y, (560 if big else max(160, hint.width())), (270 if big else hint.height())
+                free_y += h + 12
+            widget.setGeometry(int(x), int(y), int(w), int(max(h, widget.minimumSizeHint().height())))
+            width, height = max(width, x + w + MARGIN), max(height, y + h + MARGIN)
+        self.setMinimumSize(int(width), int(height))
+        self.message.raise_()
+
+    def values(self) -> dict[str, float]:
+        """Each control's value by block id, as the run starts with them."""
+        return {block_id: float(widget.value()) for block_id, widget in self.controls.items()}
+
+    def clear_charts(self) -> None:
+        for chart in self.charts.values():
+            chart.clear()
+
+    def show_chunk(self, t: np.ndarray, values: np.ndarray, names: list[str]) -> None:
+        """Append a chunk to each chart's traces and show each indicator's latest value."""
+        if not len(t):
+            return
+        column = {name: k for k, name in enumerate(names)}
+        for block_id, chart in self.charts.items():
+            cols = [column.get(trace) for trace in chart.traces]
+            if None not in cols:
+                chart.append(t, values[:, cols])
+        for block_id, indicator in self.indicators.items():
+            k = column.get(indicator.objectName())
+            if k is not None:
+                indicator.setValue(float(values[-1, k]))
+
+    def show_message(self, text: str) -> None:
+        self.message.setText(text)
+        self.message.setVisible(bool(text))
+        if text:
+            self.message.setGeometry(8, 4, max(300, self.width() - 16), 10)
+            self.message.adjustSize()
+            self.message.setFixedWidth(max(300, self.width() - 16))
+            self.message.raise_()

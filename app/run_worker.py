@@ -1,0 +1,133 @@
+"""Running a VI off the GUI thread: a QThread that compiles the model and streams its chunks.
+
+    thread = RunThread(vi, values={"setpoint": 100.0})
+    thread.chunkReady.connect(...)      # Chunk(t, values, names), ~25 ms of simulation each
+    thread.finishedRun.connect(...)     # RunOutcome: done, aborted, diverged or failed, and why
+    thread.start()
+    thread.set_value("setpoint", 120)   # from the GUI thread; takes effect at the next chunk
+    thread.abort()                      # honoured between chunks (and right after compiling)
+
+Compiling (numba, 1-2 s the first time) happens on this thread too, so the window never freezes.
+Signals emitted here are queued to the GUI thread, which owns the charts.
+"""
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+from PySide6.QtCore import QThread, Signal
+
+from engines.diagram import VI, DiagramError
+
+
+@dataclass
+class RunOutcome:
+    status: str  # "done" | "aborted" | "diverged" | "invalid" | "failed"
+    message: str = ""
+    errors: list[DiagramError] = field(default_factory=list)
+    samples: int = 0
+    stopped_at: float | None = None  # when abort() was asked (perf_counter), for latency figures
+
+
+class RunThread(QThread):
+    compiled = Signal(list)  # the recorded signal names, once the model is ready
+    chunkReady = Signal(object)  # engines.sim.run.Chunk
+    finishedRun = Signal(object)  # RunOutcome
+    valueRefused = Signal(str)  # a live value change the model could not take, and why
+
+    def __init__(self, vi: VI, values: dict[str, float] | None = None, parent=None, **overrides: Any):
+        super().__init__(parent)
+        self.vi = vi
+        self.values = dict(values or {})
+        self.overrides = overrides
+        self.simulation = None
+        self._abort = threading.Event()
+        self._running = threading.Event()
+        self._running.set()  # cleared while paused
+        self._lock = threading.Lock()
+        self._pending: dict[str, float] = {}
+        self.abort_requested_at: float | None = None
+        self.outcome: RunOutcome | None = None
+
+    # -- from the GUI thread --------------------------------------------------------------
+    def set_value(self, name: str, value: float) -> None:
+        """A control changed: the running simulation takes the value without recompiling."""
+        with self._lock:
+            self._pending[name] = value
+            self.values[name] = value
+
+    def abort(self) -> None:
+        if self.abort_requested_at is None:
+            self.abort_requested_at = time.perf_counter()
+        self._abort.set()
+        self._running.set()  # a paused run must wake up to stop
+        sim = self.simulation
+        if sim is not None:
+            sim.abort()
+
+    def pause(self, paused: bool) -> None:
+        if paused:
+            self._running.clear()
+        else:
+            self._running.set()
+
+    @property
+    def paused(self) -> bool:
+        return not self._running.is_set()
+
+    # -- on this thread -------------------------------------------------------------------------
+    def run(self) -> None:
+        outcome = self._run()
+        outcome.stopped_at = self.abort_requested_at
+        self.outcome = outcome
+        self.finishedRun.emit(outcome)
+
+    def _run(self) -> RunOutcome:
+        from engines.sim.run import Diverged, InvalidModel, Simulation, SimulationError
+
+        try:
+            with self._lock:
+                values = dict(self.values)
+                self._pending.clear()
+            sim = Simulation(self.vi, values=values, **self.overrides)
+        except InvalidModel as exc:
+            return RunOutcome("invalid", str(exc), list(exc.errors))
+        except SimulationError as exc:
+            return RunOutcome("failed", str(exc))
+        self.simulation = sim
+        if self._abort.is_set():
+            return RunOutcome("aborted", "aborted before the run started")
+        self.compiled.emit(list(sim.model.record_names))
+        samples = 0
+        try:
+            for chunk in sim.chunks():
+                samples += len(chunk.t)
+                self.chunkReady.emit(chunk)
+                self._apply_pending(sim)
+                while not self._running.wait(0.01):  # paused: wait between chunks
+                    pass
+                if self._abort.is_set():
+                    sim.abort()
+        except Diverged as exc:
+            return RunOutcome("diverged", str(exc), samples=samples)
+        except SimulationError as exc:
+            return RunOutcome("failed", str(exc), samples=samples)
+        except Exception as exc:  # an engine fault must not kill the app silently; say what happened
+            return RunOutcome("failed", f"the run stopped on an internal error ({type(exc).__name__}: {exc}); "
+                                        "please report it with the VI file", samples=samples)
+        if sim.aborted or self._abort.is_set():
+            return RunOutcome("aborted", "aborted", samples=samples)
+        return RunOutcome("done", "", samples=samples)
+
+    def _apply_pending(self, sim) -> None:
+        from engines.sim.run import SimulationError
+
+        with self._lock:
+            pending, self._pending = self._pending, {}
+        for name, value in pending.items():
+            try:
+                sim.set(name, value)
+            except SimulationError as exc:
+                self.valueRefused.emit(str(exc))

@@ -1,0 +1,492 @@
+"""A VI open in the app: its Front Panel window and its Block Diagram window, and running it.
+
+`VIController` owns one VI: the two windows, the actions they share (with LabVIEW's shortcuts:
+Ctrl+R run, Ctrl+. abort, Ctrl+E panel/diagram, Ctrl+T tile, Ctrl+L error list, Ctrl+S save),
+the error list, and the worker thread of a run. The model stays plain data (`engines.diagram.VI`);
+the windows only show it.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import os
+import time
+from pathlib import Path
+
+from PySide6.QtCore import QObject, QSettings, Qt, Signal
+from PySide6.QtGui import QAction, QCloseEvent, QGuiApplication, QKeySequence
+from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
+
+from app.front_panel import STORED_CHART_KEYS, FrontPanel
+from app.icons import icon
+from app.run_worker import RunOutcome, RunThread
+from engines.diagram import VI, DiagramError, load, save, validate
+from engines.examples import FOLDER as EXAMPLES_FOLDER
+from widgets.diagram import DiagramScene, DiagramView
+from widgets.dialogs import ErrorListDialog, SimulationParamsDialog
+
+ABORT_WAIT_MS = 3000  # closing during a run: how long to wait for the worker to stop
+
+
+def vi_errors(vi: VI) -> list[DiagramError]:
+    """Everything that keeps the VI from running: the diagram's errors and bad loop settings."""
+    errors = list(validate(vi))
+    for field, message in vi.simulation.problems():
+        errors.append(DiagramError("Simulation Loop", None, f"{field.replace('_', ' ')} {message}",
+                                   "right-click the Simulation Loop border and choose Configure Simulation Parameters",
+                                   "simulation parameter"))
+    return errors
+
+
+class VIController(QObject):
+    runStarted = Signal()
+    runFinished = Signal(object)  # RunOutcome
+    closed = Signal()
+    modifiedChanged = Signal(bool)
+
+    def __init__(self, vi: VI, parent: QObject | None = None):
+        super().__init__(parent)
+        self.vi = vi
+        self.modified = False
+        self.thread: RunThread | None = None
+        self.continuous = False
+        self.last_outcome: RunOutcome | None = None
+        self.errors: list[DiagramError] = []
+        self.error_list: ErrorListDialog | None = None
+        self._closing = False
+        self._make_actions()
+        self.panel_window = FrontPanelWindow(self)
+        self.diagram_window = BlockDiagramWindow(self)
+        self.recheck()
+        self._update_titles()
+
+    @classmethod
+    def open(cls, path: str | os.PathLike[str]) -> "VIController":
+        """Open a VI file; raises engines.diagram.VIFormatError with the reason it cannot be read."""
+        return cls(load(path))
+
+    # -- actions ------------------------------------------------------------------------------
+    def _action(self, text: str, shortcut: str | QKeySequence | None, slot, name: str, checkable: bool = False) -> QAction:
+        action = QAction(text, self)
+        action.setObjectName(name)
+        if shortcut:
+            action.setShortcut(QKeySequence(shortcut))
+        action.setCheckable(checkable)
+        action.triggered.connect(slot)
+        return action
+
+    def _make_actions(self) -> None:
+        a = self._action
+        self.run_action = a("Run", "Ctrl+R", lambda _=False: self.run(), "Run")
+        self.run_continuously_action = a("Run Continuously", None, lambda on: self.run(continuous=True) if on else
+                                         self._stop_continuous(), "Run Continuously", checkable=True)
+        self.run_continuously_action.setIcon(icon("continuous"))
+        self.abort_action = a("Abort Execution", "Ctrl+.", lambda _=False: self.abort(), "Abort Execution")
+        self.abort_action.setIcon(icon("abort"))
+        self.pause_action = a("Pause", None, lambda on: self.pause(on), "Pause", checkable=True)
+        self.pause_action.setIcon(icon("pause"))
+        self.save_action = a("Save", QKeySequence.StandardKey.Save, lambda _=False: self.save(), "Save")
+        self.save_as_action = a("Save As...", "Ctrl+Shift+S", lambda _=False: self.save_as(), "Save As")
+        self.close_action = a("Close", "Ctrl+W", lambda _=False: self.panel_window.close(), "Close")
+        self.error_list_action = a("Error List", "Ctrl+L", lambda _=False: self.show_error_list(), "Error List")
+        self.configure_action = a("Configure Simulation Parameters...", None, lambda _=False: self.configure_simulation(),
+                                  "Configure Simulation Parameters")
+        self.switch_action = a("Show Block Diagram / Front Panel", "Ctrl+E", lambda _=False: self.switch_view(),
+                               "Switch Panel and Diagram")
+        self.tile_action = a("Tile Left and Right", "Ctrl+T", lambda _=False: self.tile(), "Tile")
+        self.help_action = a("Show Context Help", "Ctrl+H", lambda _=False: self.show_context_help(), "Context Help")
+        self._set_running(False)
+
+    def fill_window(self, window: QMainWindow) -> None:
+        """Give a window the VI's menus and toolbar (the same actions in both windows)."""
+        bar = window.menuBar()
+        file_menu = bar.addMenu("&File")
+        for action in (self.save_action, self.save_as_action, self.close_action):
+            file_menu.addAction(action)
+        operate = bar.addMenu("&Operate")
+        for action in (self.run_action, self.run_continuously_action, self.abort_action, self.pause_action):
+            operate.addAction(action)
+        operate.addSeparator()
+        operate.addAction(self.configure_action)
+        view = bar.addMenu("&View")
+        view.addAction(self.error_list_action)
+        windows = bar.addMenu("&Window")
+        windows.addAction(self.switch_action)
+        windows.addAction(self.tile_action)
+        help_menu = bar.addMenu("&Help")
+        help_menu.addAction(self.help_action)
+        toolbar = QToolBar("Operate", window)
+        toolbar.setObjectName("Operate toolbar")
+        toolbar.setMovable(False)
+        for action in (self.run_action, self.run_continuously_action, self.abort_action, self.pause_action):
+            toolbar.addAction(action)
+        window.addToolBar(toolbar)
+
+    # -- document state -----------------------------------------------------------------------
+    @property
+    def title(self) -> str:
+        return self.vi.path.name if self.vi.path else f"{self.vi.name}.lpvi"
+
+    def recheck(self) -> None:
+        """Validate; a broken VI shows the broken Run arrow, which opens the Error List."""
+        self.errors = vi_errors(self.vi)
+        broken = bool(self.errors)
+        self.run_action.setIcon(icon("broken" if broken else "run"))
+        self.run_action.setToolTip("Run (broken: click to see the Error List)" if broken else "Run (Ctrl+R)")
+        self.run_action.setText("Run (broken)" if broken else "Run")
+        broken_blocks = {e.block.split("/", 1)[0] for e in self.errors}
+        if hasattr(self, "diagram_window"):
+            self.diagram_window.scene.rebuild(broken_blocks)
+        if self.error_list is not None and self.error_list.isVisible():
+            self.show_error_list()
+
+    @property
+    def broken(self) -> bool:
+        return bool(self.errors)
+
+    def set_modified(self, modified: bool = True) -> None:
+        if modified != self.modified:
+            self.modified = modified
+            self.modifiedChanged.emit(modified)
+        self._update_titles()
+
+    def _update_titles(self) -> None:
+        star = " *" if self.modified else ""
+        self.panel_window.setWindowTitle(f"{self.title} Front Panel{star}")
+        self.diagram_window.setWindowTitle(f"{self.title} Block Diagram{star}")
+
+    def chart_changed(self, block_id: str, config: dict) -> None:
+        """A chart gesture (history length, axis end, autoscale) changes the Chart block's parameters."""
+        block = self.vi.diagram.block(block_id)
+        if block is None:
+            return
+        changed = False
+        for key in STORED_CHART_KEYS:
+            if key in config:
+                value = list(config[key]) if isinstance(config[key], tuple) else config[key]
+                if block.params.get(key) != value:
+                    block.params[key] = value
+                    changed = True
+        if changed:
+            self.set_modified()
+
+    def control_changed(self, block_id: str, value: float) -> None:
+        if self.thread is not None and self.thread.isRunning():
+            self.thread.set_value(block_id, value)
+
+    # -- running ---------------------------------------------------------------------------------
+    @property
+    def running(self) -> bool:
+        return self.thread is not None and self.thread.isRunning()
+
+    def run(self, continuous: bool = False) -> bool:
+        """Start a run on a worker thread; a broken VI opens the Error List instead."""
+        self.recheck()
+        if self.broken:
+            self.run_continuously_action.setChecked(False)
+            self.show_error_list()
+            return False
+        if self.running:
+            return False
+        self.continuous = continuous
+        self._start_thread()
+        return True
+
+    def _start_thread(self) -> None:
+        panel = self.panel_window.panel
+        panel.clear_charts()
+        panel.show_message("")
+        # The worker gets its own copy: edits during the run never race with the compiler.
+        thread = RunThread(copy.deepcopy(self.vi), values=panel.values(), parent=self)
+        thread.vi.path = self.vi.path
+        thread.chunkReady.connect(lambda chunk: panel.show_chunk(chunk.t, chunk.values, chunk.names))
+        thread.finishedRun.connect(self._run_finished)
+        thread.valueRefused.connect(lambda text: self.panel_window.statusBar().showMessage(text, 8000))
+        self.thread = thread
+        self._set_running(True)
+        self.panel_window.statusBar().showMessage("Running (compiling the model the first time)...")
+        thread.start()
+        self.runStarted.emit()
+
+    def _run_finished(self, outcome: RunOutcome) -> None:
+        thread, self.thread = self.thread, None
+        if thread is not None:
+            thread.wait()
+        self.last_outcome = outcome
+        panel = self.panel_window.panel
+        for chart in panel.charts.values():
+            chart.refresh()  # the last chunk drawn now, not at the next frame
+        status = self.panel_window.statusBar()
+        if outcome.status == "done":
+            status.showMessage(f"Finished: {outcome.samples} samples.")
+        elif outcome.status == "aborted":
+            status.showMessage("Aborted.")
+        elif outcome.status == "invalid":
+            self.errors = outcome.errors
+            self.show_error_list()
+        else:
+            kept = f" The charts keep the {outcome.samples} samples before it." if outcome.samples else ""
+            panel.show_message(f"The run stopped: {outcome.message}.{kept}")
+            status.showMessage("The run stopped; see the message on the panel.")
+        again = self.continuous and outcome.status == "done" and not self._closing
+        self._set_running(again)
+        self.runFinished.emit(outcome)
+        if again:
+            self._start_thread()
+        else:
+            self.continuous = False
+            self.run_continuously_action.setChecked(False)
+
+    def _stop_continuous(self) -> None:
+        self.continuous = False  # the run in progress finishes; no next one starts
+
+    def abort(self) -> None:
+        self.continuous = False
+        self.run_continuously_action.setChecked(False)
+        if self.thread is not None:
+            self.thread.abort()
+
+    def pause(self, paused: bool) -> None:
+        if self.thread is not None:
+            self.thread.pause(paused)
+        self.panel_window.statusBar().showMessage("Paused." if paused and self.running else "")
+
+    def wait_for_run(self, timeout_s: float = 30.0) -> RunOutcome | None:
+        """Process events until the run ends (for the screenshot command and tests)."""
+        from PySide6.QtCore import QCoreApplication
+
+        deadline = time.monotonic() + timeout_s
+        while self.thread is not None and time.monotonic() < deadline:
+            QCoreApplication.processEvents()
+            time.sleep(0.002)
+        QCoreApplication.processEvents()
+        return self.last_outcome
+
+    def _set_running(self, running: bool) -> None:
+        self.abort_action.setEnabled(running)
+        self.pause_action.setEnabled(running)
+        if not running:
+            self.pause_action.setChecked(False)
+        self.configure_action.setEnabled(not running)
+        if running:
+            self.run_action.setIcon(icon("running"))
+        elif hasattr(self, "errors"):
+            self.run_action.setIcon(icon("broken" if self.broken else "run"))
+
+    # -- dialogs -----------------------------------------------------------------------------------
+    def show_error_list(self) -> ErrorListDialog:
+        labels = {b.id: b.name for b in self.vi.diagram.blocks}
+        if self.error_list is not None:
+            self.error_list.close()
+        self.error_list = ErrorListDialog(self.title, self.errors, labels, parent=self.active_window())
+        self.error_list.showBlockRequested.connect(self.show_block)
+        self.error_list.show()
+        return self.error_list
+
+    def show_block(self, block_id: str) -> None:
+        self.diagram_window.show_window()
+        self.diagram_window.select_block(block_id)
+
+    def configure_simulation(self) -> SimulationParamsDialog | None:
+        """Open Configure Simulation Parameters; OK stores valid settings in the VI."""
+        if self.running:
+            return None
+        dialog = SimulationParamsDialog(self.vi.simulation, parent=self.active_window())
+        dialog.accepted.connect(lambda: self._set_simulation(dialog.params()))
+        dialog.open()
+        self.params_dialog = dialog
+        return dialog
+
+    def _set_simulation(self, params) -> None:
+        if params != self.vi.simulation:
+            self.vi.simulation = params
+            self.set_modified()
+        self.recheck()
+
+    def show_context_help(self) -> None:
+        text = self.vi.description or "No description."
+        QMessageBox.information(self.active_window(), f"Context Help: {self.vi.name}", text)
+
+    # -- windows -------------------------------------------------------------------------------------
+    def active_window(self) -> QMainWindow:
+        return self.diagram_window if self.diagram_window.isActiveWindow() else self.panel_window
+
+    def show(self) -> None:
+        self.panel_window.show_window()
+
+    def switch_view(self) -> None:
+        target = self.panel_window if self.diagram_window.isActiveWindow() else self.diagram_window
+        if not self.diagram_window.isActiveWindow() and not self.panel_window.isActiveWindow():
+            target = self.diagram_window if self.panel_window.isVisible() and not self.diagram_window.isVisible() else self.panel_window
+        target.show_window()
+
+    def tile(self) -> None:
+        """Panel on the left half of the screen, diagram on the right, as LabVIEW's Ctrl+T."""
+        screen = (self.panel_window.screen() or QGuiApplication.primaryScreen()).availableGeometry()
+        half = screen.width() // 2
+        self.panel_window.setGeometry(screen.x(), screen.y() + 30, half, screen.height() - 30)
+        self.diagram_window.setGeometry(screen.x() + half, screen.y() + 30, screen.width() - half, screen.height() - 30)
+        self.panel_window.show()
+        self.diagram_window.show()
+
+    # -- files -----------------------------------------------------------------------------------------
+    def _is_builtin(self) -> bool:
+        return self.vi.path is not None and self.vi.path.parent == EXAMPLES_FOLDER
+
+    def save(self) -> bool:
+        if self.vi.path is None or self._is_builtin():
+            return self.save_as()  # the built-in examples stay as shipped: save a copy
+        return self._write(self.vi.path)
+
+    def save_as(self, path: str | os.PathLike[str] | None = None) -> bool:
+        if path is None:
+            start = str(Path.home() / self.title)
+            path, _ = QFileDialog.getSaveFileName(self.active_window(), "Save VI", start, "LabPanel VI (*.lpvi)")
+            if not path:
+                return False
+        path = Path(path)
+        if path.suffix != ".lpvi":
+            path = path.with_suffix(".lpvi")
+        self._relocate_subsystems(path.parent)
+        return self._write(path)
+
+    def _relocate_subsystems(self, folder: Path) -> None:
+        """Subsystem paths are relative to the VI's folder: keep them pointing at the same files."""
+        for block in self.vi.diagram.blocks:
+            rel = block.params.get("path") if block.type == "Subsystem" else None
+            if isinstance(rel, str) and rel and self.vi.path is not None:
+                target = (self.vi.path.parent / rel).resolve()
+                block.params["path"] = os.path.relpath(target, folder.resolve()).replace(os.sep, "/")
+
+    def _write(self, path: Path) -> bool:
+        try:
+            save(self.vi, path)
+        except OSError as exc:
+            QMessageBox.warning(self.active_window(), "Save VI",
+                                f"Could not save {path}: {exc.strerror or exc}. Choose a folder you can write to.")
+            return False
+        self.set_modified(False)
+        remember_recent(path)
+        return True
+
+    def close(self) -> bool:
+        return self.panel_window.close()
+
+    def _confirm_close(self) -> bool:
+        """Ask about unsaved changes; stop a run. False keeps the VI open."""
+        if self.modified:
+            answer = QMessageBox.question(
+                self.panel_window, "Unsaved changes", f"Save changes to {self.title} before closing?",
+                QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard | QMessageBox.StandardButton.Cancel,
+                QMessageBox.StandardButton.Save)
+            if answer == QMessageBox.StandardButton.Cancel:
+                return False
+            if answer == QMessageBox.StandardButton.Save and not self.save():
+                return False
+        self._closing = True
+        self.continuous = False
+        if self.thread is not None:
+            thread = self.thread
+            thread.abort()
+            thread.wait(ABORT_WAIT_MS)
+        if self.error_list is not None:
+            self.error_list.close()
+        self.diagram_window.hide()
+        self.closed.emit()
+        return True
+
+
+class FrontPanelWindow(QMainWindow):
+    def __init__(self, controller: VIController):
+        super().__init__()
+        self.controller = controller
+        self.setObjectName("Front Panel")
+        self.panel = FrontPanel(controller.vi)
+        self.panel.controlChanged.connect(controller.control_changed)
+        self.panel.chartChanged.connect(controller.chart_changed)
+        scroll = QScrollArea()
+        scroll.setWidget(self.panel)
+        scroll.setWidgetResizable(True)
+        scroll.setObjectName("panel scroll")
+        self.setCentralWidget(scroll)
+        controller.fill_window(self)
+        self.statusBar()
+        w, h = controller.vi.panel.size
+        self.resize(int(min(max(w, self.panel.minimumWidth()) + 30, 1400)), int(min(max(h, 400) + 90, 1000)))
+
+    def show_window(self) -> None:
+        self.show()
+        self.raise_()
+        self.activateWindow()
+
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt override)
+        if self.controller._closing or self.controller._confirm_close():
+            event.accept()
+        else:
+            event.ignore()
+
+
+class BlockDiagramWindow(QMainWindow):
+    def __init__(self, controller: VIController):
+        super().__init__()
+        self.controller = controller
+        self.setObjectName("Block Diagram")
+        self.scene = DiagramScene(controller.vi)
+        self.scene.configureRequested.connect(controller.configure_simulation)
+        self.view = DiagramView(self.scene)
+        self.view.setObjectName("diagram view")
+        self.setCentralWidget(self.view)
+        controller.fill_window(self)
+        self.statusBar().showMessage("Read-only diagram: drag to pan, Ctrl+wheel to zoom; "
+                                     "right-click the loop border for the simulation parameters.")
+        rect = self.scene.sceneRect()
+        self.resize(int(min(rect.right() + 40, 1400)), int(min(rect.bottom() + 130, 1000)))
+
+    def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        super().showEvent(event)
+        # Start at the diagram's top-left corner (the loop's parameter node), as LabVIEW does.
+        self.view.horizontalScrollBar().setValue(self.view.horizontalScrollBar().minimum())
+        self.view.verticalScrollBar().setValue(self.view.verticalScrollBar().minimum())
+
+    def show_window(self) -> None:
+        self.show()
+        self.raise_()
+        self.activateWindow()
+
+    def select_block(self, block_id: str) -> None:
+        self.scene.clearSelection()
+        item = self.scene.blocks.get(block_id)
+        if item is not None:
+            item.setFlag(item.GraphicsItemFlag.ItemIsSelectable, True)
+            item.setSelected(True)
+            self.view.centerOn(item)
+
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt override)
+        # As in LabVIEW, closing the diagram only hides it; closing the panel closes the VI.
+        if not self.controller._closing and not self.controller.panel_window.isVisible():
+            event.ignore()
+            self.controller.panel_window.close()
+            return
+        event.accept()
+
+
+# -- recent files --------------------------------------------------------------------------------------
+RECENT_KEY = "recent_files"
+RECENT_LIMIT = 8
+
+
+def settings() -> QSettings:
+    return QSettings("LabPanel", "LabPanel")
+
+
+def recent_files() -> list[str]:
+    value = settings().value(RECENT_KEY, [])
+    if isinstance(value, str):
+        value = [value]
+    return [str(v) for v in (value or [])]
+
+
+def remember_recent(path: str | os.PathLike[str]) -> None:
+    text = str(Path(path).resolve())
+    files = [text] + [f for f in recent_files() if f != text]
+    settings().setValue(RECENT_KEY, files[:RECENT_LIMIT])
