@@ -47,7 +47,9 @@ def loads(text: str, source: str = "<VI>") -> VI:
     try:
         data = json.loads(text)
     except json.JSONDecodeError as exc:
-        hint = "the file is cut short" if exc.pos >= len(text.rstrip()) else "the JSON is malformed"
+        # A string left open or an error at the very end means the text stops early.
+        cut = exc.pos >= len(text.rstrip()) or exc.msg.startswith("Unterminated string")
+        hint = "the file is cut short" if cut else "the JSON is malformed"
         raise VIFormatError(f"{source}: not a readable VI file: {hint} at line {exc.lineno}, column "
                             f"{exc.colno} ({exc.msg}); restore it from a copy or re-save it from LabPanel") from None
     except RecursionError:

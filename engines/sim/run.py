@@ -264,7 +264,7 @@ class Simulation:
         states = {n: float(v) for n, v in zip(names, x)}
         bad = [n for n, v in states.items() if not math.isfinite(v) or abs(v) > STATE_LIMIT]
         what = "a signal or state became NaN or Inf" if status == 1 else f"a state grew beyond {STATE_LIMIT:g}"
-        shown = ", ".join(f"{n} = {states[n]:.4g}" for n in (bad or names)[:4])
+        shown = ", ".join(f"{n} = {states[n]:.4g}" for n in (bad + [n for n in names if n not in bad])[:4])
         return Diverged(f"the simulation diverged at t = {t:.6g} s: {what} ({shown}); {self.stability_hint()}",
                         t, states)
 

@@ -1,0 +1,94 @@
+"""`labpanel run` and `labpanel examples` as a student types them: files written, errors one line."""
+import csv
+
+import numpy as np
+import pytest
+
+from app.cli import main
+from engines.datafiles import read_csv
+from engines.examples import example_path
+from engines.sim import simulate
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_run_writes_t_and_one_column_per_trace(tmp_path, capsys):
+    out = tmp_path / "motor.csv"
+    code, stdout, err = run(["run", str(example_path("dc_motor")), "--out", str(out)], capsys)
+    assert code == 0 and "10001 samples" in stdout and err == ""
+    with out.open() as f:
+        rows = list(csv.reader(line for line in f if not line.startswith("#")))
+    assert rows[0] == ["t", "i(t)", "omega"]
+    t, signals, units = read_csv(out)
+    reference = simulate(example_path("dc_motor"))
+    assert np.array_equal(t, reference.t) and np.array_equal(signals["omega"], reference.signals["omega"])
+    assert units["omega"] == "rad/s"
+
+
+def test_run_by_example_name_with_overrides(tmp_path, capsys):
+    out = tmp_path / "m.csv"
+    code, stdout, _ = run(["run", "dc_motor", "--set", "Vapp=3", "--final-time", "0.05", "--step", "1e-4",
+                           "--solver", "rk4", "--out", str(out)], capsys)
+    assert code == 0
+    t, signals, _ = read_csv(out)
+    ref = simulate(example_path("dc_motor"), values={"Vapp": 3.0}, final_time=0.05, step_size=1e-4, solver="rk4")
+    assert np.array_equal(signals["omega"], ref.signals["omega"]) and t[-1] == pytest.approx(0.05)
+
+
+def test_run_with_plot_writes_a_png(tmp_path, capsys):
+    png = tmp_path / "motor.png"
+    code, stdout, _ = run(["run", "dc_motor", "--out", str(tmp_path / "m.csv"), "--plot", str(png)], capsys)
+    assert code == 0 and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize("args,expect", [
+    (["--step", "0"], "step size"),
+    (["--step=-1e-5"], "step size"),
+    (["--step", "1"], "longer than the run"),
+    (["--solver", "warp"], "choose one of"),
+    (["--set", "Vapp=nan"], "NaN"),
+    (["--set", "Vapp"], "NAME=VALUE"),
+    (["--set", "Nothing=1"], "settable values"),
+    (["--final-time", "0"], "after the initial time"),
+])
+def test_bad_input_one_line_exit_1_and_no_file(tmp_path, capsys, args, expect):
+    out = tmp_path / "never.csv"
+    code, stdout, err = run(["run", "dc_motor", "--out", str(out), *args], capsys)
+    assert code == 1 and expect in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1 and err.startswith("labpanel: error:")
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_bad_files_are_reported(tmp_path, capsys):
+    bad = tmp_path / "cut.lpvi"
+    bad.write_text(example_path("dc_motor").read_text()[:200])
+    code, _, err = run(["run", str(bad), "--out", str(tmp_path / "o.csv")], capsys)
+    assert code == 1 and "cut short" in err
+    future = tmp_path / "future.lpvi"
+    future.write_text('{"format": "labpanel-vi", "version": 7}')
+    code, _, err = run(["run", str(future), "--out", str(tmp_path / "o.csv")], capsys)
+    assert code == 1 and "newer LabPanel" in err
+    code, _, err = run(["run", "no_such_example", "--out", str(tmp_path / "o.csv")], capsys)
+    assert code == 1 and "examples are:" in err
+
+
+def test_divergence_keeps_the_samples_before_it(tmp_path, capsys):
+    out = tmp_path / "div.csv"
+    code, _, err = run(["run", "dc_motor", "--step", "5e-3", "--final-time", "5", "--out", str(out)], capsys)
+    assert code == 1 and "diverged" in err and "smaller step" in err
+    t, signals, _ = read_csv(out)
+    assert t.size > 1 and np.all(np.isfinite(signals["omega"]))
+
+
+def test_examples_list_and_copy(tmp_path, capsys):
+    code, stdout, _ = run(["examples"], capsys)
+    assert code == 0 and "dc_motor" in stdout and "mechanical_subsystem" in stdout
+    code, stdout, _ = run(["examples", "--copy", str(tmp_path / "mine")], capsys)
+    assert code == 0
+    copied = tmp_path / "mine" / "dc_motor.lpvi"
+    out = tmp_path / "m.csv"
+    assert run(["run", str(copied), "--out", str(out)], capsys)[0] == 0  # subsystems travel with it
