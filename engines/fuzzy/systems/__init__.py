@@ -1,0 +1,1 @@
+"""The built-in fuzzy systems as MATLAB `.fis` files (package data; see engines.fuzzy.builtin)."""
