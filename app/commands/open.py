@@ -1,0 +1,39 @@
+"""`labpanel open FILE.lpvi`: open a VI's front panel (and its block diagram with Ctrl+E)."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from app.errors import UserError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("open", help="open a VI's front panel and block diagram",
+                       description="Open a VI in LabPanel: its front panel, and its block diagram with Ctrl+E.")
+    p.add_argument("vi", metavar="FILE.lpvi", help="the VI to open (or the name of a built-in example)")
+    p.set_defaults(func=open_command)
+
+
+def load_vi(text: str):
+    """The VI a FILE.lpvi or example name names; UserError says why it cannot be opened."""
+    from app.commands.run import resolve_vi_path
+    from engines.diagram import VIFormatError, load
+
+    path = Path(resolve_vi_path(text))
+    try:
+        return load(path)
+    except VIFormatError as exc:
+        raise UserError(str(exc)) from None
+
+
+def open_command(args: argparse.Namespace) -> int:
+    vi = load_vi(args.vi)  # read it before any window opens: a bad file is one line, not a window
+    from app.launcher import application
+    from app.vi_window import VIController, remember_recent
+
+    app = application()
+    controller = VIController(vi)
+    controller.show()
+    if vi.path is not None:
+        remember_recent(vi.path)
+    return app.exec()

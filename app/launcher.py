@@ -1,0 +1,238 @@
+"""The launcher: the lab manual's experiments, grouped as the manual groups them, and recent VIs.
+
+Double-click (or Enter on) an experiment to open its VI; Open... and dropping a `.lpvi` file on
+the window open any VI. A VI that cannot be read says why, and the launcher stays usable.
+"""
+from __future__ import annotations
+
+import os
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QDragEnterEvent, QDropEvent, QKeySequence
+from PySide6.QtWidgets import (QApplication, QFileDialog, QHBoxLayout, QLabel, QListWidget, QListWidgetItem,
+                               QMainWindow, QMessageBox, QPushButton, QTreeWidget, QTreeWidgetItem, QVBoxLayout,
+                               QWidget)
+
+from engines.examples import examples
+
+
+@dataclass(frozen=True)
+class Experiment:
+    title: str
+    aim: str
+    example: str | None = None  # the built-in VI's name; None: coming in a later release
+
+
+# The manual's experiments in its order; a VI named here opens when it exists, else it is "coming".
+GROUPS: list[tuple[str, list[Experiment]]] = [
+    ("DC motor simulation in LabVIEW", [
+        Experiment("DC motor (Step 8)", "Interconnect the electrical and mechanical subsystems; chart i(t) and omega.",
+                   "dc_motor"),
+        Experiment("Electrical subsystem (Steps 4-6)", "di/dt = (Vapp - R·i - Kemf·θ̇) / L as a simulation subsystem.",
+                   "electrical_subsystem"),
+        Experiment("Mechanical subsystem (Step 7)", "d²θ/dt² = (Kt·i - B·θ̇) / J as a simulation subsystem.",
+                   "mechanical_subsystem"),
+        Experiment("DC motor with a load torque step", "See the speed dip when a load torque is applied.",
+                   "dc_motor_load_step"),
+    ]),
+    ("DC motor speed control in Simulink", [
+        Experiment("PID speed control (Step 9)", "Replace the input voltage by a PID controller and tune Kp, Ki, Kd.",
+                   "dc_motor_pid"),
+        Experiment("Fuzzy speed control", "A fuzzy logic controller on the error and its change drives the motor.",
+                   "dc_motor_fuzzy"),
+        Experiment("Fuzzy-PID speed control", "Fuzzy rules adapt Kp, Ki and Kd to the error and its change.",
+                   "dc_motor_fuzzy_pid"),
+    ]),
+    ("NI myDAQ", [
+        Experiment("Acquire an analog or digital signal", "Read a supply voltage on AI0 with the DAQ Assistant."),
+        Experiment("Drive the DC motor model from myDAQ", "Apply the motor's input voltage through myDAQ."),
+    ]),
+    ("Compact FieldPoint", [
+        Experiment("Hardware and software configuration", "Configure a cFP controller and its I/O modules."),
+    ]),
+    ("FACTS and hybrid microgrid", [
+        Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC)."),
+        Experiment("Reactive power compensation with STATCOM", "Solar-panel based STATCOM at the line's midpoint."),
+        Experiment("Hybrid microgrid setup", "Solar and wind sources, battery bank, inverter and DC bus."),
+    ]),
+]
+COMING = "coming in a later release"
+ROLE_PATH = Qt.ItemDataRole.UserRole
+
+
+def _first_sentence(text: str) -> str:
+    return text.split(". ")[0].rstrip(".") + "." if text else ""
+
+
+class Launcher(QMainWindow):
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.setWindowTitle("LabPanel")
+        self.setObjectName("Launcher")
+        self.setAcceptDrops(True)
+        self.open_vis: list = []  # the VIControllers of open VIs
+        self.tree = QTreeWidget()
+        self.tree.setObjectName("experiments")
+        self.tree.setHeaderLabels(["Experiment", "Aim"])
+        self.tree.setColumnWidth(0, 330)
+        self.tree.itemActivated.connect(self._activated)
+        self.recent = QListWidget()
+        self.recent.setObjectName("recent files")
+        self.recent.itemActivated.connect(lambda item: self.open_path(item.data(ROLE_PATH)))
+        open_button = QPushButton("Open...")
+        open_button.setObjectName("Open...")
+        open_button.clicked.connect(self.open_dialog)
+        heading = QLabel("<b>LabPanel</b>: the lab manual's experiments. Double-click one to open its VI, "
+                         "or drop a .lpvi file here.")
+        side = QVBoxLayout()
+        side.addWidget(QLabel("Recent files"))
+        side.addWidget(self.recent, 1)
+        side.addWidget(open_button)
+        body = QHBoxLayout()
+        body.addWidget(self.tree, 3)
+        body.addLayout(side, 1)
+        central = QWidget()
+        layout = QVBoxLayout(central)
+        layout.addWidget(heading)
+        layout.addLayout(body)
+        self.setCentralWidget(central)
+        open_action = QAction("Open...", self)
+        open_action.setShortcut(QKeySequence.StandardKey.Open)
+        open_action.triggered.connect(lambda _=False: self.open_dialog())
+        quit_action = QAction("Quit", self)
+        quit_action.setShortcut(QKeySequence.StandardKey.Quit)
+        quit_action.triggered.connect(lambda _=False: self.close())
+        file_menu = self.menuBar().addMenu("&File")
+        file_menu.addAction(open_action)
+        file_menu.addAction(quit_action)
+        self._fill_tree()
+        self.refresh_recent()
+        self.statusBar()
+        self.resize(1200, 560)
+
+    def _fill_tree(self) -> None:
+        available = {e.name: e for e in examples()}
+        listed: set[str] = set()
+        for title, experiments in GROUPS:
+            group = QTreeWidgetItem(self.tree, [title])
+            group.setFlags(group.flags() & ~Qt.ItemFlag.ItemIsSelectable)
+            font = group.font(0)
+            font.setBold(True)
+            group.setFont(0, font)
+            for exp in experiments:
+                example = available.get(exp.example) if exp.example else None
+                item = QTreeWidgetItem(group, [exp.title, exp.aim if example else f"{exp.aim} ({COMING})"])
+                if example is not None:
+                    item.setData(0, ROLE_PATH, str(example.path))
+                    item.setToolTip(1, example.description)
+                    listed.add(example.name)
+                else:
+                    item.setDisabled(True)
+            group.setExpanded(True)
+        others = [e for name, e in available.items() if name not in listed]
+        if others:  # VIs added to the examples after this list was written
+            group = QTreeWidgetItem(self.tree, ["More examples"])
+            for e in others:
+                item = QTreeWidgetItem(group, [e.title, _first_sentence(e.description)])
+                item.setData(0, ROLE_PATH, str(e.path))
+            group.setExpanded(True)
+
+    def experiment_items(self) -> dict[str, QTreeWidgetItem]:
+        found = {}
+        for k in range(self.tree.topLevelItemCount()):
+            group = self.tree.topLevelItem(k)
+            for j in range(group.childCount()):
+                found[group.child(j).text(0)] = group.child(j)
+        return found
+
+    def refresh_recent(self) -> None:
+        from app.vi_window import recent_files
+
+        self.recent.clear()
+        for path in recent_files():
+            item = QListWidgetItem(Path(path).name)
+            item.setToolTip(path)
+            item.setData(ROLE_PATH, path)
+            self.recent.addItem(item)
+
+    # -- opening -----------------------------------------------------------------------------
+    def _activated(self, item: QTreeWidgetItem, _column: int) -> None:
+        path = item.data(0, ROLE_PATH)
+        if path:
+            self.open_path(path)
+
+    def open_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Open VI", str(Path.home()), "LabPanel VI (*.lpvi)")
+        if path:
+            self.open_path(path)
+
+    def open_path(self, path: str | os.PathLike[str]):
+        """Open a VI's windows; a file that cannot be read is explained and nothing else changes."""
+        from app.vi_window import VIController, remember_recent
+        from engines.diagram import VIFormatError
+
+        path = Path(path).resolve()
+        for controller in self.open_vis:
+            if controller.vi.path == path:
+                controller.show()
+                return controller
+        try:
+            controller = VIController.open(path)
+        except VIFormatError as exc:
+            QMessageBox.warning(self, "Cannot open VI", str(exc))
+            self.statusBar().showMessage(f"Could not open {path.name}.", 8000)
+            return None
+        controller.closed.connect(lambda: self.open_vis.remove(controller) if controller in self.open_vis else None)
+        self.open_vis.append(controller)
+        controller.show()
+        if path.parent != Path(__file__).resolve().parent.parent / "engines" / "examples":
+            remember_recent(path)
+            self.refresh_recent()
+        return controller
+
+    # -- drag and drop ------------------------------------------------------------------------------
+    @staticmethod
+    def _dropped_vis(event) -> list[str]:
+        mime = event.mimeData()
+        if not mime.hasUrls():
+            return []
+        return [u.toLocalFile() for u in mime.urls() if u.isLocalFile() and u.toLocalFile().endswith(".lpvi")]
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:  # noqa: N802 (Qt override)
+        if self._dropped_vis(event):
+            event.acceptProposedAction()
+
+    def dragMoveEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        if self._dropped_vis(event):
+            event.acceptProposedAction()
+
+    def dropEvent(self, event: QDropEvent) -> None:  # noqa: N802 (Qt override)
+        paths = self._dropped_vis(event)
+        for path in paths:
+            self.open_path(path)
+        if paths:
+            event.acceptProposedAction()
+
+    def closeEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        for controller in list(self.open_vis):
+            if not controller.close():
+                event.ignore()
+                return
+        event.accept()
+
+
+def application() -> QApplication:
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setOrganizationName("LabPanel")
+    app.setApplicationName("LabPanel")
+    return app
+
+
+def main() -> int:
+    app = application()
+    launcher = Launcher()
+    launcher.show()
+    return app.exec()
