@@ -139,12 +139,25 @@ def generate(analysis: Analysis, layout: Layout) -> str:
 
 def _helper_imports(helpers: set[str]) -> str:
     """Import lines for the helpers blocks call: 'name' comes from engines.sim.kernel_lib and
-    'package.module:name' from that module (a block's own njit helpers, the compiled FIS)."""
+    'package.module:name' from that module (a block's own njit helpers, the compiled FIS).
+
+    Each line carries a hash of the helper module's source: numba's disk cache checks only the
+    kernel's own file, so without it a changed helper would keep running as its old machine code.
+    """
     by_module: dict[str, set[str]] = {}
     for entry in helpers:
         module, _, name = entry.rpartition(":")
         by_module.setdefault(module or "engines.sim.kernel_lib", set()).add(name)
-    return "".join(f"from {module} import {', '.join(sorted(names))}\n" for module, names in sorted(by_module.items()))
+    return "".join(f"from {module} import {', '.join(sorted(names))}  # source {_source_hash(module)}\n"
+                   for module, names in sorted(by_module.items()))
+
+
+def _source_hash(module: str) -> str:
+    spec = importlib.util.find_spec(module)
+    origin = spec.origin if spec else None
+    if not origin or not os.path.isfile(origin):
+        return "unknown"
+    return hashlib.sha256(Path(origin).read_bytes()).hexdigest()[:12]
 
 
 def _function(signature: str, lines: list[str]) -> str:
