@@ -194,11 +194,12 @@ def dc_motor_pid() -> VI:
         f"t = {LOAD_TIME:g} s, the control voltage charted as Vapp. {_SUPPLY_WHY} Defaults: the motor's modes "
         f"have time constants {tau_e * 1e3:.2f} ms (electrical) and {tau_m * 1e3:.2f} ms (mechanical); a PI zero "
         f"at Ti = Kp/Ki ≈ {PID_KP / PID_KI * 1e3:.1f} ms cancels the slow mode and Kp = {PID_KP:g} V·s/rad gives "
-        f"the loop left with the fast mode a damping of about 0.7, so the speed settles in about 15 ms without "
-        f"overshoot (the first volts clip at {SUPPLY:g} V; clamping anti-windup keeps the integral from winding up) "
-        f"and the integral restores the speed after the load step in about 20 ms. Kd = 0: the derivative adds "
-        "little to a loop this fast. Try other gains with --set pid.Kp=..., pid.Ki=..., pid.Kd=...; "
-        "Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
+        f"the loop left with the fast mode a damping of about 0.7. Measured: the speed settles (2 % band) in about "
+        f"17 ms without overshoot (the first volts clip at {SUPPLY:g} V; clamping anti-windup keeps the integral "
+        f"from winding up meanwhile), the load step dips it by about 2.3 rad/s and it is back within 2 % some 6 ms "
+        "later. Kd = 0: with the slow mode cancelled there is little for a derivative to add. Try other gains with "
+        "--set pid.Kp=..., pid.Ki=..., pid.Kd=...; Euler, 1e-5 s, 0.1 s, as in the manual."),
+        d, _panel(d), MANUAL_LOOP)
 
 
 def dc_motor_fuzzy() -> VI:
@@ -230,7 +231,9 @@ def dc_motor_fuzzy() -> VI:
         f"G_e·e + G_de·de, so the integrated output acts as a PI controller with Ki = G_u·G_e = {FUZZY_GU * FUZZY_GE:g} "
         f"and Kp = G_u·G_de = {FUZZY_GU * FUZZY_GDE:.3g}, close to the PID example's; G_e = {FUZZY_GE:g} 1/(rad/s) "
         f"puts the full {SETPOINT:g} rad/s step at the edge of the e universe, so large errors ramp the voltage at "
-        f"G_u = {FUZZY_GU:g} V/s. Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
+        f"G_u = {FUZZY_GU:g} V/s at most; that ramp, not the supply, limits the start. Measured: the speed settles "
+        "(2 % band) in about 31 ms without overshoot, the load step dips it by about 2.1 rad/s and it is back within "
+        "2 % some 4 ms later. Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
 
 
 def dc_motor_fuzzy_pid() -> VI:
@@ -250,11 +253,12 @@ def dc_motor_fuzzy_pid() -> VI:
         "on, and the block conditions them into the PID control signal u = Kp·e + ∫Ki·e dt + Kd·de/dt, limited to "
         f"the supply with clamping anti-windup. {_SUPPLY_WHY} Defaults: the base gains are the PID example's "
         f"(Kp0 = {PID_KP:g}, Ki0 = {PID_KI:g}, Kd0 = {PID_KD:g}); the FIS may move Kp by ±{FPID_DKP:g} and Ki by "
-        f"±{FPID_DKI:g}, less than half of each, so the gains stay positive and the loop stays stable while the "
-        "rules raise Kp and lower Ki for large errors (less overshoot from the clipped start) and the reverse "
-        f"near the setpoint (faster removal of the load step's error). Input gains G_e = {FPID_GE:g} and "
-        f"G_de = {FPID_GDE:g} map the {SETPOINT:g} rad/s step and the fastest speed changes onto the universes. "
-        "Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
+        f"±{FPID_DKI:g}, less than half of each, so whatever the rules ask the gains stay positive and the loop "
+        f"stays stable. Input gains: G_e = {FPID_GE:g} puts the {SETPOINT:g} rad/s step at the edge of the e universe "
+        f"and G_de = {FPID_GDE:g} speed changes of 10⁴ rad/s² at the edge of de's (the first, faster ones are clipped "
+        "there). Measured: the speed settles (2 % band) in about 20 ms without overshoot, the load step dips it by "
+        "about 2.4 rad/s and it is back within 2 % some 6 ms later. The 'gains' output carries the scheduled "
+        "[Kp, Ki, Kd] for charting. Euler, 1e-5 s, 0.1 s, as in the manual."), d, _panel(d), MANUAL_LOOP)
 
 
 SPEED_CONTROL_BUILDERS = {"electrical_subsystem_driven": electrical_subsystem_driven, "dc_motor_pid": dc_motor_pid,

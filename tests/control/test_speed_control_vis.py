@@ -101,3 +101,15 @@ def test_compare_user_errors_say_what_to_do(tmp_path, capsys, args, expect):
     args = [a.replace("OUT", str(tmp_path)) for a in args]
     assert main(args) == 1
     assert expect in capsys.readouterr().err
+
+
+def test_the_example_files_are_what_the_builders_make():
+    from engines.examples import FOLDER
+    from engines.examples.build import SPEED_CONTROL_BUILDERS, fis_texts, texts
+
+    made = texts()
+    for name in SPEED_CONTROL_BUILDERS:
+        assert (FOLDER / f"{name}.lpvi").read_text(encoding="utf-8") == made[name], \
+            f"{name}.lpvi is stale: run python -m engines.examples.build"
+    for name, text in fis_texts().items():
+        assert (FOLDER / name).read_text(encoding="utf-8") == text, f"{name} is stale: run python -m engines.examples.build"
