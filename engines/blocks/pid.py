@@ -133,7 +133,8 @@ class PID(BlockType):
         "output limits and anti-windup. Gains in parallel form (Kp, Ki, Kd) or LabVIEW's academic form "
         "(Kc, Ti, Td) with Kp = Kc, Ki = Kc/Ti, Kd = Kc·Td (Ti and Td in seconds; LabVIEW's PID.vi takes "
         "minutes, so multiply those by 60; Ti = Inf gives no integral action). The integral state is ∫Ki·e dt, "
-        "so Ki (and Kd) can be changed during a run without a bump in the output.")
+        "so Ki (or Ti) can be changed during a run without a bump in the output; a change of Kp or Kd moves it by "
+        "ΔKp·e or ΔKd·de/dt, nothing at rest.")
     direct_feedthrough = True
     params = (
         Param("form", "choice", "parallel", choices=("parallel", "academic"),
