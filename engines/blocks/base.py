@@ -266,6 +266,16 @@ class BlockType:
         return self.name
 
 
+class SingleInputBlock(BlockType):
+    """A block with one input, 'in', and one output, 'out' (gains, limits, filters)."""
+
+    def inputs(self, params: dict[str, Any]) -> list[str]:
+        return ["in"]
+
+    def outputs(self, params: dict[str, Any]) -> list[str]:
+        return ["out"]
+
+
 def common_width(widths: Sequence[int]) -> int:
     """The width of an elementwise result: inputs are all one width, or scalars beside vectors."""
     wide = {w for w in widths if w != 1}

@@ -1,9 +1,9 @@
 """Dead Zone: zero output inside [start, end], the input shifted by the zone's edge outside it."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class DeadZone(BlockType):
+class DeadZone(SingleInputBlock):
     name = "Dead Zone"
     category = "Nonlinear"
     description = "Outputs 0 for inputs in [start, end], input - end above it and input - start below it."
@@ -14,12 +14,6 @@ class DeadZone(BlockType):
         if params["start"] > params["end"]:
             return [("start", f"({params['start']:g}) must not be above end ({params['end']:g})")]
         return []
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def pack(self, params, in_widths):
         return [float(params["start"]), float(params["end"])]

@@ -1,20 +1,14 @@
 """Derivative: the backward difference of its input between the last step and now."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class Derivative(BlockType):
+class Derivative(SingleInputBlock):
     name = "Derivative"
     category = "Continuous Linear Systems"
     description = ("Approximates du/dt by (u(t) - u(t_prev)) / (t - t_prev), t_prev being the last "
                    "completed step; outputs 0 at the initial time.")
     params = ()
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def n_memory(self, params, in_widths):
         # Per element: previous input, previous derivative; then previous time and a started flag.

@@ -1,19 +1,13 @@
 """Gain: multiplies its input by a constant."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class Gain(BlockType):
+class Gain(SingleInputBlock):
     name = "Gain"
     category = "Signal Arithmetic"
     description = "Outputs gain * input, element by element."
     params = (Param("gain", "float", 1.0, description="the multiplier"),)
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def pack(self, params, in_widths):
         return [float(params["gain"])]

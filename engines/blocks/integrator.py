@@ -1,11 +1,11 @@
 """Integrator: the continuous state of the model, with an initial condition and optional limits."""
 import math
 
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class Integrator(BlockType):
+class Integrator(SingleInputBlock):
     name = "Integrator"
     category = "Continuous Linear Systems"
     description = ("Integrates its input over time from the initial condition. With limits on, the "
@@ -22,12 +22,6 @@ class Integrator(BlockType):
         if params["limited"] and not params["lower_limit"] < params["upper_limit"]:
             return [("lower_limit", f"({params['lower_limit']:g}) must be below upper_limit ({params['upper_limit']:g})")]
         return []
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def default_output_widths(self, params):
         return [1]

@@ -1,11 +1,11 @@
 """Lookup Table 1D: piecewise-linear interpolation in a table of breakpoints and values."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 METHODS = ("Interpolate-Use End Values", "Interpolate-Extrapolate")
 
 
 @register
-class LookupTable1D(BlockType):
+class LookupTable1D(SingleInputBlock):
     name = "Lookup Table 1D"
     category = "Nonlinear"
     description = "Interpolates the table linearly between breakpoints; outside them, holds or extrapolates."
@@ -25,12 +25,6 @@ class LookupTable1D(BlockType):
         if any(b <= a for a, b in zip(x, x[1:])):
             return [("breakpoints", "must be strictly increasing")]
         return []
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def pack(self, params, in_widths):
         extrapolate = 1.0 if params["method"] == METHODS[1] else 0.0

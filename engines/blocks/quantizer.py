@@ -1,19 +1,13 @@
 """Quantizer: rounds a signal to a multiple of the quantization interval."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class Quantizer(BlockType):
+class Quantizer(SingleInputBlock):
     name = "Quantizer"
     category = "Nonlinear"
     description = "Outputs interval * round(input / interval) (halves away from zero)."
     params = (Param("interval", "float", 0.5, min=0.0, min_exclusive=True, description="quantization interval"),)
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def pack(self, params, in_widths):
         return [float(params["interval"])]

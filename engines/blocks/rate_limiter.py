@@ -1,21 +1,15 @@
 """Rate Limiter: limits how fast a signal may rise and fall."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class RateLimiter(BlockType):
+class RateLimiter(SingleInputBlock):
     name = "Rate Limiter"
     category = "Nonlinear"
     description = ("Follows the input but changes at most 'rising rate' per second upwards and "
                    "'falling rate' (negative) per second downwards.")
     params = (Param("rising_rate", "float", 1.0, unit="1/s", min=0.0, description="largest rise per second"),
               Param("falling_rate", "float", -1.0, unit="1/s", max=0.0, description="largest fall per second (≤ 0)"))
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def pack(self, params, in_widths):
         return [float(params["rising_rate"]), float(params["falling_rate"])]

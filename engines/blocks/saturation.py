@@ -1,9 +1,9 @@
 """Saturation: limits a signal to [lower limit, upper limit] (a motor supply's rails)."""
-from engines.blocks.base import BlockType, Param, register
+from engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register
-class Saturation(BlockType):
+class Saturation(SingleInputBlock):
     name = "Saturation"
     category = "Nonlinear"
     description = "Passes the input through, clipped to [lower limit, upper limit]."
@@ -14,12 +14,6 @@ class Saturation(BlockType):
         if not params["lower_limit"] < params["upper_limit"]:
             return [("lower_limit", f"({params['lower_limit']:g}) must be below upper_limit ({params['upper_limit']:g})")]
         return []
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def pack(self, params, in_widths):
         return [float(params["lower_limit"]), float(params["upper_limit"])]

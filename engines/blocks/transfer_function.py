@@ -1,5 +1,5 @@
 """Transfer Function: num(s)/den(s), realised in controllable canonical form."""
-from engines.blocks.base import BlockType, Param, WidthError, register
+from engines.blocks.base import Param, SingleInputBlock, WidthError, register
 
 
 def _normalised(params):
@@ -27,7 +27,7 @@ def _poly(coefficients, var="s"):
 
 
 @register
-class TransferFunction(BlockType):
+class TransferFunction(SingleInputBlock):
     name = "Transfer Function"
     category = "Continuous Linear Systems"
     description = "A continuous transfer function num(s)/den(s), coefficients in descending powers of s."
@@ -47,12 +47,6 @@ class TransferFunction(BlockType):
 
     def has_feedthrough(self, params):
         return len(params["numerator"]) == len(params["denominator"]) and params["numerator"][0] != 0
-
-    def inputs(self, params):
-        return ["in"]
-
-    def outputs(self, params):
-        return ["out"]
 
     def output_widths(self, params, in_widths):
         if in_widths[0] != 1:

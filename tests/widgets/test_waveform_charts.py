@@ -336,6 +336,8 @@ def test_copy_to_clipboard_gives_picture_and_data(chart) -> None:
     assert mime.hasImage()
     lines = mime.text().splitlines()
     assert lines[0] == "t [s]\ti(t) [A]\tomega [rad/s]" and len(lines) == 51
+    # The offscreen platform crashes at exit when the clipboard still owns an image.
+    QGuiApplication.clipboard().clear()
 
 
 # ------------------------------------------------------------------ cursor and legend
