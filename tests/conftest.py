@@ -1,4 +1,4 @@
-"""Shared test set-up: a kernel cache inside the test session, Qt offscreen."""
+"""Shared test set-up: Qt runs offscreen in every test."""
 import os
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
