@@ -37,6 +37,11 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _open_launcher() -> int:
+    if _no_display():
+        print("labpanel: error: no display to open the LabPanel window on (DISPLAY and WAYLAND_DISPLAY are "
+              "unset); run it on a desktop, or work headless with `labpanel run` (see `labpanel --help`)",
+              file=sys.stderr)
+        return 1
     try:
         launcher = importlib.import_module("app.launcher")
     except ModuleNotFoundError:
@@ -45,3 +50,11 @@ def _open_launcher() -> int:
 
         return run_default_example()
     return launcher.main()
+
+
+def _no_display() -> bool:
+    """On Linux, a window needs an X11 or Wayland display unless Qt is told to draw elsewhere."""
+    import os
+
+    return (sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM")
+            and not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"))
