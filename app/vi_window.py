@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMessageBox, QS
 from app.front_panel import STORED_CHART_KEYS, FrontPanel
 from app.icons import icon
 from app.run_worker import RunOutcome, RunThread
+from engines.blocks import get_block_type
 from engines.diagram import VI, DiagramError, load, save, validate
 from engines.examples import FOLDER as EXAMPLES_FOLDER
 from widgets.diagram import DiagramScene, DiagramView
@@ -161,10 +162,11 @@ class VIController(QObject):
         if block is None:
             return
         changed = False
+        current = get_block_type(block.type).resolved(block.params)  # defaults need not be written out
         for key in STORED_CHART_KEYS:
             if key in config:
                 value = list(config[key]) if isinstance(config[key], tuple) else config[key]
-                if block.params.get(key) != value:
+                if current.get(key) != value:
                     block.params[key] = value
                     changed = True
         if changed:

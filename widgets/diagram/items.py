@@ -8,8 +8,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPen
-from PySide6.QtWidgets import (QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QGraphicsSceneContextMenuEvent,
-                               QMenu, QStyleOptionGraphicsItem, QWidget)
+from PySide6.QtWidgets import (QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QMenu, QStyleOptionGraphicsItem, QWidget)
 
 from engines.blocks import get_block_type
 from engines.diagram import VI, Block, Wire
@@ -163,8 +162,8 @@ class WireItem(QGraphicsPathItem):
 class LoopFrameItem(QGraphicsItem):
     """The Simulation Loop: a thick grey frame with the parameter node at its top-left corner.
 
-    Right-clicking the border offers "Configure Simulation Parameters..."; the scene's
-    `configureRequested` signal carries that to whoever owns the VI.
+    Right-clicking the border (see `DiagramView.contextMenuEvent`) offers "Configure Simulation
+    Parameters..."; the scene's `configureRequested` signal carries that to whoever owns the VI.
     """
 
     def __init__(self, bounds: tuple[float, float, float, float], solver_text: str = ""):
@@ -200,12 +199,6 @@ class LoopFrameItem(QGraphicsItem):
         painter.setFont(font)
         painter.drawText(node.adjusted(4, 1, -2, -1), Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter,
                          "Simulation Loop\n" + self.solver_text)
-
-    def contextMenuEvent(self, event: QGraphicsSceneContextMenuEvent) -> None:  # noqa: N802 (Qt override)
-        scene = self.scene()
-        if isinstance(scene, DiagramScene):
-            scene.loop_menu().exec(event.screenPos())
-            event.accept()
 
 
 class DiagramScene(QGraphicsScene):

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QKeyEvent, QPainter, QWheelEvent
+from PySide6.QtGui import QContextMenuEvent, QKeyEvent, QPainter, QWheelEvent
 from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QWidget
 
 MIN_ZOOM, MAX_ZOOM = 0.2, 5.0
@@ -42,3 +42,16 @@ class DiagramView(QGraphicsView):
             self.reset_zoom()
         else:
             super().keyPressEvent(event)
+
+    def contextMenuEvent(self, event: QContextMenuEvent) -> None:  # noqa: N802 (Qt override)
+        scene = self.scene()
+        loop = getattr(scene, "loop", None)
+        if loop is not None and loop.on_border(self.mapToScene(event.pos())):
+            self.show_menu(scene.loop_menu(), event.globalPos())
+            event.accept()
+            return
+        super().contextMenuEvent(event)
+
+    def show_menu(self, menu, global_pos) -> None:
+        """Pop up a context menu (its own method so tests can choose an entry without a blocking loop)."""
+        menu.exec(global_pos)
