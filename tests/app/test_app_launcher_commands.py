@@ -1,0 +1,79 @@
+"""The launcher (groups, coming experiments, bad files, drag-drop, recent files) and the commands."""
+import json
+
+import numpy as np
+from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+from PySide6.QtGui import QDropEvent, QImage
+from PySide6.QtWidgets import QMessageBox
+
+from app.cli import main as cli
+from app.launcher import COMING, Launcher
+
+
+def test_launcher_groups_experiments_as_the_manual_and_opens_one(qtbot) -> None:
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    groups = [launcher.tree.topLevelItem(k).text(0) for k in range(launcher.tree.topLevelItemCount())]
+    assert groups[:5] == ["DC motor simulation in LabVIEW", "DC motor speed control in Simulink", "NI myDAQ",
+                          "Compact FieldPoint", "FACTS and hybrid microgrid"]
+    items = launcher.experiment_items()
+    assert items["Hybrid microgrid setup"].isDisabled() and COMING in items["Hybrid microgrid setup"].text(1)
+    launcher.tree.itemActivated.emit(items["DC motor (Step 8)"], 0)
+    assert [c.vi.name for c in launcher.open_vis] == ["DC motor"]
+    assert launcher.open_vis[0].panel_window.isVisible()
+    launcher.open_vis[0].close()
+    assert launcher.open_vis == []
+
+
+def test_a_bad_file_says_why_and_the_launcher_stays_usable_then_drop_opens_a_good_one(qtbot, vi_copy, tmp_path, monkeypatch) -> None:
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    broken = tmp_path / "cut.lpvi"
+    broken.write_text('{"format": "labpanel-vi", "version": 1, "diag')
+    warnings = []
+    monkeypatch.setattr(QMessageBox, "warning", staticmethod(lambda parent, title, text: warnings.append(text)))
+    assert launcher.open_path(broken) is None
+    assert len(warnings) == 1 and "cut short" in warnings[0] and "Traceback" not in warnings[0]
+    good = vi_copy("dc_motor_pid")
+    mime = QMimeData()
+    mime.setUrls([QUrl.fromLocalFile(str(good))])
+    event = QDropEvent(QPointF(50, 50), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                       Qt.KeyboardModifier.NoModifier)
+    launcher.dropEvent(event)
+    assert [c.vi.path for c in launcher.open_vis] == [good.resolve()]
+    assert launcher.recent.item(0).data(Qt.ItemDataRole.UserRole) == str(good.resolve())
+    launcher.open_vis[0].close()
+
+
+def non_blank(image: QImage) -> int:
+    """How many distinct colours a picture has (a blank one has one or two)."""
+    ptr = image.convertToFormat(QImage.Format.Format_RGB32).constBits()
+    pixels = np.frombuffer(ptr, dtype=np.uint32)
+    return np.unique(pixels).size
+
+
+def test_screenshot_writes_panel_and_diagram_pngs_of_the_asked_size(qtbot, tmp_path, capsys) -> None:
+    for view in ("panel", "diagram"):
+        out = tmp_path / f"{view}.png"
+        assert cli(["screenshot", "--example", "dc_motor", "--run", "--view", view, "--size", "900x700",
+                    "--out", str(out)]) == 0
+        image = QImage(str(out))
+        assert (image.width(), image.height()) == (900, 700)
+        assert non_blank(image) > 20
+    assert cli(["screenshot", "--example", "no_such_vi", "--out", str(tmp_path / "x.png")]) == 1
+    assert "no example called 'no_such_vi'" in capsys.readouterr().err
+
+
+def test_screenshot_after_a_run_shows_the_response_on_the_charts(qtbot, tmp_path) -> None:
+    before, after = tmp_path / "before.png", tmp_path / "after.png"
+    assert cli(["screenshot", "--example", "dc_motor", "--out", str(before)]) == 0
+    assert cli(["screenshot", "--example", "dc_motor", "--run", "--out", str(after)]) == 0
+    assert QImage(str(before)) != QImage(str(after)), "the run's traces are drawn"
+
+
+def test_open_refuses_a_file_that_is_not_a_vi_in_one_line(tmp_path, capsys) -> None:
+    wrong = tmp_path / "notes.lpvi"
+    wrong.write_text(json.dumps({"format": "something-else"}))
+    assert cli(["open", str(wrong)]) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "not a LabPanel VI file" in err
