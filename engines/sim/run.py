@@ -231,7 +231,8 @@ class Simulation:
             self._apply_pending()
             k_end = k + steps if n_total < 0 else min(k + steps, n_total + 1)
             if prm.synchronize_to_timing_source:
-                k_end = min(k_end, k + max(1, int(0.02 * prm.speed_factor / h)))
+                # 10 ms of simulated time a chunk, so paced charts can redraw at 60 frames/s and more
+                k_end = min(k_end, k + max(1, int(0.01 * prm.speed_factor / h)))
             n_rows = (k_end - 1) // every - (k - 1) // every
             out_t = np.empty(n_rows)
             out_y = np.empty((n_rows, len(rec)))
