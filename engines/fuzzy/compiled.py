@@ -13,35 +13,61 @@ inputs and ``work[1]`` the number of outputs that fell back to their range midpo
 rule fired (see :func:`packed_flags`).
 
 Speed: the output sample grid and every output MF sampled on it are precomputed at pack time
-(with each sampled set's support); a rule whose firing strength is zero is skipped; with max
-aggregation the rules naming the same output MF are merged first (exact: max over rules of
-imp(w, mu) equals imp(max w, mu) for min and prod); only the samples inside the union of the
-fired sets' supports are aggregated and defuzzified.
+(with each sampled set's support); AND rules are grouped under one of their antecedent MFs and a
+group is visited only when that MF's grade is positive, so a rule that cannot fire costs nothing
+(with overlapping triangles about 4 of 49 fire); with max aggregation the rules naming the same
+output MF are merged first (exact: max over rules of imp(w, mu) equals imp(max w, mu) for min and
+prod); only the samples inside the union of the fired sets' supports are aggregated and
+defuzzified, in loops LLVM vectorizes. The results equal FIS.evaluate's within 1e-12 (the
+centroid's sums run in another order; every comparison-based step is bit-identical).
+
+A NaN input is not checked here (FIS.evaluate refuses one): check signals upstream.
 
 :class:`LookupTableFIS` is the optional table form: outputs precomputed on a grid and
 interpolated (multilinearly), with its maximum error against the exact form reported.
 """
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
+
 import numpy as np
-from numba import njit
+from numba import njit, uint64
 
 from engines.fuzzy.errors import FISError
-from engines.fuzzy.mf import MF_CODES, mf_scalar, padded_params
+from engines.fuzzy.mf import MF_CODES, TRIMF, mf_scalar, padded_params
 from engines.fuzzy.model import (
     AGG_METHODS, AND_METHODS, FIS, IMP_METHODS, MAMDANI, MAMDANI_DEFUZZ, OR_METHODS, SUGENO_DEFUZZ,
     mf_grades, output_samples, term_index,
 )
 
-MAGIC = 46_115.0          # "FIS" packed format, version 1
-LUT_MAGIC = 46_116.0      # lookup-table packed format, version 1
+# The packed layouts carry their version in their first element, so code compiled for another
+# layout refuses an array instead of misreading it. Bump the version when a layout changes.
+PACK_VERSION = 3
+MAGIC = 46_100.0 + PACK_VERSION          # packed FIS
+LUT_MAGIC = 47_100.0 + PACK_VERSION      # packed lookup table
+
+
+def _abi_tag() -> str:
+    digest = hashlib.sha256()
+    for module in (Path(__file__), Path(mf_scalar.py_func.__code__.co_filename)):
+        digest.update(module.read_bytes())
+    return digest.hexdigest()[:16]
+
+
+#: Changes whenever this module or the MF kernels change. numba's on-disk cache keys a cached
+#: function on its own source file only, so a kernel compiled with ``cache=True`` that calls
+#: ``evaluate_packed`` keeps the ``evaluate_packed`` it was compiled with: put ``ABI_TAG`` into
+#: the generated kernel's source (a comment will do) so that a change here recompiles it.
+ABI_TAG = _abi_tag()
 
 # Header slots.
 H_MAGIC, H_TYPE, H_NIN, H_NOUT, H_NRULES = 0, 1, 2, 3, 4
 H_AND, H_OR, H_IMP, H_AGG, H_DEFUZZ, H_K = 5, 6, 7, 8, 9, 10
 H_OFF_IN, H_OFF_OUT, H_OFF_RULES, H_RULE_LEN = 11, 12, 13, 14
-H_W_FIRE, H_W_ACT, H_W_TERMS, H_W_AGG, H_WORK, H_LEN, H_W_ROWS, H_W_LEVELS = 15, 16, 17, 18, 19, 20, 21, 22
-HEADER = 23
+H_W_FIRE, H_W_ACT, H_W_TERMS, H_W_AGG, H_WORK, H_LEN, H_W_LEVELS = 15, 16, 17, 18, 19, 20, 21
+H_OFF_GROUPS, H_N_GROUPS = 22, 23
+HEADER = 24
 IN_REC, MF_REC, OUT_REC = 5, 5, 8
 # Work slots.
 W_NCLIP, W_NNOFIRE, W_X = 0, 1, 2
@@ -63,19 +89,17 @@ def pack(fis: FIS) -> np.ndarray:
     def here() -> int:
         return HEADER + len(body)
 
-    # Work layout: flags, clipped x, grades (per input: mf..., NOT mf...), firing, active list,
-    # per-term firing, aggregated set.
+    # Work layout: flags, clipped x, grades (per input: mf..., NOT mf...), firing strengths, the
+    # list of rules that fired, one output's contributions (term rows, levels), its aggregated set.
     grade_base, w = [], W_X + n_in
     for var in fis.inputs:
         grade_base.append(w)
         w += 2 * len(var.mfs)
     w_fire = w
     w_act = w_fire + n_rules
-    w_terms = w_act + n_rules
-    max_terms = max((2 * len(v.mfs) for v in fis.outputs), default=0)
-    w_rows = w_terms + max_terms
-    w_levels = w_rows + max(max_terms, n_rules)
-    w_agg = w_levels + max(max_terms, n_rules)
+    w_terms = w_act + n_rules          # the contributions to one output's set: term rows ...
+    w_levels = w_terms + n_rules       # ... and their levels
+    w_agg = w_levels + n_rules
     work_len = w_agg + K
 
     header[H_OFF_IN] = here()
@@ -123,13 +147,36 @@ def pack(fis: FIS) -> np.ndarray:
         terms = [term_index(k, len(var.mfs)) if k else -1 for var, k in zip(fis.outputs, rule.consequent)]
         body += [rule.weight, rule.connection, len(slots), *slots, *([0] * (n_in - len(slots))), *terms]
 
+    # Dispatch: an AND rule cannot fire while the grade of one of its (non-NOT) antecedent MFs is
+    # zero, so rules are grouped under such a grade ("key") and a group is visited only when its
+    # key grade is positive. OR rules and all-NOT AND rules are always visited.
+    groups: dict[int, list[int]] = {}
+    always: list[int] = []
+    for r, rule in enumerate(fis.rules):
+        key = next((grade_base[i] + k - 1 for i, k in enumerate(rule.antecedent) if k > 0), None)
+        if rule.connection == 1 and key is not None:
+            groups.setdefault(key, []).append(r)
+        else:
+            always.append(r)
+    header[H_OFF_GROUPS] = here()
+    header[H_N_GROUPS] = len(groups)
+    lists_at = here() + 2 + 3 * len(groups)
+    body += [lists_at, len(always)]
+    start = lists_at + len(always)
+    for key in sorted(groups):
+        body += [key, start, len(groups[key])]
+        start += len(groups[key])
+    body += always
+    for key in sorted(groups):
+        body += groups[key]
+
     header[[H_MAGIC, H_TYPE, H_NIN, H_NOUT, H_NRULES]] = [MAGIC, 0 if mamdani else 1, n_in, n_out, n_rules]
     header[[H_AND, H_OR, H_IMP, H_AGG, H_DEFUZZ, H_K]] = [
         AND_METHODS.index(fis.and_method), OR_METHODS.index(fis.or_method), IMP_METHODS.index(fis.imp_method),
         AGG_METHODS.index(fis.agg_method), DEFUZZ_CODES[fis.defuzz_method], K]
     header[H_RULE_LEN] = rule_len
     header[[H_W_FIRE, H_W_ACT, H_W_TERMS, H_W_AGG, H_WORK]] = [w_fire, w_act, w_terms, w_agg, work_len]
-    header[[H_W_ROWS, H_W_LEVELS]] = [w_rows, w_levels]
+    header[H_W_LEVELS] = w_levels
     header[H_LEN] = HEADER + len(body)
     return np.concatenate([header, np.asarray(body, dtype=np.float64)])
 
@@ -145,65 +192,6 @@ def work_size(packed_or_fis) -> int:
 def packed_flags(work: np.ndarray) -> tuple[int, int]:
     """After :func:`evaluate_packed`: (number of clipped inputs, number of outputs where no rule fired)."""
     return int(work[W_NCLIP]), int(work[W_NNOFIRE])
-
-
-@njit(cache=True, inline="always")
-def _accumulate(packed, row, lev, work, base, k0, k1, imp_prod, agg):
-    """work[base + k] (+)= imp(lev, packed[row + k]) for k in k0..k1; one tight loop per method."""
-    if agg == 0:
-        if imp_prod:
-            for k in range(k0, k1 + 1):
-                u = lev * packed[row + k]
-                cur = work[base + k]
-                work[base + k] = u if u > cur else cur
-        else:
-            for k in range(k0, k1 + 1):
-                mu = packed[row + k]
-                u = lev if lev < mu else mu
-                cur = work[base + k]
-                work[base + k] = u if u > cur else cur
-    elif agg == 1:
-        if imp_prod:
-            for k in range(k0, k1 + 1):
-                work[base + k] = work[base + k] + lev * packed[row + k]
-        else:
-            for k in range(k0, k1 + 1):
-                mu = packed[row + k]
-                work[base + k] = work[base + k] + (lev if lev < mu else mu)
-    else:
-        for k in range(k0, k1 + 1):
-            mu = packed[row + k]
-            u = lev * mu if imp_prod else (lev if lev < mu else mu)
-            cur = work[base + k]
-            work[base + k] = cur + u - cur * u
-
-
-@njit(cache=True, inline="always")
-def _weighted_sums(packed, grid, work, base, k0, k1):
-    """(sum mu_k y_k, sum mu_k) over k0..k1, in four interleaved partial sums (order-free, fast)."""
-    s0 = s1 = s2 = s3 = 0.0
-    w0 = w1 = w2 = w3 = 0.0
-    k = k0
-    while k + 3 <= k1:
-        v0 = work[base + k]
-        v1 = work[base + k + 1]
-        v2 = work[base + k + 2]
-        v3 = work[base + k + 3]
-        s0 += v0 * packed[grid + k]
-        s1 += v1 * packed[grid + k + 1]
-        s2 += v2 * packed[grid + k + 2]
-        s3 += v3 * packed[grid + k + 3]
-        w0 += v0
-        w1 += v1
-        w2 += v2
-        w3 += v3
-        k += 4
-    while k <= k1:
-        v0 = work[base + k]
-        s0 += v0 * packed[grid + k]
-        w0 += v0
-        k += 1
-    return (s0 + s1) + (s2 + s3), (w0 + w1) + (w2 + w3)
 
 
 @njit(cache=True)
@@ -232,7 +220,6 @@ def evaluate_packed(packed, x, y, work):
     w_act = int(packed[H_W_ACT])
     w_terms = int(packed[H_W_TERMS])
     w_agg = int(packed[H_W_AGG])
-    w_rows = int(packed[H_W_ROWS])
     w_levels = int(packed[H_W_LEVELS])
 
     # Fuzzify the (clipped) inputs: grade and NOT-grade of every input MF.
@@ -252,37 +239,73 @@ def evaluate_packed(packed, x, y, work):
         gb = int(packed[rec + 4])
         for j in range(nmf):
             q = mo + MF_REC * j
-            g = mf_scalar(int(packed[q]), packed[q + 1], packed[q + 2], packed[q + 3], packed[q + 4], xi)
-            work[gb + j] = g
-            work[gb + nmf + j] = 1.0 - g
+            pa = packed[q + 1]
+            pb = packed[q + 2]
+            pc = packed[q + 3]
+            if packed[q] == TRIMF and pa < pb and pb < pc:
+                # mf_scalar's trimf, written out for the common case (the same expression).
+                rise = (xi - pa) / (pb - pa)
+                fall = (pc - xi) / (pc - pb)
+                grade = rise if rise < fall else fall
+                grade = grade if grade > 0.0 else 0.0
+            else:
+                grade = mf_scalar(int(packed[q]), pa, pb, pc, packed[q + 4], xi)
+            work[gb + j] = grade
+            work[gb + nmf + j] = 1.0 - grade
 
-    # Firing strengths; remember the rules that fired.
+    # Firing strengths of the rules that can fire (see the dispatch table in pack()): the
+    # always-visited list, then each group whose key grade is positive. The active list collects
+    # the rules that fired. (One loop body, written out: a helper function here would cost its
+    # array reference counting on every rule.)
+    gt = int(packed[H_OFF_GROUPS])
+    n_groups = int(packed[H_N_GROUPS])
     n_act = 0
-    for r in range(n_rules):
-        rec = off_r + rl * r
-        na = int(packed[rec + 2])
-        f = work[int(packed[rec + 3])]
-        if packed[rec + 1] == 1.0:
-            for a in range(1, na):
-                if f == 0.0:
-                    break
-                g = work[int(packed[rec + 3 + a])]
+    lst = int(packed[gt])
+    count = int(packed[gt + 1])
+    grp = 0
+    while True:
+        for q in range(count):
+            r = int(packed[lst + q])
+            rec = off_r + rl * r
+            na = int(packed[rec + 2])
+            f = work[int(packed[rec + 3])]
+            if na == 2 and packed[rec + 1] == 1.0 and not and_prod:
+                v = work[int(packed[rec + 4])]
+                f = v if v < f else f
+            elif packed[rec + 1] == 1.0:
                 if and_prod:
-                    f = f * g
-                elif g < f:
-                    f = g
-        else:
-            for a in range(1, na):
-                g = work[int(packed[rec + 3 + a])]
-                if or_probor:
-                    f = f + g - f * g
-                elif g > f:
-                    f = g
-        wr = packed[rec] * f
-        work[w_fire + r] = wr
-        if wr > 0.0:
+                    for a in range(1, na):
+                        f = f * work[int(packed[rec + 3 + a])]
+                else:
+                    for a in range(1, na):
+                        v = work[int(packed[rec + 3 + a])]
+                        f = v if v < f else f
+            elif or_probor:
+                for a in range(1, na):
+                    v = work[int(packed[rec + 3 + a])]
+                    f = f + v - f * v
+            else:
+                for a in range(1, na):
+                    v = work[int(packed[rec + 3 + a])]
+                    f = v if v > f else f
+            wr = packed[rec] * f
+            work[w_fire + r] = wr
             work[w_act + n_act] = r
-            n_act += 1
+            n_act += 1 if wr > 0.0 else 0
+        while grp < n_groups and work[int(packed[gt + 2 + 3 * grp])] <= 0.0:
+            grp += 1
+        if grp >= n_groups:
+            break
+        lst = int(packed[gt + 3 + 3 * grp])
+        count = int(packed[gt + 4 + 3 * grp])
+        grp += 1
+    for a in range(1, n_act):                       # insertion sort: few rules fire
+        v = work[w_act + a]
+        b = a - 1
+        while b >= 0 and work[w_act + b] > v:
+            work[w_act + b + 1] = work[w_act + b]
+            b -= 1
+        work[w_act + b + 1] = v
 
     n_nofire = 0
     for m in range(n_out):
@@ -322,51 +345,112 @@ def evaluate_packed(packed, x, y, work):
         grid = int(packed[orec + 3])
         tab = int(packed[orec + 4])
         sup = int(packed[orec + 5])
-        # The contributions to this output's set: (sampled-set row, level) pairs. With max
+        # The contributions to this output's set: (term row, level) pairs. With max
         # aggregation the rules naming the same term merge into one (their largest firing);
         # otherwise one per fired rule, in rule order (sum and probor depend on the order).
         n_c = 0
         kmin = K
         kmax = -1
-        if agg == 0:
-            for t in range(2 * nmf):
-                work[w_terms + t] = 0.0
-            for a in range(n_act):
-                r = int(work[w_act + a])
-                t = int(packed[cons + rl * r])
-                if t >= 0 and work[w_fire + r] > work[w_terms + t]:
-                    work[w_terms + t] = work[w_fire + r]
-            for t in range(2 * nmf):
-                if work[w_terms + t] > 0.0 and packed[sup + 2 * t + 1] >= 0.0:
-                    work[w_rows + n_c] = tab + K * t
-                    work[w_levels + n_c] = work[w_terms + t]
-                    n_c += 1
-                    kmin = min(kmin, int(packed[sup + 2 * t]))
-                    kmax = max(kmax, int(packed[sup + 2 * t + 1]))
-        else:
-            for a in range(n_act):
-                r = int(work[w_act + a])
-                t = int(packed[cons + rl * r])
-                if t >= 0 and packed[sup + 2 * t + 1] >= 0.0:
-                    work[w_rows + n_c] = tab + K * t
-                    work[w_levels + n_c] = work[w_fire + r]
-                    n_c += 1
-                    kmin = min(kmin, int(packed[sup + 2 * t]))
-                    kmax = max(kmax, int(packed[sup + 2 * t + 1]))
+        for a in range(n_act):
+            r = int(work[w_act + a])
+            t = int(packed[cons + rl * r])
+            if t < 0 or packed[sup + 2 * t + 1] < 0.0:
+                continue                     # no consequent for this output, or an empty set
+            wr = work[w_fire + r]
+            c = 0
+            if agg == 0:
+                while c < n_c and work[w_terms + c] != t:
+                    c += 1
+            else:
+                c = n_c
+            if c < n_c:
+                if wr > work[w_levels + c]:
+                    work[w_levels + c] = wr
+            else:
+                work[w_terms + n_c] = t
+                work[w_levels + n_c] = wr
+                n_c += 1
+                kmin = min(kmin, int(packed[sup + 2 * t]))
+                kmax = max(kmax, int(packed[sup + 2 * t + 1]))
 
         # Implication and aggregation into work[w_agg + k], contribution by contribution, over
         # each one's support only; then the sums the defuzzifier needs.
-        for k in range(kmin, kmax + 1):
-            work[w_agg + k] = 0.0
+        # (The sample loops are written out here, not in helpers: a helper taking arrays costs
+        # reference counting per call. They index with unsigned integers so that numba skips
+        # its negative-index wraparound and LLVM vectorizes them.)
+        ua = uint64(w_agg)
+        k = uint64(kmin)
+        end = uint64(kmax + 1)
+        while k < end:
+            work[ua + k] = 0.0
+            k += uint64(1)
         for c in range(n_c):
-            _accumulate(packed, int(work[w_rows + c]), work[w_levels + c], work, w_agg,
-                        int(packed[sup + 2 * ((int(work[w_rows + c]) - tab) // K)]),
-                        int(packed[sup + 2 * ((int(work[w_rows + c]) - tab) // K) + 1]), imp_prod, agg)
+            t = int(work[w_terms + c])
+            lev = work[w_levels + c]
+            ur = uint64(tab + K * t)
+            k = uint64(int(packed[sup + 2 * t]))
+            end = uint64(int(packed[sup + 2 * t + 1]) + 1)
+            if agg == 0 and not imp_prod:
+                while k < end:
+                    mu = packed[ur + k]
+                    u = lev if lev < mu else mu
+                    cur = work[ua + k]
+                    work[ua + k] = u if u > cur else cur
+                    k += uint64(1)
+            elif agg == 0:
+                while k < end:
+                    u = lev * packed[ur + k]
+                    cur = work[ua + k]
+                    work[ua + k] = u if u > cur else cur
+                    k += uint64(1)
+            elif agg == 1 and not imp_prod:
+                while k < end:
+                    mu = packed[ur + k]
+                    work[ua + k] = work[ua + k] + (lev if lev < mu else mu)
+                    k += uint64(1)
+            elif agg == 1:
+                while k < end:
+                    work[ua + k] = work[ua + k] + lev * packed[ur + k]
+                    k += uint64(1)
+            else:
+                while k < end:
+                    mu = packed[ur + k]
+                    u = lev * mu if imp_prod else (lev if lev < mu else mu)
+                    cur = work[ua + k]
+                    work[ua + k] = cur + u - cur * u
+                    k += uint64(1)
+
+        # The sums the defuzzifier needs; the centroid's in four interleaved partial sums.
         s = 0.0
         sw = 0.0
         peak = 0.0
         if dz == 0:
-            s, sw = _weighted_sums(packed, grid, work, w_agg, kmin, kmax)
+            s1 = s2 = s3 = 0.0
+            w1 = w2 = w3 = 0.0
+            ug = uint64(grid)
+            k = uint64(kmin)
+            end = uint64(kmax + 1)
+            while k + uint64(4) <= end:
+                v0 = work[ua + k]
+                v1 = work[ua + k + uint64(1)]
+                v2 = work[ua + k + uint64(2)]
+                v3 = work[ua + k + uint64(3)]
+                s += v0 * packed[ug + k]
+                s1 += v1 * packed[ug + k + uint64(1)]
+                s2 += v2 * packed[ug + k + uint64(2)]
+                s3 += v3 * packed[ug + k + uint64(3)]
+                sw += v0
+                w1 += v1
+                w2 += v2
+                w3 += v3
+                k += uint64(4)
+            while k < end:
+                v0 = work[ua + k]
+                s += v0 * packed[ug + k]
+                sw += v0
+                k += uint64(1)
+            s = (s + s1) + (s2 + s3)
+            sw = (sw + w1) + (w2 + w3)
         else:
             for k in range(kmin, kmax + 1):
                 v = work[w_agg + k]

@@ -72,13 +72,13 @@ def _smf(a, b, x):
         return 1.0 if x >= (a + b) / 2.0 else 0.0
     if x <= a:
         return 0.0
+    if x >= b:                  # first, as MATLAB's last assignment: (a+b)/2 may round to b
+        return 1.0
     if x <= (a + b) / 2.0:
         t = (x - a) / (b - a)
         return 2.0 * t * t
-    if x < b:
-        t = (x - b) / (b - a)
-        return 1.0 - 2.0 * t * t
-    return 1.0
+    t = (x - b) / (b - a)
+    return 1.0 - 2.0 * t * t
 
 
 @njit(cache=True)
@@ -87,13 +87,13 @@ def _zmf(a, b, x):
         return 1.0 if x <= (a + b) / 2.0 else 0.0
     if x <= a:
         return 1.0
+    if x >= b:                  # first, as MATLAB's last assignment: (a+b)/2 may round to b
+        return 0.0
     if x <= (a + b) / 2.0:
         t = (x - a) / (b - a)
         return 1.0 - 2.0 * t * t
-    if x < b:
-        t = (x - b) / (b - a)
-        return 2.0 * t * t
-    return 0.0
+    t = (x - b) / (b - a)
+    return 2.0 * t * t
 
 
 @njit(cache=True)
@@ -101,6 +101,13 @@ def mf_scalar(code, p0, p1, p2, p3, x):
     """The grade of ``x`` in the membership function of type ``code`` with parameters p0..p3."""
     if code == TRIMF:
         a, b, c = p0, p1, p2
+        if a < b < c:
+            # The piecewise definition, branch-free: min(rise, fall) clipped at 0 is exactly the
+            # rising or falling value inside (a, c), 1 at b and 0 outside.
+            rise = (x - a) / (b - a)
+            fall = (c - x) / (c - b)
+            y = rise if rise < fall else fall
+            return y if y > 0.0 else 0.0
         if x == b:
             return 1.0
         if x <= a or x >= c:
@@ -110,6 +117,13 @@ def mf_scalar(code, p0, p1, p2, p3, x):
         return (c - x) / (c - b)
     if code == TRAPMF:
         a, b, c, d = p0, p1, p2, p3
+        if a < b and c < d:
+            # min(rise capped at 1, fall) clipped at 0: the piecewise definition, branch-free.
+            rise = (x - a) / (b - a)
+            rise = rise if rise < 1.0 else 1.0
+            fall = (d - x) / (d - c)
+            y = rise if rise < fall else fall
+            return y if y > 0.0 else 0.0
         if x >= b:
             y1 = 1.0
         elif x < a:

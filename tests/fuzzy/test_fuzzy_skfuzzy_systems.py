@@ -1,0 +1,63 @@
+"""Whole Mamdani systems agree with scikit-fuzzy's control API within 1 % of the output range.
+
+scikit-fuzzy interpolates antecedent grades on each input's universe, inserts the cut points into
+the output universe and integrates the piecewise-linear set; MATLAB (and we) take the grades
+exactly and sum over the output samples. The two agree closely, not exactly: these tests bound
+the difference (the exact differences of the defuzzifiers are pinned in test_fuzzy_inference).
+"""
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import strategies as st
+
+from engines.fuzzy import read_fis, speed_controller, fuzzy_pid
+from engines.fuzzy.skfuzzy_ref import skfuzzy_evaluate, to_skfuzzy
+from fuzzy_strategies import input_batches, systems
+from test_fuzzy_inference import TIPPER
+
+# scikit-fuzzy 0.5 calls np.maximum with three positional arguments, which numpy deprecates.
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning:skfuzzy")
+
+
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(data=st.data())
+def test_random_mamdani_systems_agree_with_skfuzzy(data):
+    fis = data.draw(systems(kind="mamdani", gentle=True, allow_not_consequent=False, max_rules=6,
+                            methods={"imp": "min", "agg": "max", "defuzz": "centroid", "samples": 101}))
+    X = data.draw(input_batches(fis, n=3))
+    ours = fis.evaluate(X)
+    # Only outputs whose set is clearly non-empty: a faint firing (a grade of 1e-6) may exist in
+    # one system and not in the other, where antecedent grades are interpolated, and scikit-fuzzy
+    # divides a set's moment by max(area, eps), which flattens sets of tiny area towards 0.
+    peaks = np.array([[d.aggregate.max() for d in fis.evaluate_detailed(row).output_details] for row in X])
+    assume((peaks >= 0.05).any())
+    system = to_skfuzzy(fis)
+    for row, y, peak in zip(X, ours, peaks):
+        if not (peak >= 0.05).any():
+            continue
+        theirs = skfuzzy_evaluate(system, fis, row)
+        for m, var in enumerate(fis.outputs):
+            if peak[m] >= 0.05:
+                event("compared an output")
+                span = var.range[1] - var.range[0]
+                assert abs(y[m] - theirs[m]) <= 0.01 * span, (row, m, y[m], theirs[m])
+
+
+@pytest.mark.parametrize("build", [speed_controller, fuzzy_pid, lambda: read_fis(TIPPER)])
+def test_builtin_systems_agree_with_skfuzzy(build):
+    fis = build()
+    system = to_skfuzzy(fis)
+    rng = np.random.default_rng(7)
+    lo = np.array([v.range[0] for v in fis.inputs])
+    hi = np.array([v.range[1] for v in fis.inputs])
+    X = np.vstack([rng.uniform(lo, hi, (12, fis.n_inputs)), lo, hi, (lo + hi) / 2])
+    ours = fis.evaluate(X)
+    for row, y in zip(X, ours):
+        theirs = skfuzzy_evaluate(system, fis, row)
+        for m, var in enumerate(fis.outputs):
+            assert abs(y[m] - theirs[m]) <= 0.01 * (var.range[1] - var.range[0]), (row, m, y[m], theirs[m])
+
+
+def test_skfuzzy_bridge_refuses_what_skfuzzy_cannot_model():
+    with pytest.raises(ValueError, match="min implication and max"):
+        to_skfuzzy(speed_controller().replace(agg_method="sum"))
