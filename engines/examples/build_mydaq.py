@@ -50,7 +50,7 @@ def dc_motor_mydaq() -> VI:
                          PanelItem("omega_chart", (200.0, 20.0), (560.0, 270.0)),
                          PanelItem("v_chart", (200.0, 310.0), (560.0, 270.0))], size=(800.0, 600.0))
     per_volt = MANUAL.steady_speed(1.0)
-    return VI("DC motor driven by the myDAQ", (
+    vi = VI("DC motor driven by the myDAQ", (
         "The manual's myDAQ step 10: the 0-30 V regulated supply wired to AI0 (the simulated myDAQ's virtual "
         "bench, or a real myDAQ) is read by a DAQ Assistant (1 Sample (On Demand), ±10 V) and drives the DC "
         "motor's Vapp. The loop runs in real time (synchronize to timing source), reading AI0 once per chunk "
@@ -58,6 +58,8 @@ def dc_motor_mydaq() -> VI:
         f"{per_volt:.1f} rad/s per volt, {w_max:.0f} rad/s at the range's {RANGE:g} V. Above {RANGE:g} V the "
         "input clips at the range edge and the run warns of it; use a divider for the supply's upper half."),
         d, panel, REAL_TIME_LOOP)
+    vi.path = FOLDER / f"{NAME}.lpvi"  # subsystem paths resolve beside the example (not saved)
+    return vi
 
 
 def text() -> str:

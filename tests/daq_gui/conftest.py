@@ -1,0 +1,23 @@
+"""Fixtures for the DAQ GUI and hardware-in-the-loop tests: a fresh simulated myDAQ, a loopback cFP."""
+from __future__ import annotations
+
+import pytest
+
+from hardware.fieldpoint.server import FieldPointServer
+from hardware.sim.mydaq import SimulatedMyDAQ, forget_simulated_devices, simulated_device
+
+
+@pytest.fixture
+def mydaq() -> SimulatedMyDAQ:
+    forget_simulated_devices()
+    device = simulated_device("myDAQ1")
+    yield device
+    forget_simulated_devices()
+
+
+@pytest.fixture
+def fieldpoint_server() -> FieldPointServer:
+    """The simulated controller on 127.0.0.1 at a free port (port 0: the OS picks one)."""
+    server = FieldPointServer("AI-110,AO-210,DI-300,DO-400", host="127.0.0.1", port=0).start()
+    yield server
+    server.stop()
