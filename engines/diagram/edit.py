@@ -1,0 +1,427 @@
+"""Editing a VI's diagram as pure model operations (no Qt), so every edit is testable headless.
+
+The block-diagram editor (`widgets/diagram/editor.py`) calls only these functions on the one model;
+its undo commands snapshot the VI around each call (`snapshot` / `restore`).
+
+Rules kept here:
+- a wire always joins two endpoints; a wire whose end names no block (block id "") is a *dangling*
+  wire, drawn to its last routing point;
+- a wire that breaks a rule (output to output, input to input, two sources on one input, a port
+  the block does not have, a dangling end) is *broken*: `broken_wires` lists them, and
+  `remove_broken_wires` (Ctrl+B) deletes exactly those;
+- `create_subsystem` turns a selection into a Subsystem block whose ports are the wires that
+  crossed the selection's boundary, writing the sub-VI beside the parent.
+"""
+from __future__ import annotations
+
+import copy
+import json
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Iterable
+
+from engines.blocks import get_block_type
+from engines.diagram.flatten import resolve_subsystem, subsystem_ports
+from engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire
+
+FRAGMENT_FORMAT = "labpanel-diagram-fragment"
+MIME_TYPE = "application/x-labpanel-diagram"
+
+
+class EditError(ValueError):
+    """An edit that cannot be done; the message says why and what to do."""
+
+
+# -- snapshots (for undo) -----------------------------------------------------------------------------
+def snapshot(vi: VI) -> dict[str, Any]:
+    """The editable state of a VI (diagram and panel) as plain data."""
+    from engines.diagram.vifile import to_json
+
+    data = to_json(vi)
+    return copy.deepcopy({"diagram": data["diagram"], "panel": data["panel"], "name": vi.name})
+
+
+def restore(vi: VI, state: dict[str, Any]) -> None:
+    """Put a snapshot back into the same VI object (everyone holding the VI sees the change)."""
+    from engines.diagram.vifile import from_json, FORMAT, VERSION
+
+    other = from_json({"format": FORMAT, "version": VERSION, "name": state["name"],
+                       "diagram": copy.deepcopy(state["diagram"]), "panel": copy.deepcopy(state["panel"])})
+    vi.diagram.blocks[:] = other.diagram.blocks
+    vi.diagram.wires[:] = other.diagram.wires
+    vi.diagram.loop_bounds = other.diagram.loop_bounds
+    vi.panel.items[:] = other.panel.items
+    vi.panel.size = other.panel.size
+
+
+# -- ports ---------------------------------------------------------------------------------------------
+def ports(vi: VI, block: Block) -> tuple[list[str], list[str]]:
+    """(inputs, outputs) of a block; a subsystem's come from its VI; ([], []) when unknown or broken."""
+    kind = get_block_type(block.type)
+    if kind is None:
+        return [], []
+    if block.type == "Subsystem":
+        sub, _problem = resolve_subsystem(block, vi.folder)
+        return subsystem_ports(sub) if sub is not None else ([], [])
+    try:
+        params = kind.resolved(block.params)
+        return list(kind.inputs(params)), list(kind.outputs(params))
+    except Exception:  # bad parameters: the block still draws; the Error List says why
+        return [], []
+
+
+# -- blocks -------------------------------------------------------------------------------------------
+def _stem(block_type: str) -> str:
+    return {"Multiplication": "mul", "Summation": "sum", "Constant": "const", "Control": "control",
+            "Indicator": "indicator", "Chart": "chart", "Subsystem": "subsystem"}.get(block_type, block_type.lower())
+
+
+def add_block(vi: VI, block_type: str, position: tuple[float, float] = (100.0, 100.0),
+              params: dict[str, Any] | None = None, label: str = "", block_id: str | None = None) -> Block:
+    """Place a new block of a registered type; terminals (controls, indicators, charts) also get their
+    front-panel item, as a control is one object seen on both views."""
+    kind = get_block_type(block_type)
+    if kind is None:
+        raise EditError(f"there is no block type {block_type!r}; pick one from the palette")
+    d = vi.diagram
+    if block_id is None or d.block(block_id) is not None:
+        block_id = d.new_id(_stem(block_type))
+    block = Block(block_id, block_type, dict(params or {}), (float(position[0]), float(position[1])), label)
+    d.add(block)
+    if kind.panel_kind:
+        _add_panel_item(vi, block)
+    return block
+
+
+def _add_panel_item(vi: VI, block: Block) -> None:
+    if vi.panel.item(block.id) is not None:
+        return
+    kind = get_block_type(block.type)
+    chart = kind is not None and kind.panel_kind == "chart"
+    taken = [i for i in vi.panel.items]
+    y = max([i.position[1] + (i.size[1] if i.size else 50.0) for i in taken], default=0.0) + 20.0
+    vi.panel.items.append(PanelItem(block.id, (20.0, y), (560.0, 270.0) if chart else (160.0, 50.0)))
+
+
+def remove_blocks(vi: VI, block_ids: Iterable[str]) -> None:
+    """Delete blocks with the wires attached to them (and their panel items)."""
+    ids = set(block_ids)
+    d = vi.diagram
+    d.blocks[:] = [b for b in d.blocks if b.id not in ids]
+    d.wires[:] = [w for w in d.wires if w.source.block not in ids and w.target.block not in ids]
+    vi.panel.items[:] = [i for i in vi.panel.items if i.id not in ids]
+
+
+def move_blocks(vi: VI, positions: dict[str, tuple[float, float]]) -> None:
+    for block in vi.diagram.blocks:
+        if block.id in positions:
+            x, y = positions[block.id]
+            block.position = (float(x), float(y))
+
+
+def set_params(vi: VI, block_id: str, params: dict[str, Any], label: str | None = None) -> None:
+    """Replace a block's parameters (and label); wires to ports that no longer exist become broken."""
+    block = vi.diagram.block(block_id)
+    if block is None:
+        raise EditError(f"there is no block {block_id!r}")
+    block.params = copy.deepcopy(params)
+    if label is not None:
+        block.label = label
+
+
+# -- wires --------------------------------------------------------------------------------------------
+def connect(vi: VI, a: Endpoint, b: Endpoint, points: list[tuple[float, float]] | None = None) -> Wire:
+    """Wire two terminals, as a drag from one to the other: from an output to an input whichever end
+    the drag started at. Two outputs or two inputs still make a wire, drawn broken, as LabVIEW does."""
+    first_is_input = _is_input(vi, a)
+    second_is_output = _is_output(vi, b)
+    if first_is_input and second_is_output:
+        a, b = b, a
+    wire = Wire(a, b, list(points or []))
+    vi.diagram.wires.append(wire)
+    return wire
+
+
+def connect_dangling(vi: VI, start: Endpoint, end_point: tuple[float, float]) -> Wire:
+    """A wire dropped on empty diagram: it ends nowhere (broken), at that point."""
+    if _is_input(vi, start):
+        wire = Wire(Endpoint("", ""), start, [(float(end_point[0]), float(end_point[1]))])
+    else:
+        wire = Wire(start, Endpoint("", ""), [(float(end_point[0]), float(end_point[1]))])
+    vi.diagram.wires.append(wire)
+    return wire
+
+
+def _is_input(vi: VI, end: Endpoint) -> bool:
+    block = vi.diagram.block(end.block)
+    return block is not None and end.port in ports(vi, block)[0]
+
+
+def _is_output(vi: VI, end: Endpoint) -> bool:
+    block = vi.diagram.block(end.block)
+    return block is not None and end.port in ports(vi, block)[1]
+
+
+def disconnect(vi: VI, indices: Iterable[int]) -> None:
+    drop = set(indices)
+    vi.diagram.wires[:] = [w for k, w in enumerate(vi.diagram.wires) if k not in drop]
+
+
+def broken_wires(vi: VI) -> list[int]:
+    """Indices of the wires that break a rule: a dangling end, a port the block lacks, a wire from
+    an input or into an output, or a second source on an input (every wire into that input)."""
+    d = vi.diagram
+    port_cache: dict[str, tuple[list[str], list[str]]] = {}
+
+    def block_ports(block_id: str) -> tuple[list[str], list[str]] | None:
+        if block_id not in port_cache:
+            block = d.block(block_id)
+            if block is None:
+                return None
+            port_cache[block_id] = ports(vi, block)
+        return port_cache[block_id]
+
+    sources_of: dict[Endpoint, set[Endpoint]] = {}
+    for w in d.wires:
+        sources_of.setdefault(w.target, set()).add(w.source)
+    broken = []
+    for k, w in enumerate(d.wires):
+        src, dst = block_ports(w.source.block), block_ports(w.target.block)
+        if src is None or dst is None or w.source.port not in src[1] or w.target.port not in dst[0] \
+                or len(sources_of[w.target]) > 1:
+            broken.append(k)
+    return broken
+
+
+def remove_broken_wires(vi: VI) -> int:
+    """Ctrl+B: delete every broken wire; how many went."""
+    broken = broken_wires(vi)
+    disconnect(vi, broken)
+    return len(broken)
+
+
+# -- terminals created from a port (right-click > Create) ---------------------------------------------------
+def create_terminal(vi: VI, end: Endpoint, kind: str) -> Block:
+    """Create > Constant / Control / Indicator on a terminal: a new block wired to it, named after it."""
+    block = vi.diagram.block(end.block)
+    if block is None:
+        raise EditError(f"there is no block {end.block!r}")
+    inputs, outputs = ports(vi, block)
+    x, y = block.position
+    if end.port in inputs:
+        if kind not in ("Constant", "Control"):
+            raise EditError("an input terminal takes a constant or a control; an indicator shows an output")
+        params = {"value": 0.0} if kind == "Control" else {}
+        new = add_block(vi, kind, (x - 170.0, y), params, label=_unique_label(vi, end.port))
+        vi.diagram.wires.append(Wire(Endpoint(new.id, ports(vi, new)[1][0]), end))
+    elif end.port in outputs:
+        if kind != "Indicator":
+            raise EditError("an output terminal shows on an indicator; constants and controls feed inputs")
+        new = add_block(vi, kind, (x + 170.0, y), {}, label=_unique_label(vi, end.port))
+        vi.diagram.wires.append(Wire(end, Endpoint(new.id, "in")))
+    else:
+        raise EditError(f"{block.name} has no terminal {end.port!r}")
+    return new
+
+
+def _unique_label(vi: VI, name: str) -> str:
+    taken = {b.name for b in vi.diagram.blocks}
+    if name not in taken:
+        return name
+    n = 2
+    while f"{name} {n}" in taken:
+        n += 1
+    return f"{name} {n}"
+
+
+# -- copy and paste ----------------------------------------------------------------------------------------------
+def copy_fragment(vi: VI, block_ids: Iterable[str]) -> str:
+    """The selected blocks and the wires between them, as JSON text for the clipboard."""
+    from engines.diagram.vifile import _block_json, _wire_json
+
+    ids = set(block_ids)
+    blocks = [_block_json(b) for b in vi.diagram.blocks if b.id in ids]
+    wires = [_wire_json(w) for w in vi.diagram.wires if w.source.block in ids and w.target.block in ids]
+    return json.dumps({"format": FRAGMENT_FORMAT, "blocks": blocks, "wires": wires}, ensure_ascii=False)
+
+
+def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)) -> list[str]:
+    """Paste blocks copied by `copy_fragment` (new ids, shifted by `offset`); the new ids. Anything that
+    is not such a fragment raises EditError and changes nothing."""
+    from engines.diagram.vifile import VIFormatError, _Reader
+
+    try:
+        data = json.loads(text)
+    except (ValueError, RecursionError):
+        raise EditError("the clipboard holds no LabPanel blocks") from None
+    if not isinstance(data, dict) or data.get("format") != FRAGMENT_FORMAT:
+        raise EditError("the clipboard holds no LabPanel blocks")
+    reader = _Reader("clipboard")
+    try:
+        blocks = [reader.block(reader.obj(b, "blocks"), "blocks") for b in reader.lst(data.get("blocks"), "blocks")]
+        wires = [reader.wire(reader.obj(w, "wires"), "wires") for w in reader.lst(data.get("wires", []), "wires")]
+    except VIFormatError as exc:
+        raise EditError(f"the clipboard's blocks cannot be pasted: {exc}") from None
+    if any(get_block_type(b.type) is None for b in blocks):
+        raise EditError("the clipboard names a block type this LabPanel does not have")
+    renamed: dict[str, str] = {}
+    for b in blocks:
+        new = add_block(vi, b.type, (b.position[0] + offset[0], b.position[1] + offset[1]), b.params, b.label)
+        if new.type in ("Control", "Indicator", "Chart") and b.label:
+            new.label = _unique_label_except(vi, b.label, new.id)
+        renamed[b.id] = new.id
+    for w in wires:
+        if w.source.block in renamed and w.target.block in renamed:
+            vi.diagram.wires.append(Wire(Endpoint(renamed[w.source.block], w.source.port),
+                                         Endpoint(renamed[w.target.block], w.target.port),
+                                         [(x + offset[0], y + offset[1]) for x, y in w.points]))
+    return list(renamed.values())
+
+
+def _unique_label_except(vi: VI, name: str, own: str) -> str:
+    taken = {b.name for b in vi.diagram.blocks if b.id != own}
+    if name not in taken:
+        return name
+    n = 2
+    while f"{name} {n}" in taken:
+        n += 1
+    return f"{name} {n}"
+
+
+# -- Create Simulation Subsystem ---------------------------------------------------------------------------------
+@dataclass
+class SubsystemResult:
+    block: Block  # the new Subsystem block in the parent
+    sub_vi: VI  # the new sub-VI (already written to its path)
+    inputs: list[str]
+    outputs: list[str]
+
+
+def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[str], name: str = "",
+                     write: bool = True) -> SubsystemResult:
+    """Move the selected blocks into a new VI saved at `path` and put a Subsystem block in their place.
+
+    Wires that entered the selection become Controls of the sub-VI (one per outside source, named
+    after it), wires that left it become Indicators (one per inside source); the parent's wires are
+    re-attached to the new block's ports of those names. Controls and Indicators inside the
+    selection stay what they are, so they too are ports. The parent refers to the sub-VI by a path
+    relative to its own folder. Flattening gives the same diagram, so a run gives the same result.
+    """
+    from engines.diagram.vifile import save
+
+    ids = [b.id for b in vi.diagram.blocks if b.id in set(block_ids)]
+    if not ids:
+        raise EditError("select the blocks to put into the subsystem first (drag a box around them)")
+    inside = set(ids)
+    d = vi.diagram
+    path = Path(path)
+    sub_blocks = [copy.deepcopy(b) for b in d.blocks if b.id in inside]
+    xs = [b.position[0] for b in sub_blocks]
+    ys = [b.position[1] for b in sub_blocks]
+    left, top = min(xs), min(ys)
+    shift_x, shift_y = 200.0 - left, 80.0 - top  # inside the sub-VI's loop, right of the new controls
+    for b in sub_blocks:
+        b.position = (b.position[0] + shift_x, b.position[1] + shift_y)
+        if b.type == "Subsystem" and isinstance(b.params.get("path"), str) and b.params["path"]:
+            # nested: keep pointing at the same file from the sub-VI's folder
+            target = (vi.folder / b.params["path"]).resolve()
+            b.params["path"] = os.path.relpath(target, path.parent.resolve()).replace(os.sep, "/")
+    sub = VI(name=name or path.stem, diagram=Diagram(blocks=sub_blocks), simulation=copy.deepcopy(vi.simulation))
+    taken = {b.name for b in sub_blocks}
+
+    def fresh(label: str, suffix: str = "") -> str:
+        label = label.replace(".", " ").strip() or "signal"
+        out, n = label, 2
+        if out in taken and suffix:
+            out = f"{label} {suffix}"
+        while out in taken:
+            out, n = f"{label} {n}", n + 1
+        taken.add(out)
+        return out
+
+    def source_name(end: Endpoint) -> str:
+        block = d.block(end.block)
+        if block is None:
+            return end.port
+        outs = ports(vi, block)[1]
+        return block.name if len(outs) <= 1 else f"{block.name} {end.port}"
+
+    in_names: dict[Endpoint, str] = {}
+    out_names: dict[Endpoint, str] = {}
+    parent_wires: list[Wire] = []
+    sub_wires: list[Wire] = []
+    n_in = n_out = 0
+    for w in d.wires:
+        s_in, t_in = w.source.block in inside, w.target.block in inside
+        if s_in and t_in:
+            sub_wires.append(Wire(w.source, w.target, [(x + shift_x, y + shift_y) for x, y in w.points]))
+        elif t_in:  # entering: a control in the sub-VI
+            if w.source not in in_names:
+                label = fresh(source_name(w.source))
+                in_names[w.source] = label
+                cid = sub.diagram.new_id("in")
+                sub.diagram.add(Block(cid, "Control", {"value": 0.0}, (40.0, 80.0 + 70.0 * n_in), label))
+                n_in += 1
+            control = next(b for b in sub.diagram.blocks if b.type == "Control" and b.label == in_names[w.source])
+            sub_wires.append(Wire(Endpoint(control.id, "value"), w.target))
+        elif s_in:  # leaving: an indicator in the sub-VI
+            if w.source not in out_names:
+                label = fresh(source_name(w.source), "out")
+                out_names[w.source] = label
+                iid = sub.diagram.new_id("out")
+                right = max(b.position[0] for b in sub_blocks) + 180.0
+                sub.diagram.add(Block(iid, "Indicator", {}, (right, 80.0 + 70.0 * n_out), label))
+                n_out += 1
+                sub_wires.append(Wire(w.source, Endpoint(iid, "in")))
+        else:
+            parent_wires.append(w)
+    sub.diagram.wires = sub_wires
+    width = max(b.position[0] for b in sub.diagram.blocks) + 200.0
+    height = max(b.position[1] for b in sub.diagram.blocks) + 120.0
+    sub.diagram.loop_bounds = (20.0, 20.0, max(760.0, width), max(420.0, height))
+    y = 20.0
+    for b in sub.diagram.blocks:
+        kind = get_block_type(b.type)
+        if kind is not None and kind.panel_kind:
+            chart = kind.panel_kind == "chart"
+            sub.panel.items.append(PanelItem(b.id, (20.0 if not chart else 200.0, y),
+                                             (560.0, 270.0) if chart else (160.0, 50.0)))
+            y += 290.0 if chart else 70.0
+    if write:
+        save(sub, path)
+    else:
+        sub.path = path.resolve()
+    # the parent: the Subsystem block in place of the selection
+    rel = os.path.relpath(path.resolve(), vi.folder.resolve()).replace(os.sep, "/")
+    block = Block(d.new_id("subsystem"), "Subsystem", {"path": rel}, (left, top), name or path.stem)
+    vi.panel.items[:] = [i for i in vi.panel.items if i.id not in inside]
+    d.blocks[:] = [b for b in d.blocks if b.id not in inside]
+    d.blocks.append(block)
+    for w in d.wires:
+        s_in, t_in = w.source.block in inside, w.target.block in inside
+        if t_in and not s_in:
+            wire = Wire(w.source, Endpoint(block.id, in_names[w.source]))
+            if not any(p.source == wire.source and p.target == wire.target for p in parent_wires):
+                parent_wires.append(wire)
+        elif s_in and not t_in:
+            parent_wires.append(Wire(Endpoint(block.id, out_names[w.source]), w.target))
+    d.wires[:] = parent_wires
+    inputs, outputs = subsystem_ports(sub)
+    return SubsystemResult(block, sub, inputs, outputs)
+
+
+def subsystem_path_for(vi: VI, stem: str = "subsystem") -> Path:
+    """A free file name beside the VI for a new subsystem: '<vi> subsystem N.lpvi'."""
+    base = vi.path.stem if vi.path else vi.name
+    n = 1
+    while True:
+        candidate = vi.folder / f"{base} {stem} {n}.lpvi"
+        if not candidate.exists():
+            return candidate
+        n += 1
+
+
+__all__ = ["EditError", "MIME_TYPE", "SubsystemResult", "add_block", "broken_wires", "connect", "connect_dangling",
+           "copy_fragment", "create_subsystem", "create_terminal", "disconnect", "move_blocks", "paste_fragment",
+           "ports", "remove_blocks", "remove_broken_wires", "restore", "set_params", "snapshot", "subsystem_path_for"]
