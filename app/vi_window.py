@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMessageBox, QS
 from app.front_panel import STORED_CHART_KEYS, FrontPanel
 from app.icons import icon
 from app.run_worker import RunOutcome, RunThread
+from app.tuning import attach_tuning
 from engines.blocks import get_block_type
 from engines.diagram import VI, DiagramError, load, save, validate
 from engines.examples import FOLDER as EXAMPLES_FOLDER
@@ -58,6 +59,7 @@ class VIController(QObject):
         self._make_actions()
         self.panel_window = FrontPanelWindow(self)
         self.diagram_window = BlockDiagramWindow(self)
+        self.tuning = attach_tuning(self)  # the PID Tuning dock, for a VI with Kp, Ki, Kd
         self.recheck()
         self._update_titles()
 
@@ -393,6 +395,8 @@ class VIController(QObject):
             thread.wait(ABORT_WAIT_MS)
         if self.error_list is not None:
             self.error_list.close()
+        if self.tuning is not None:
+            self.tuning.close()
         self.diagram_window.hide()
         self.closed.emit()
         return True

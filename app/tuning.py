@@ -1,0 +1,387 @@
+"""PID tuning on the front panel: Kp, Ki, Kd sliders that re-simulate the VI on every move.
+
+Step 9 of the manual: "check the system response by giving various values of the controller
+gains". Every block with Kp, Ki and Kd parameters (PID, Fuzzy PID) gets three slides (each with
+its digital display for typed entry) in a "PID Tuning" dock of the front panel window. A move
+re-runs the whole VI on a worker thread, the charts show the new response over a faded copy of
+the previous one, and a table gives the step-response metrics of both.
+
+    worker = TuneWorker(vi)                 # compiles once, on its own thread
+    worker.ready.connect(...)               # TuneRun(seq, values, result, metrics, error)
+    worker.request({"pid.Kp": 0.2})         # latest request wins; moves in between are skipped
+
+The simulation stays compiled: a request only changes parameter values (`Simulation.set`), so a
+re-run of the PID VI costs about a millisecond. While the VI runs normally the slides change
+the running simulation live instead.
+"""
+from __future__ import annotations
+
+import copy
+import math
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import QThread, Qt, Signal
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (QDockWidget, QGroupBox, QHeaderView, QLabel, QTableWidget, QTableWidgetItem,
+                               QVBoxLayout, QWidget)
+
+from engines.analysis import metrics_table
+from engines.blocks import get_block_type
+from engines.diagram import VI, Block
+from widgets.panel import SliderControl
+from widgets.style import plot_colour
+
+GAINS = ("Kp", "Ki", "Kd")
+# Slide ranges for a gain that is zero in the VI (for a non-zero gain: 0 to a round number >= 3x it).
+ZERO_GAIN_RANGE = {"Kp": 1.0, "Ki": 100.0, "Kd": 0.001}
+SLIDER_POSITIONS = 200
+# The metrics the table shows, by the start of their label in StepMetrics.as_dict().
+SHOWN_METRICS = ("Rise time", "Overshoot", "Settling time", "Steady-state error (", "IAE")
+GHOST_ALPHA = 80  # the previous response, drawn behind the new one
+
+
+def tunable_blocks(vi: VI) -> list[Block]:
+    """Top-level blocks whose parameters include Kp, Ki and Kd (the PID and Fuzzy PID blocks)."""
+    found = []
+    for block in vi.diagram.blocks:
+        kind = get_block_type(block.type)
+        if kind is None:
+            continue
+        names = {p.name for p in kind.params}
+        if all(g in names for g in GAINS):
+            found.append(block)
+    return found
+
+
+def slider_range(value: float, gain: str) -> tuple[float, float]:
+    """0 to the smallest 1, 2 or 5 x 10^k at least three times the gain (negative gains mirrored)."""
+    if value == 0 or not math.isfinite(value):
+        return 0.0, ZERO_GAIN_RANGE.get(gain, 1.0)
+    target = 3 * abs(value)
+    exponent = math.floor(math.log10(target))
+    for step in (1, 2, 5, 10):
+        upper = step * 10.0 ** exponent
+        if upper >= target * (1 - 1e-12):
+            break
+    upper = float(f"{upper:.12g}")
+    return (0.0, upper) if value > 0 else (-upper, 0.0)
+
+
+@dataclass
+class TuneRun:
+    """One re-simulation: the values it ran with, its result and metrics, or why it failed."""
+
+    seq: int
+    values: dict[str, float]
+    result: Any = None  # engines.sim.run.Result
+    metrics: dict = field(default_factory=dict)  # trace name -> StepMetrics
+    error: str = ""
+    seconds: float = 0.0
+
+
+class TuneWorker(QThread):
+    """Re-simulates a VI with new values, latest request first; the Simulation stays compiled."""
+
+    ready = Signal(object)  # TuneRun
+    compiling = Signal()
+
+    def __init__(self, vi: VI, values: dict[str, float] | None = None, parent=None):
+        super().__init__(parent)
+        self.vi = copy.deepcopy(vi)
+        self.vi.path = vi.path  # subsystems and .fis files are found beside the VI
+        self.base_values = dict(values or {})
+        self._cond = threading.Condition()
+        self._pending: dict[str, float] | None = None
+        self._seq = 0
+        self._stop = False
+        self.simulation = None
+        self._applied: dict[str, float] = {}
+
+    # -- from the GUI thread ----------------------------------------------------------------------
+    def request(self, values: dict[str, float]) -> int:
+        """Ask for a run with these values (merged over the previous ones); returns its number."""
+        with self._cond:
+            self._seq += 1
+            merged = dict(self._pending or {})
+            merged.update(values)
+            self._pending = merged
+            self._cond.notify()
+            return self._seq
+
+    def stop(self) -> None:
+        with self._cond:
+            self._stop = True
+            self._cond.notify()
+
+    # -- on this thread ---------------------------------------------------------------------------
+    def run(self) -> None:
+        while True:
+            with self._cond:
+                while self._pending is None and not self._stop:
+                    self._cond.wait()
+                if self._stop:
+                    return
+                values, self._pending, seq = self._pending, None, self._seq
+            self.ready.emit(self._simulate(seq, values))
+
+    def _simulate(self, seq: int, values: dict[str, float]) -> TuneRun:
+        from engines.analysis.vi_metrics import result_metrics
+        from engines.sim.run import Simulation, SimulationError
+
+        started = time.perf_counter()
+        run = TuneRun(seq, dict(values))
+        try:
+            if self.simulation is None:
+                self.compiling.emit()
+                merged = dict(self.base_values, **values)
+                self.simulation = Simulation(self.vi, values=merged)
+                self._applied = dict(merged)
+            else:
+                for name, value in values.items():
+                    if self._applied.get(name) != value:
+                        self.simulation.set(name, value)
+                        self._applied[name] = value
+            run.values = dict(self._applied)
+            run.result = self.simulation.run()
+        except SimulationError as exc:
+            run.error = str(exc)
+        except Exception as exc:  # an engine fault: say so on the panel, never as a traceback
+            run.error = f"the re-simulation stopped on an internal error ({type(exc).__name__}: {exc})"
+        else:
+            try:
+                run.metrics = result_metrics(run.result)
+            except ValueError as exc:
+                run.error = f"no metrics: {exc}"
+        run.seconds = time.perf_counter() - started
+        return run
+
+
+def shown_metrics(columns: dict[str, Any]) -> list[list[str]]:
+    """The table's rows: header, then [metric, value per column] for the SHOWN_METRICS."""
+    table = metrics_table(columns)
+    return [table[0]] + [row for row in table[1:] if row[0].startswith(SHOWN_METRICS)]
+
+
+class TuningPanel(QWidget):
+    """The slides of every tunable block, the metrics table and a status line."""
+
+    gainChanged = Signal(str, float)  # "block id.gain", value
+
+    def __init__(self, vi: VI, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.setObjectName("PID Tuning")
+        self.setMinimumWidth(430)  # the scales' numbers and the metrics table's two columns fit
+        self.vi = vi
+        self.sliders: dict[str, SliderControl] = {}
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(6, 6, 6, 6)
+        blocks = tunable_blocks(vi)
+        for block in blocks:
+            kind = get_block_type(block.type)
+            params = kind.resolved(block.params)
+            box = QGroupBox(block.name, self)
+            box.setObjectName(f"{block.name} gains")
+            box_layout = QVBoxLayout(box)
+            for gain in GAINS:
+                value = float(params[gain])
+                lo, hi = slider_range(value, gain)
+                label = gain if len(blocks) == 1 else f"{block.name} {gain}"
+                spec = kind.param(gain)
+                tip = (f"{block.name} {gain}: {spec.description}" + (f" ({spec.unit})" if spec.unit else "") +
+                       ". Drag or type a value: the VI is simulated again and the previous response fades.")
+                slider = SliderControl(label, value, spec.unit, lo, hi, (hi - lo) / SLIDER_POSITIONS,
+                                       orientation="horizontal", tooltip=tip, parent=box)
+                slider.setToolTip(tip)
+                key = f"{block.id}.{gain}"
+                slider.valueChanged.connect(lambda v, key=key: self.gainChanged.emit(key, float(v)))
+                self.sliders[key] = slider
+                box_layout.addWidget(slider)
+            layout.addWidget(box)
+        self.table = QTableWidget(0, 3, self)
+        self.table.setObjectName("tuning metrics")
+        self.table.setToolTip("Step-response metrics of the trace that follows the Setpoint: the response "
+                              "drawn now and the faded one before it.")
+        self.table.verticalHeader().hide()
+        self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        self.table.horizontalHeader().setStretchLastSection(True)
+        self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self.table.setMinimumHeight(180)
+        layout.addWidget(self.table)
+        self.status = QLabel("Move a slide to simulate the VI with that gain.", self)
+        self.status.setObjectName("tuning status")
+        self.status.setWordWrap(True)
+        layout.addWidget(self.status)
+        layout.addStretch(1)
+
+    def values(self) -> dict[str, float]:
+        return {key: float(slider.value()) for key, slider in self.sliders.items()}
+
+    def show_metrics(self, now: dict, before: dict | None) -> list[list[str]]:
+        """Fill the table from {trace: StepMetrics} of the new run and the previous one."""
+        columns: dict[str, Any] = {}
+        for trace, m in now.items():
+            columns[f"{trace} now" if len(now) > 1 else "Now"] = m
+        for trace, m in (before or {}).items():
+            if trace in now and now[trace].as_dict().keys() == m.as_dict().keys():
+                columns[f"{trace} before" if len(now) > 1 else "Before"] = m
+        rows = shown_metrics(columns) if columns else [["Metric"]]
+        self.table.setColumnCount(len(rows[0]))
+        self.table.setHorizontalHeaderLabels(rows[0])
+        self.table.setRowCount(len(rows) - 1)
+        for r, row in enumerate(rows[1:]):
+            for c, text in enumerate(row):
+                item = QTableWidgetItem(text)
+                if c:
+                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+                self.table.setItem(r, c, item)
+        return rows
+
+    def table_rows(self) -> list[list[str]]:
+        header = [self.table.horizontalHeaderItem(c).text() for c in range(self.table.columnCount())]
+        body = [[self.table.item(r, c).text() for c in range(self.table.columnCount())]
+                for r in range(self.table.rowCount())]
+        return [header] + body
+
+
+class Tuning:
+    """Ties a VI controller's front panel to a TuningPanel and its worker."""
+
+    def __init__(self, controller):
+        self.controller = controller
+        window = controller.panel_window
+        self.panel = window.panel
+        self.widget = TuningPanel(controller.vi)
+        self.dock = QDockWidget("PID Tuning", window)
+        self.dock.setObjectName("PID Tuning dock")
+        self.dock.setWidget(self.widget)
+        self.dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetClosable |
+                              QDockWidget.DockWidgetFeature.DockWidgetMovable)
+        window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
+        self.worker: TuneWorker | None = None
+        self.ghosts: dict[str, list[pg.PlotDataItem]] = {}
+        self.last: TuneRun | None = None
+        self.drawn_seq = 0
+        self.requested_seq = 0
+        self.requested_at: dict[int, float] = {}
+        self.latency: list[float] = []  # request to redrawn response, seconds (for the benchmark)
+        self.active = False  # a tuning response is on the charts: panel changes re-simulate too
+        self.widget.gainChanged.connect(self.gain_changed)
+        self.panel.controlChanged.connect(self.control_changed)
+        controller.runStarted.connect(self.clear_ghosts)
+
+    # -- requests ---------------------------------------------------------------------------------------
+    def _worker(self) -> TuneWorker:
+        if self.worker is None:
+            self.worker = TuneWorker(self.controller.vi, self.panel.values())
+            self.worker.ready.connect(self.show_run)
+            self.worker.compiling.connect(lambda: self.widget.status.setText("Compiling the model (the first time)..."))
+            self.worker.start()
+        return self.worker
+
+    def gain_changed(self, key: str, value: float) -> None:
+        block_id, gain = key.rsplit(".", 1)
+        block = self.controller.vi.diagram.block(block_id)
+        if block is not None and block.params.get(gain) != value:
+            block.params[gain] = value  # Run and Save use the tuned gain
+            self.controller.set_modified()
+        if self.controller.running:
+            self.controller.thread.set_value(key, value)  # the running simulation takes it live
+            return
+        self.request({key: value})
+
+    def control_changed(self, block_id: str, value: float) -> None:
+        if self.active and not self.controller.running:
+            self.request({block_id: value})
+
+    def request(self, values: dict[str, float] | None = None) -> int:
+        """Re-simulate with the slides' gains, the panel's controls and these values."""
+        merged = dict(self.panel.values())
+        merged.update(self.widget.values())
+        merged.update(values or {})
+        seq = self._worker().request(merged)
+        self.requested_seq = seq
+        self.requested_at[seq] = time.perf_counter()
+        return seq
+
+    # -- results ------------------------------------------------------------------------------------------
+    def show_run(self, run: TuneRun) -> None:
+        asked = self.requested_at.pop(run.seq, None)
+        for old in [s for s in self.requested_at if s < run.seq]:
+            self.requested_at.pop(old)  # coalesced into this one
+        if self.controller.running:
+            return  # a normal run owns the charts now
+        if run.error:
+            self.widget.status.setText(f"Could not simulate: {run.error}")
+            return
+        result = run.result
+        previous_metrics = self.last.metrics if self.last is not None else None
+        for block_id, chart in self.panel.charts.items():
+            if not all(trace in result.signals for trace in chart.traces):
+                continue
+            t_old, ys_old = chart.data()
+            self._set_ghost(block_id, chart, t_old, ys_old)
+            chart.set_data(result.t, np.column_stack([result.signals[trace] for trace in chart.traces]))
+            chart.refresh()
+        for indicator in self.panel.indicators.values():
+            signal = result.signals.get(indicator.objectName())
+            if signal is not None and signal.size:
+                indicator.setValue(float(signal[-1]))
+        self.widget.show_metrics(run.metrics, previous_metrics)
+        self.last = run
+        self.drawn_seq = run.seq
+        self.active = True
+        if asked is not None:
+            self.latency.append(time.perf_counter() - asked)
+        gains = ", ".join(f"{k.split('.', 1)[1] if len(self.widget.sliders) == 3 else k} = {v:.4g}"
+                          for k, v in run.values.items() if k in self.widget.sliders)
+        self.widget.status.setText(f"Simulated {gains} in {run.seconds * 1000:.1f} ms; the faded traces are "
+                                   "the response before.")
+
+    def _set_ghost(self, block_id: str, chart, t: np.ndarray, ys: np.ndarray) -> None:
+        ghosts = self.ghosts.get(block_id)
+        if ghosts is None:
+            ghosts = []
+            for index, _ in enumerate(chart.traces):
+                colour = QColor(plot_colour(index))
+                colour.setAlpha(GHOST_ALPHA)
+                item = pg.PlotDataItem(pen=pg.mkPen(colour, width=2), connect="finite")
+                item.setClipToView(True)
+                item.setDownsampling(auto=True, method="peak")
+                item.setZValue(-5)
+                chart.plot_item.addItem(item)
+                ghosts.append(item)
+            self.ghosts[block_id] = ghosts
+        for k, item in enumerate(ghosts):
+            item.setData(t, ys[:, k] if ys.size else np.empty(0))
+
+    def ghost_data(self, block_id: str) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The faded previous response on a chart: (t, y) per trace."""
+        out = []
+        for item in self.ghosts.get(block_id, []):
+            x, y = item.xData, item.yData
+            out.append((np.empty(0) if x is None else x, np.empty(0) if y is None else y))
+        return out
+
+    def clear_ghosts(self) -> None:
+        for ghosts in self.ghosts.values():
+            for item in ghosts:
+                item.setData([], [])
+        self.active = False
+
+    def close(self) -> None:
+        if self.worker is not None:
+            self.worker.stop()
+            self.worker.wait(5000)
+            self.worker = None
+
+
+def attach_tuning(controller) -> Tuning | None:
+    """Give a VI's front panel window the PID Tuning dock when the VI has a tunable block."""
+    if not tunable_blocks(controller.vi):
+        return None
+    return Tuning(controller)
