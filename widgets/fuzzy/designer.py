@@ -1,0 +1,196 @@
+"""The Fuzzy Logic Designer window (MATLAB's ``fuzzy``): FIS, MFs, rules, rule viewer, surface.
+
+    from widgets.fuzzy import FuzzyDesigner
+    designer = FuzzyDesigner("speed_controller.fis")    # or FuzzyDesigner() for a new system
+    designer.show()
+    designer.export_to_block(vi, "flc", simulation)      # hand the system over to a block
+
+``export_targets`` (a callable returning ``[(title, VI, Simulation or None)]``) lets the app offer
+its open VIs in "Export to block"; a .lpvi file can always be chosen there.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import Signal
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import QFileDialog, QMainWindow, QMessageBox, QTabWidget
+
+from engines.fuzzy import FIS, FISError
+from widgets.fuzzy.document import FISDocument
+from widgets.fuzzy.fis_editor import FISEditor
+from widgets.fuzzy.handover import HandOver, HandOverError, hand_over
+from widgets.fuzzy.mf_editor import MFEditor
+from widgets.fuzzy.rule_editor import RuleEditor
+from widgets.fuzzy.rule_viewer import RuleViewer
+from widgets.fuzzy.surface_viewer import SurfaceViewer
+from widgets.style import apply_panel_style
+
+TABS = ("FIS", "Membership functions", "Rules", "Rule viewer", "Surface")
+
+
+class FuzzyDesigner(QMainWindow):
+    exported = Signal(object)     # the HandOver of each export
+
+    def __init__(self, source: FIS | str | Path | None = None, *, export_targets=None, parent=None) -> None:
+        super().__init__(parent)
+        self.setObjectName("Fuzzy Logic Designer")
+        self.export_targets = export_targets or (lambda: [])
+        self.last_error = ""
+        self.doc = FISDocument(source if isinstance(source, FIS) else None)
+        self.fis_editor = FISEditor(self.doc)
+        self.mf_editor = MFEditor(self.doc)
+        self.rule_editor = RuleEditor(self.doc)
+        self.rule_viewer = RuleViewer(self.doc)
+        self.surface = SurfaceViewer(self.doc)
+        self.tabs = QTabWidget(objectName="Designer tabs")
+        for title, w in zip(TABS, (self.fis_editor, self.mf_editor, self.rule_editor, self.rule_viewer, self.surface)):
+            self.tabs.addTab(w, title)
+        self.setCentralWidget(self.tabs)
+        apply_panel_style(self)
+        self.fis_editor.variable_chosen.connect(self._edit_variable)
+        self._actions()
+        self.doc.dirty_changed.connect(lambda _d: self._title())
+        self.doc.path_changed.connect(lambda _p: self._title())
+        self.doc.changed.connect(lambda _w: self._title())
+        self.resize(1100, 760)
+        self._title()
+        if isinstance(source, (str, Path)):
+            self.open_file(source)
+
+    @property
+    def fis(self) -> FIS:
+        return self.doc.fis
+
+    # -- window --------------------------------------------------------------------------------
+    def _actions(self) -> None:
+        menu = self.menuBar().addMenu("&File")
+        self.actions: dict[str, QAction] = {}
+        for text, key, slot in (("New", QKeySequence.StandardKey.New, self.new_system),
+                                ("Open…", QKeySequence.StandardKey.Open, self.ask_open),
+                                ("Save", QKeySequence.StandardKey.Save, self.save),
+                                ("Save As…", QKeySequence("Ctrl+Shift+S"), self.save_as),
+                                ("Export to block…", QKeySequence("Ctrl+Shift+E"), self.ask_export),
+                                ("Close", QKeySequence.StandardKey.Close, self.close)):
+            self.actions[text] = self._action(menu, text, key, slot)
+        edit = self.menuBar().addMenu("&Edit")
+        self.actions["Undo"] = self._action(edit, "Undo", QKeySequence("Ctrl+Z"), self.doc.undo)
+        self.actions["Redo"] = self._action(edit, "Redo", QKeySequence("Ctrl+Shift+Z"), self.doc.redo)
+        view = self.menuBar().addMenu("&View")
+        for k, title in enumerate(TABS):
+            self._action(view, title, QKeySequence(f"Ctrl+{k + 1}"), lambda _=False, k=k: self.tabs.setCurrentIndex(k))
+
+    def _action(self, menu, text, key, slot) -> QAction:
+        action = QAction(text, self)
+        action.setShortcut(key)
+        action.triggered.connect(lambda _=False: slot())
+        menu.addAction(action)
+        self.addAction(action)
+        return action
+
+    def _title(self) -> None:
+        path = self.doc.path.name if self.doc.path else "not saved"
+        self.setWindowTitle(f"Fuzzy Logic Designer: {self.doc.fis.name} ({path}){' *' if self.doc.dirty else ''}")
+
+    def _edit_variable(self, kind: str, index: int) -> None:
+        self.mf_editor.select(kind, index)
+        self.tabs.setCurrentWidget(self.mf_editor)
+
+    def show_error(self, title: str, text: str) -> None:
+        """A message box (window-modal, not blocking) and the status bar: one readable line, no traceback."""
+        self.last_error = text
+        self.statusBar().showMessage(text, 15000)
+        box = QMessageBox(QMessageBox.Icon.Warning, title, text, QMessageBox.StandardButton.Ok, self)
+        box.setObjectName("Designer error")
+        box.open()
+
+    # -- files ---------------------------------------------------------------------------------
+    def confirm_discard(self) -> bool:
+        """If there are unsaved edits, ask Save / Discard / Cancel; True when it is fine to go on."""
+        if not self.doc.dirty:
+            return True
+        answer = QMessageBox.question(
+            self, "Unsaved changes", f"Save the changes to '{self.doc.fis.name}' before closing?",
+            QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Discard | QMessageBox.StandardButton.Cancel,
+            QMessageBox.StandardButton.Save)
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save()
+        return answer == QMessageBox.StandardButton.Discard
+
+    def closeEvent(self, event) -> None:
+        if self.confirm_discard():
+            event.accept()
+        else:
+            event.ignore()
+
+    def new_system(self) -> None:
+        if self.confirm_discard():
+            self.doc.new()
+
+    def open_file(self, path: str | Path) -> bool:
+        try:
+            self.doc.load(path)
+        except FISError as exc:
+            self.show_error("Cannot open the FIS", str(exc))
+            return False
+        self.statusBar().showMessage(f"opened {path}", 5000)
+        return True
+
+    def ask_open(self) -> None:
+        if not self.confirm_discard():
+            return
+        path, _ = QFileDialog.getOpenFileName(self, "Open FIS", "", "Fuzzy inference system (*.fis)")
+        if path:
+            self.open_file(path)
+
+    def save(self) -> bool:
+        if self.doc.path is None:
+            return self.save_as()
+        return self.save_to(self.doc.path)
+
+    def save_as(self) -> bool:
+        path, _ = QFileDialog.getSaveFileName(self, "Save FIS", f"{self.doc.fis.name}.fis",
+                                              "Fuzzy inference system (*.fis)")
+        return self.save_to(path) if path else False
+
+    def save_to(self, path: str | Path) -> bool:
+        try:
+            target = self.doc.save(path)
+        except FISError as exc:
+            self.show_error("Cannot save the FIS", str(exc))
+            return False
+        self.statusBar().showMessage(f"saved {target}", 5000)
+        return True
+
+    # -- hand-over -----------------------------------------------------------------------------
+    def export_to_block(self, vi, block_id: str, simulation=None) -> HandOver | None:
+        """Attach the current system to block ``block_id`` of ``vi`` (and its running simulation)."""
+        try:
+            result = hand_over(self.doc.fis, vi, block_id, simulation)
+        except (HandOverError, FISError) as exc:
+            self.show_error("Cannot export to the block", str(exc))
+            return None
+        except Exception as exc:  # the model failed to recompile: say so, no traceback
+            self.show_error("Cannot export to the block", f"the model could not be rebuilt: {exc}")
+            return None
+        self.statusBar().showMessage(result.message, 10000)
+        self.exported.emit(result)
+        return result
+
+    def ask_export(self) -> None:
+        from widgets.fuzzy.export_dialog import ExportDialog
+
+        dialog = ExportDialog(self.export_targets(), self)
+        if dialog.exec() != ExportDialog.DialogCode.Accepted:
+            return
+        vi, block_id, sim, from_file = dialog.choice()
+        result = self.export_to_block(vi, block_id, sim)
+        if result is not None and from_file and vi.path is not None:
+            from engines.diagram import save
+
+            try:
+                save(vi, vi.path)
+            except Exception as exc:
+                self.show_error("Cannot save the VI", f"{vi.path}: {exc}")
+                return
+            self.statusBar().showMessage(f"{result.message}; saved {vi.path}", 10000)

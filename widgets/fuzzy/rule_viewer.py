@@ -1,0 +1,243 @@
+"""Rule viewer: input sliders; per rule, the fuzzified antecedents, the firing strength and the
+implied output set; the aggregate set and the defuzzified value, as MATLAB's ruleview shows them.
+
+Rules are stacked top to bottom (rule 1 on top) in one plot per variable, which keeps a 49-rule
+system quick to redraw while a slider moves.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit, QSlider, QVBoxLayout, QWidget
+
+from engines.fuzzy import FIS, FISError, evaluate_mf
+from engines.fuzzy.model import Inference
+from widgets.fuzzy.document import FISDocument
+
+STEPS = 1000
+ROW = 1.25          # vertical spacing of stacked rules
+N_X = 201
+FIRE_BRUSH = (255, 220, 0, 200)
+IMPLIED_BRUSH = (60, 110, 255, 170)
+
+
+def _grades(mf, x):
+    if mf.type in ("constant", "linear"):
+        return np.zeros_like(x)
+    return evaluate_mf(mf.type, x, mf.params)
+
+
+class RuleViewer(QWidget):
+    evaluated = Signal(object)   # the Inference of the current slider values
+
+    def __init__(self, doc: FISDocument, parent=None) -> None:
+        super().__init__(parent)
+        self.doc = doc
+        self.values: list[float] = []
+        self.inference: Inference | None = None
+        self.sliders: list[QSlider] = []
+        self.value_edits: list[QLineEdit] = []
+        self.controls = QGridLayout()
+        self.output_label = QLabel(objectName="Rule viewer outputs")
+        self.output_label.setStyleSheet("font-weight: bold;")
+        self.plots = pg.GraphicsLayoutWidget()
+        self.plots.setObjectName("Rule plots")
+        self.plots.setBackground("#ffffff")
+        layout = QVBoxLayout(self)
+        layout.addLayout(self.controls)
+        layout.addWidget(self.output_label)
+        layout.addWidget(self.plots, 1)
+        self._shape = None
+        doc.changed.connect(self._doc_changed)
+        self._build()
+
+    # -- controls ----------------------------------------------------------------------------
+    def _build_controls(self) -> None:
+        while self.controls.count():
+            w = self.controls.takeAt(0).widget()
+            if w is not None:
+                w.hide()
+                w.setParent(None)
+                w.deleteLater()
+        fis = self.doc.fis
+        self.sliders, self.value_edits = [], []
+        old = self.values
+        self.values = [old[i] if i < len(old) and v.range[0] <= old[i] <= v.range[1] else v.midpoint
+                       for i, v in enumerate(fis.inputs)]
+        for i, var in enumerate(fis.inputs):
+            slider = QSlider(Qt.Orientation.Horizontal, objectName=f"Slider {var.name}")
+            slider.setRange(0, STEPS)
+            edit = QLineEdit(objectName=f"Input {var.name}")
+            edit.setMaximumWidth(110)
+            slider.valueChanged.connect(lambda pos, i=i: self._slid(i, pos))
+            edit.editingFinished.connect(lambda i=i: self._typed(i))
+            self.controls.addWidget(QLabel(f"{var.name} [{var.range[0]:g}, {var.range[1]:g}]"), 0, 2 * i)
+            self.controls.addWidget(edit, 0, 2 * i + 1)
+            self.controls.addWidget(slider, 1, 2 * i, 1, 2)
+            self.sliders.append(slider)
+            self.value_edits.append(edit)
+        self._sync_controls()
+
+    def _sync_controls(self) -> None:
+        for i, var in enumerate(self.doc.fis.inputs):
+            lo, hi = var.range
+            s = self.sliders[i]
+            s.blockSignals(True)
+            s.setValue(int(round((self.values[i] - lo) / (hi - lo) * STEPS)))
+            s.blockSignals(False)
+            self.value_edits[i].setText(f"{self.values[i]:.6g}")
+
+    def _slid(self, i: int, pos: int) -> None:
+        lo, hi = self.doc.fis.inputs[i].range
+        self.values[i] = lo + (hi - lo) * pos / STEPS
+        self.value_edits[i].setText(f"{self.values[i]:.6g}")
+        self._update()
+
+    def _typed(self, i: int) -> None:
+        try:
+            value = float(self.value_edits[i].text())
+        except ValueError:
+            self.value_edits[i].setText(f"{self.values[i]:.6g}")
+            return
+        self.set_inputs(self.values[:i] + [value] + self.values[i + 1:])
+
+    def set_inputs(self, values) -> None:
+        """Set the input values (as typing them would); values outside a range are clipped."""
+        fis = self.doc.fis
+        self.values = [float(min(max(v, var.range[0]), var.range[1])) for v, var in zip(values, fis.inputs)]
+        self._sync_controls()
+        self._update()
+
+    # -- plots -------------------------------------------------------------------------------
+    def _doc_changed(self, _what: str) -> None:
+        fis = self.doc.fis
+        shape = (fis.type, len(fis.rules), tuple(v.range for v in fis.inputs), tuple(v.range for v in fis.outputs))
+        if shape != self._shape:
+            self._build()
+        else:
+            self._update()
+
+    def _build(self) -> None:
+        fis = self.doc.fis
+        self._shape = (fis.type, len(fis.rules), tuple(v.range for v in fis.inputs), tuple(v.range for v in fis.outputs))
+        self._build_controls()
+        self.plots.clear()
+        n_rules = len(fis.rules)
+        self.columns = []   # per variable: dict of items
+        ymin = -ROW * max(n_rules, 1)
+        for col, (kind, var) in enumerate([("input", v) for v in fis.inputs] + [("output", v) for v in fis.outputs]):
+            plot = self.plots.addPlot(row=0, col=col, title=var.name)
+            self._style(plot, var.range, ymin)
+            x = np.linspace(var.range[0], var.range[1], N_X)
+            outlines, fills = [], []
+            for r in range(n_rules):
+                base = -ROW * (r + 1)
+                outline = pg.PlotDataItem(pen=pg.mkPen("#606060", width=1))
+                fill = pg.PlotDataItem(pen=pg.mkPen(None), fillLevel=base,
+                                       brush=pg.mkBrush(FIRE_BRUSH if kind == "input" else IMPLIED_BRUSH))
+                plot.addItem(fill)
+                plot.addItem(outline)
+                outlines.append(outline)
+                fills.append(fill)
+            line = pg.InfiniteLine(angle=90, pen=pg.mkPen("#d00000", width=2)) if kind == "input" else None
+            if line is not None:
+                plot.addItem(line)
+            self.columns.append({"kind": kind, "plot": plot, "x": x, "outlines": outlines, "fills": fills, "line": line})
+        # firing strengths
+        fire = self.plots.addPlot(row=0, col=len(self.columns), title="firing")
+        self._style(fire, (0.0, 1.0), ymin)
+        self.fire_bars = pg.BarGraphItem(x0=np.zeros(n_rules), y=-ROW * (np.arange(n_rules) + 1) + 0.5,
+                                         height=0.8, width=np.zeros(n_rules), brush="#2fa02f")
+        fire.addItem(self.fire_bars)
+        self.rule_labels = []
+        for r in range(n_rules):
+            label = pg.TextItem(f"{r + 1}", color="#000000", anchor=(1.0, 0.5))
+            label.setPos(0.0, -ROW * (r + 1) + 0.5)
+            self.columns[0]["plot"].addItem(label) if self.columns else None
+            self.rule_labels.append(label)
+        # aggregates
+        self.aggregates = []
+        for m, var in enumerate(fis.outputs):
+            col = fis.n_inputs + m
+            plot = self.plots.addPlot(row=1, col=col, title=f"{var.name} (aggregate)")
+            plot.setXRange(*var.range, padding=0.02)
+            plot.setYRange(0, 1.05, padding=0)
+            plot.setMouseEnabled(False, False)
+            plot.hideButtons()
+            plot.setMenuEnabled(False)
+            agg = pg.PlotDataItem(pen=pg.mkPen("#2040c0"), fillLevel=0, brush=pg.mkBrush(IMPLIED_BRUSH))
+            value = pg.InfiniteLine(angle=90, pen=pg.mkPen("#d00000", width=2))
+            plot.addItem(agg)
+            plot.addItem(value)
+            self.aggregates.append((agg, value))
+        for r in range(self.plots.ci.layout.rowCount()):
+            self.plots.ci.layout.setRowStretchFactor(r, 5 if r == 0 else 1)
+        self._update()
+
+    def _style(self, plot, rng, ymin) -> None:
+        plot.setXRange(*rng, padding=0.02)
+        plot.setYRange(ymin - 0.1, 0.1, padding=0)
+        plot.hideAxis("left")
+        plot.setMouseEnabled(False, False)
+        plot.hideButtons()
+        plot.setMenuEnabled(False)
+
+    def _update(self) -> None:
+        fis = self.doc.fis
+        try:
+            inf = fis.evaluate_detailed(np.array(self.values, dtype=float))
+        except FISError as exc:
+            self.output_label.setText(exc.message)
+            return
+        self.inference = inf
+        variables = list(fis.inputs) + list(fis.outputs)
+        for col, (column, var) in enumerate(zip(self.columns, variables)):
+            x = column["x"]
+            for r, rule in enumerate(fis.rules):
+                base = -ROW * (r + 1)
+                if column["kind"] == "input":
+                    k = rule.antecedent[col]
+                else:
+                    k = rule.consequent[col - fis.n_inputs]
+                outline, fill = column["outlines"][r], column["fills"][r]
+                if k == 0:
+                    outline.setData([], [])
+                    fill.setData([], [])
+                    continue
+                mf = var.mfs[abs(k) - 1]
+                if column["kind"] == "output" and fis.type == "sugeno":
+                    z = inf.output_details[col - fis.n_inputs].rule_outputs[r]
+                    outline.setData([z, z], [base, base + 1.0])
+                    fill.setData([z - 1e-9, z, z + 1e-9], [base, base + inf.firing[r], base])
+                    continue
+                g = _grades(mf, x)
+                if k < 0:
+                    g = 1.0 - g
+                outline.setData(x, base + g)
+                if column["kind"] == "input":
+                    fill.setData(x, base + np.minimum(g, inf.antecedent_grades[r, col]))
+                else:
+                    detail = inf.output_details[col - fis.n_inputs]
+                    fill.setData(detail.samples, base + detail.rule_sets[r])
+            if column["line"] is not None:
+                column["line"].setValue(float(inf.used_inputs[col]))
+        self.fire_bars.setOpts(width=np.asarray(inf.firing, dtype=float))
+        texts = []
+        for m, (var, detail) in enumerate(zip(fis.outputs, inf.output_details)):
+            agg, value = self.aggregates[m]
+            if fis.type == "mamdani":
+                agg.setData(detail.samples, detail.aggregate)
+            else:
+                fired = ~np.isnan(detail.rule_outputs)
+                zs = detail.rule_outputs[fired]
+                ws = inf.firing[fired]
+                agg.setData(np.repeat(zs, 2), np.ravel(np.column_stack([np.zeros_like(ws), ws])), connect="pairs")
+            value.setValue(float(detail.value))
+            note = " (no rule fired: range midpoint)" if detail.no_rule_fired else ""
+            texts.append(f"{var.name} = {detail.value:.6g}{note}")
+        self.output_label.setText("    ".join(texts))
+        self.evaluated.emit(inf)
+
+    def output_values(self) -> np.ndarray:
+        return np.array(self.inference.outputs) if self.inference is not None else np.zeros(0)
