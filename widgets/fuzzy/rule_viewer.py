@@ -153,8 +153,8 @@ class RuleViewer(QWidget):
         self.rule_labels = []
         for r in range(n_rules):
             label = pg.TextItem(f"{r + 1}", color="#000000", anchor=(1.0, 0.5))
-            label.setPos(0.0, -ROW * (r + 1) + 0.5)
-            self.columns[0]["plot"].addItem(label) if self.columns else None
+            label.setPos(1.0, -ROW * (r + 1) + 0.5)
+            fire.addItem(label)
             self.rule_labels.append(label)
         # aggregates
         self.aggregates = []
@@ -235,7 +235,8 @@ class RuleViewer(QWidget):
                 agg.setData(np.repeat(zs, 2), np.ravel(np.column_stack([np.zeros_like(ws), ws])), connect="pairs")
             value.setValue(float(detail.value))
             note = " (no rule fired: range midpoint)" if detail.no_rule_fired else ""
-            texts.append(f"{var.name} = {detail.value:.6g}{note}")
+            shown = 0.0 if abs(detail.value) < 1e-12 else detail.value
+            texts.append(f"{var.name} = {shown:.6g}{note}")
         self.output_label.setText("    ".join(texts))
         self.evaluated.emit(inf)
 

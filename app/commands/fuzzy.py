@@ -1,0 +1,67 @@
+"""`labpanel fuzzy [FILE.fis]`: open the Fuzzy Logic Designer, as typing `fuzzy` does in MATLAB."""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from app.errors import UserError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("fuzzy", help="open the fuzzy logic designer (as MATLAB's `fuzzy`)",
+                       description="Open the Fuzzy Logic Designer on a new system, or on FILE.fis: edit the "
+                                   "inputs, outputs, membership functions and rules, watch the rule viewer and "
+                                   "the surface, save the .fis file and export the system to a Fuzzy Logic "
+                                   "Controller or Fuzzy PID block.")
+    p.add_argument("file", metavar="FILE.fis", nargs="?", help="a MATLAB .fis file, or a built-in system's name "
+                   "(speed_controller, fuzzy_pid)")
+    p.add_argument("--screenshot", metavar="OUT.png", help="render the designer offscreen to OUT.png and exit")
+    p.add_argument("--tab", default="FIS", help="with --screenshot: the tab to show (FIS, 'Membership functions', "
+                   "Rules, 'Rule viewer', Surface)")
+    p.set_defaults(func=fuzzy_command)
+
+
+def resolve_fis(text: str):
+    """The FIS a path or built-in name names, read before any window opens (UserError if bad)."""
+    from engines.fuzzy import FISError, read_fis
+    from engines.fuzzy.builtin import builtin_names, builtin_path
+
+    path = Path(text)
+    if not path.exists() and text in builtin_names():
+        path = builtin_path(text)
+    try:
+        read_fis(path)
+    except FISError as exc:
+        raise UserError(str(exc)) from None
+    return path
+
+
+def fuzzy_command(args: argparse.Namespace) -> int:
+    path = resolve_fis(args.file) if args.file else None
+    if args.screenshot:
+        import os
+
+        os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    from app.launcher import application
+    from widgets.fuzzy import FuzzyDesigner
+    from widgets.fuzzy.designer import TABS
+
+    app = application()
+    designer = FuzzyDesigner(path)
+    if args.screenshot:
+        names = {t.lower(): k for k, t in enumerate(TABS)}
+        if args.tab.lower() not in names:
+            raise UserError(f"--tab {args.tab!r} is not a tab; use one of {', '.join(TABS)}")
+        designer.tabs.setCurrentIndex(names[args.tab.lower()])
+        designer.show()
+        app.processEvents()
+        designer.surface.wait_idle()
+        app.processEvents()
+        if not designer.grab().save(args.screenshot):
+            raise UserError(f"cannot write {args.screenshot}; check the folder exists and is writable")
+        designer.doc._set_dirty(False)
+        designer.close()
+        print(f"wrote {args.screenshot}")
+        return 0
+    designer.show()
+    return app.exec()
