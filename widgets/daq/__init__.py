@@ -1,0 +1,14 @@
+"""The DAQ Assistant (signal, channel, settings, test panel) and what it leaves on a VI.
+
+- `DAQAssistant(vi)`: the dialog; on OK `dialog.placed` holds the DAQ block and its panel terminal.
+- `DaqTestPanel(config)`: live values (worker thread) of a configured channel.
+- `add_daq_block(vi, config)`, `add_fieldpoint_block(vi, ...)`: the placement, without Qt.
+- `Poller`, `run_in_thread`: device I/O off the GUI thread, results through a queue.
+"""
+from widgets.daq.assistant import DAQAssistant
+from widgets.daq.placement import DaqConfig, Placed, add_daq_block, add_fieldpoint_block, check_config, open_task
+from widgets.daq.poller import Poller, run_in_thread
+from widgets.daq.test_panel import DaqTestPanel
+
+__all__ = ["DAQAssistant", "DaqConfig", "DaqTestPanel", "Placed", "Poller", "add_daq_block", "add_fieldpoint_block",
+           "check_config", "open_task", "run_in_thread"]
