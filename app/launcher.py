@@ -91,6 +91,11 @@ class Launcher(QMainWindow):
         side.addWidget(QLabel("Recent files"))
         side.addWidget(self.recent, 1)
         side.addWidget(open_button)
+        compare_button = QPushButton("Compare...")
+        compare_button.setObjectName("Compare...")
+        compare_button.setToolTip("Run the PID, fuzzy and fuzzy-PID speed controls side by side")
+        compare_button.clicked.connect(lambda _=False: self.open_compare())
+        side.addWidget(compare_button)
         body = QHBoxLayout()
         body.addWidget(self.tree, 3)
         body.addLayout(side, 1)
@@ -163,6 +168,13 @@ class Launcher(QMainWindow):
         path = item.data(0, ROLE_PATH)
         if path:
             self.open_path(path)
+
+    def open_compare(self):
+        from app.compare_window import CompareWindow
+
+        self.compare_window = CompareWindow()
+        self.compare_window.show()
+        return self.compare_window
 
     def open_dialog(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Open VI", str(Path.home()), "LabPanel VI (*.lpvi)")

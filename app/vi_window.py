@@ -15,7 +15,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, QSettings, Qt, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QGuiApplication, QKeySequence
-from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMessageBox, QScrollArea, QToolBar, QWidget)
+from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QScrollArea, QToolBar, QWidget)
 
 from app.front_panel import STORED_CHART_KEYS, FrontPanel
 from app.icons import icon
@@ -24,7 +24,7 @@ from app.tuning import attach_tuning
 from engines.blocks import get_block_type
 from engines.diagram import VI, DiagramError, load, save, validate
 from engines.examples import FOLDER as EXAMPLES_FOLDER
-from widgets.diagram import DiagramScene, DiagramView
+from widgets.diagram.editor import DiagramEditor
 from widgets.dialogs import ErrorListDialog, SimulationParamsDialog
 
 ABORT_WAIT_MS = 3000  # closing during a run: how long to wait for the worker to stop
@@ -98,6 +98,7 @@ class VIController(QObject):
                                "Switch Panel and Diagram")
         self.tile_action = a("Tile Left and Right", "Ctrl+T", lambda _=False: self.tile(), "Tile")
         self.help_action = a("Show Context Help", "Ctrl+H", lambda _=False: self.show_context_help(), "Context Help")
+        self.compare_action = a("Compare...", None, lambda _=False: self.show_compare(), "Compare")
         self._set_running(False)
 
     def fill_window(self, window: QMainWindow) -> None:
@@ -111,6 +112,7 @@ class VIController(QObject):
             operate.addAction(action)
         operate.addSeparator()
         operate.addAction(self.configure_action)
+        operate.addAction(self.compare_action)
         view = bar.addMenu("&View")
         view.addAction(self.error_list_action)
         windows = bar.addMenu("&Window")
@@ -138,7 +140,9 @@ class VIController(QObject):
         self.run_action.setToolTip("Run (broken: click to see the Error List)" if broken else "Run (Ctrl+R)")
         self.run_action.setText("Run (broken)" if broken else "Run")
         broken_blocks = {e.block.split("/", 1)[0] for e in self.errors}
+        broken_blocks |= {b.split("/", 1)[0] for e in self.errors for b in e.blocks}  # an algebraic loop's blocks
         if hasattr(self, "diagram_window"):
+            self.diagram_window.editor.broken_blocks = broken_blocks
             self.diagram_window.scene.rebuild(broken_blocks)
         if self.error_list is not None and self.error_list.isVisible():
             self.show_error_list()
@@ -173,6 +177,24 @@ class VIController(QObject):
                     changed = True
         if changed:
             self.set_modified()
+
+    def diagram_edited(self) -> None:
+        """An edit, undo or redo on the Block Diagram: dirty marker, Error List, front panel terminals."""
+        self.set_modified(not self.diagram_window.editor.undo_stack.isClean())
+        self.recheck()
+        self.panel_window.sync_terminals()
+
+    def open_subsystem(self, path: str) -> "VIController | None":
+        """Double-click on a subsystem: open its VI (its own windows; subsystems nest the same way)."""
+        try:
+            sub = VIController.open(path)
+        except Exception as exc:  # noqa: BLE001 - a bad file is said in one line, never a traceback
+            self.diagram_window.statusBar().showMessage(f"Cannot open the subsystem: {exc}", 8000)
+            return None
+        self.subsystems = [c for c in getattr(self, "subsystems", []) if not c._closing] + [sub]
+        sub.modifiedChanged.connect(lambda modified: None if modified else self.recheck())
+        sub.diagram_window.show_window()
+        return sub
 
     def control_changed(self, block_id: str, value: float) -> None:
         if self.thread is not None and self.thread.isRunning():
@@ -307,6 +329,14 @@ class VIController(QObject):
             self.set_modified()
         self.recheck()
 
+    def show_compare(self):
+        """Operate > Compare...: this VI as it is now beside the other speed-control VIs."""
+        from app.compare_window import CompareWindow
+
+        self.compare_window = CompareWindow(self.vi)
+        self.compare_window.show()
+        return self.compare_window
+
     def show_context_help(self) -> None:
         text = self.vi.description or "No description."
         QMessageBox.information(self.active_window(), f"Context Help: {self.vi.name}", text)
@@ -415,10 +445,26 @@ class FrontPanelWindow(QMainWindow):
         scroll.setWidgetResizable(True)
         scroll.setObjectName("panel scroll")
         self.setCentralWidget(scroll)
+        self._terminals = self._terminal_keys()
         controller.fill_window(self)
         self.statusBar()
         w, h = controller.vi.panel.size
         self.resize(int(min(max(w, self.panel.minimumWidth()) + 30, 1400)), int(min(max(h, 400) + 90, 1000)))
+
+    def _terminal_keys(self) -> list:
+        return [(b.id, b.type, b.label, repr(sorted(b.params.items()))) for b in self.controller.vi.diagram.blocks
+                if (get_block_type(b.type) is not None and get_block_type(b.type).panel_kind)]
+
+    def sync_terminals(self) -> None:
+        """A control, indicator or chart placed, removed or changed on the diagram: the panel follows."""
+        keys = self._terminal_keys()
+        if keys == self._terminals:
+            return
+        self._terminals = keys
+        self.panel = FrontPanel(self.controller.vi)
+        self.panel.controlChanged.connect(self.controller.control_changed)
+        self.panel.chartChanged.connect(self.controller.chart_changed)
+        self.centralWidget().setWidget(self.panel)
 
     def show_window(self) -> None:
         self.show()
@@ -437,14 +483,22 @@ class BlockDiagramWindow(QMainWindow):
         super().__init__()
         self.controller = controller
         self.setObjectName("Block Diagram")
-        self.scene = DiagramScene(controller.vi)
+        self.editor = DiagramEditor(controller.vi)
+        self.scene, self.view = self.editor.scene, self.editor.view
         self.scene.configureRequested.connect(controller.configure_simulation)
-        self.view = DiagramView(self.scene)
-        self.view.setObjectName("diagram view")
-        self.setCentralWidget(self.view)
+        self.editor.changed.connect(controller.diagram_edited)
+        self.editor.openSubsystemRequested.connect(controller.open_subsystem)
+        self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        controller.modifiedChanged.connect(lambda modified: None if modified else self.editor.undo_stack.setClean())
+        self.setCentralWidget(self.editor)
         controller.fill_window(self)
-        self.statusBar().showMessage("Read-only diagram: drag to pan, Ctrl+wheel to zoom; "
-                                     "right-click the loop border for the simulation parameters.")
+        edit_menu = QMenu("&Edit", self)
+        edit_menu.setObjectName("Edit menu")
+        for action in self.editor.edit_actions():
+            edit_menu.addSeparator() if action is None else edit_menu.addAction(action)
+        self.menuBar().insertMenu(self.menuBar().actions()[1], edit_menu)
+        self.statusBar().showMessage("Click a palette entry, then the diagram, to place a block; drag from a "
+                                     "terminal to a terminal to wire; middle-drag pans, Ctrl+wheel zooms.")
         rect = self.scene.sceneRect()
         self.resize(int(min(rect.right() + 40, 1400)), int(min(rect.bottom() + 130, 1000)))
 
@@ -466,6 +520,12 @@ class BlockDiagramWindow(QMainWindow):
             item.setFlag(item.GraphicsItemFlag.ItemIsSelectable, True)
             item.setSelected(True)
             self.view.centerOn(item)
+        loop = next((e.blocks for e in self.controller.errors if e.blocks and block_id in
+                     {b.split("/", 1)[0] for b in e.blocks}), ())
+        for other in loop:  # an algebraic loop: every block it runs through is selected with it
+            other_item = self.scene.blocks.get(other.split("/", 1)[0])
+            if other_item is not None:
+                other_item.setSelected(True)
 
     def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 (Qt override)
         # As in LabVIEW, closing the diagram only hides it; closing the panel closes the VI.

@@ -1,0 +1,47 @@
+"""The Compare window: the three speed controls overlaid, metrics side by side as metrics_table."""
+import numpy as np
+from PySide6.QtCore import Qt
+
+from engines.analysis import metrics_table
+from engines.analysis.vi_metrics import result_metrics
+from engines.examples import FOLDER
+from engines.sim import simulate
+
+
+def test_compare_from_the_operate_menu_equals_metrics_table(qtbot, open_vi):
+    controller = open_vi(FOLDER / "dc_motor_pid.lpvi")
+    controller.tuning.widget.sliders["pid.Kp"].setValue(0.3)  # the tuned VI is compared as it is now
+    assert controller.compare_action in controller.panel_window.menuBar().actions()[1].menu().actions()
+    controller.compare_action.trigger()
+    window = controller.compare_window
+    qtbot.addWidget(window)
+    names = [window.vis.item(k).text() for k in range(window.vis.count())]
+    assert names == ["DC motor speed control: PID (this VI)", "dc_motor_fuzzy", "dc_motor_fuzzy_pid"]
+    with qtbot.waitSignal(window.compared, timeout=60000):
+        qtbot.mouseClick(window.run_button, Qt.MouseButton.LeftButton)
+    runs = {"DC motor speed control: PID (this VI)": simulate(FOLDER / "dc_motor_pid.lpvi", values={"pid.Kp": 0.3}),
+            "dc_motor_fuzzy": simulate(FOLDER / "dc_motor_fuzzy.lpvi"),
+            "dc_motor_fuzzy_pid": simulate(FOLDER / "dc_motor_fuzzy_pid.lpvi")}
+    expected = metrics_table({name: result_metrics(r)["omega"] for name, r in runs.items()})
+    assert window.table_rows() == expected
+    t, ys = window.chart.data()
+    assert window.chart.traces == [f"{name}: omega" for name in runs] + ["Setpoint"]
+    for k, r in enumerate(runs.values()):
+        np.testing.assert_array_equal(t, r.t)
+        np.testing.assert_array_equal(ys[:, k], r.signals["omega"])
+    window.close()
+
+
+def test_compare_unchecked_vi_is_left_out(qtbot):
+    from app.compare_window import CompareWindow
+
+    window = CompareWindow()
+    qtbot.addWidget(window)
+    window.vis.item(1).setCheckState(Qt.CheckState.Unchecked)
+    with qtbot.waitSignal(window.compared, timeout=60000):
+        window.compare()
+    assert window.table_rows()[0] == ["Metric", "dc_motor_pid", "dc_motor_fuzzy_pid"]
+    window.vis.item(0).setCheckState(Qt.CheckState.Unchecked)
+    window.vis.item(2).setCheckState(Qt.CheckState.Unchecked)
+    assert not window.compare()
+    assert "Check at least one" in window.message.text()
