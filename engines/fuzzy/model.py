@@ -175,7 +175,6 @@ class FIS:
         for name in ("inputs", "outputs", "rules"):
             object.__setattr__(self, name, tuple(getattr(self, name)))
         _validate(self)
-        object.__setattr__(self, "_plan", _Plan(self))
 
     # -- conveniences -------------------------------------------------------------------------
     @property
@@ -190,6 +189,13 @@ class FIS:
         """A copy with some fields changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
+    @property
+    def plan(self) -> "_Plan":
+        """The arrays evaluation uses, derived on first use."""
+        if self._plan is None:
+            object.__setattr__(self, "_plan", _Plan(self))
+        return self._plan
+
     # -- evaluation ---------------------------------------------------------------------------
     def evaluate(self, x) -> EvalResult:
         """Outputs for one input vector (shape (n_inputs,) -> (n_outputs,)) or a batch
@@ -200,7 +206,7 @@ class FIS:
         range midpoint because no rule fired, shaped like the output).
         """
         x, single = self._as_batch(x)
-        plan = self._plan
+        plan = self.plan
         xc, clipped = plan.clip(x)
         w = plan.firing(xc)
         y, no_fire = plan.outputs(xc, w)
@@ -213,7 +219,7 @@ class FIS:
         x, single = self._as_batch(x)
         if not single:
             raise FISError("evaluate_detailed takes one input vector; call it once per row")
-        return self._plan.detailed(x)
+        return self.plan.detailed(x)
 
     def _as_batch(self, x) -> tuple[np.ndarray, bool]:
         try:
@@ -402,12 +408,13 @@ def _validate_rule(fis: FIS, r: int, rule: Rule) -> None:
                        f"{fis.n_outputs} output(s); give one MF index per output (0 for none)", where=where)
     for kind, variables, indices in (("input", fis.inputs, rule.antecedent),
                                      ("output", fis.outputs, rule.consequent)):
+        zero = "none" if kind == "output" else "don't care"
         for i, (var, k) in enumerate(zip(variables, indices)):
             if abs(k) > len(var.mfs):
                 raise FISError(
                     f"rule {r + 1} names MF {k} of {_ordinal_name(kind, i, var.name)}, which has "
-                    f"{len(var.mfs)} MF(s); use 1..{len(var.mfs)} (negative for NOT, 0 for "
-                    f"{'none' if kind == 'output' else 'don' + chr(39) + 't care'})", where=where)
+                    f"{len(var.mfs)} MF(s); use 1..{len(var.mfs)} (negative for NOT, 0 for {zero})",
+                    where=where)
     if not any(rule.antecedent):
         raise FISError(f"rule {r + 1} has no antecedent (every input is 'don't care'); name an MF "
                        "of at least one input", where=where)

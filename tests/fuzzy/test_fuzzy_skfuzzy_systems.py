@@ -61,3 +61,24 @@ def test_builtin_systems_agree_with_skfuzzy(build):
 def test_skfuzzy_bridge_refuses_what_skfuzzy_cannot_model():
     with pytest.raises(ValueError, match="min implication and max"):
         to_skfuzzy(speed_controller().replace(agg_method="sum"))
+
+
+def test_skfuzzy_control_refines_the_output_universe_at_cut_points():
+    # One rule clipping trimf [0 2 10] at 0.35 on 11 output samples. scikit-fuzzy adds the points
+    # where the set crosses the cut (y = 0.7 and y = 7.2) to the universe before integrating.
+    import skfuzzy
+
+    from engines.fuzzy import FIS, MembershipFunction, Rule, Variable, defuzz, evaluate_mf
+
+    fis = FIS("cut", inputs=[Variable("x", (0, 1), [MembershipFunction("up", "trimf", (0, 1, 1))])],
+              outputs=[Variable("y", (0, 10), [MembershipFunction("tri", "trimf", (0, 2, 10))])],
+              rules=[Rule([1], [1])], num_samples=11)
+    samples = np.linspace(0, 10, 11)
+    ours = np.minimum(0.35, evaluate_mf("trimf", samples, (0, 2, 10)))
+    assert fis.evaluate([0.35])[0] == pytest.approx(defuzz(samples, ours, "centroid"), abs=1e-12)
+    refined = np.union1d(samples, [0.7, 7.2])
+    theirs_set = np.minimum(0.35, evaluate_mf("trimf", refined, (0, 2, 10)))
+    control = skfuzzy_evaluate(to_skfuzzy(fis), fis, [0.35])[0]
+    assert control == pytest.approx(skfuzzy.defuzz(refined, theirs_set, "centroid"), abs=1e-9)
+    assert control != pytest.approx(skfuzzy.defuzz(samples, ours, "centroid"), abs=1e-3)   # the refinement matters
+    assert abs(control - fis.evaluate([0.35])[0]) < 0.01 * 10                              # and stays within 1 %
