@@ -87,6 +87,22 @@ class BlockItem(QGraphicsItem):
     def output_point(self, port: str) -> QPointF:
         return self.mapToScene(QPointF(BLOCK_WIDTH, self._port_y(self.outputs, port)))
 
+    def port_at(self, scene_point: QPointF, reach: float = 7.0) -> tuple[str, str] | None:
+        """('in' | 'out', port name) of the terminal under a scene point, or None."""
+        p = self.mapFromScene(scene_point)
+        for names, x, side in ((self.inputs, 0.0, "in"), (self.outputs, BLOCK_WIDTH, "out")):
+            for name in names:
+                if abs(p.x() - x) <= reach and abs(p.y() - self._port_y(names, name)) <= reach:
+                    return side, name
+        return None
+
+    def itemChange(self, change, value):  # noqa: N802 (Qt override)
+        if change == QGraphicsItem.GraphicsItemChange.ItemPositionHasChanged and self.scene() is not None:
+            moved = getattr(self.scene(), "block_moved", None)
+            if moved is not None:
+                moved(self)
+        return super().itemChange(change, value)
+
     def _port_y(self, names: list[str], port: str) -> float:
         index = names.index(port) if port in names else 0
         return self.height * (index + 1) / (len(names) + 1) if names else self.height / 2
@@ -125,10 +141,11 @@ class BlockItem(QGraphicsItem):
 class WireItem(QGraphicsPathItem):
     """A wire from an output port to an input port, drawn with right-angle bends."""
 
-    def __init__(self, wire: Wire, start: QPointF, end: QPointF, broken: bool = False):
+    def __init__(self, wire: Wire, start: QPointF, end: QPointF, broken: bool = False, index: int = -1):
         super().__init__()
         self.wire = wire
         self.broken = broken
+        self.index = index  # the wire's place in the diagram's list
         self.setPath(self.route(start, end, wire.points))
         pen = QPen(BROKEN_COLOUR if broken else WIRE_COLOUR, 2.0)
         if broken:
@@ -206,9 +223,11 @@ class DiagramScene(QGraphicsScene):
 
     configureRequested = Signal()
 
-    def __init__(self, vi: VI, broken_blocks: set[str] | frozenset[str] = frozenset(), parent=None):
+    def __init__(self, vi: VI, broken_blocks: set[str] | frozenset[str] = frozenset(), parent=None,
+                 editable: bool = False):
         super().__init__(parent)
         self.vi = vi
+        self.editable = editable  # the editor's scene: blocks selectable and movable, wires selectable
         self.setBackgroundBrush(DIAGRAM_BACKGROUND)
         self.loop: LoopFrameItem | None = None
         self.blocks: dict[str, BlockItem] = {}
@@ -216,8 +235,12 @@ class DiagramScene(QGraphicsScene):
         self.rebuild(broken_blocks)
 
     def rebuild(self, broken_blocks: set[str] | frozenset[str] = frozenset()) -> None:
+        from engines.diagram.edit import broken_wires
+
+        selected = {i.block.id for i in self.selectedItems() if isinstance(i, BlockItem)}
         self.clear()
         vi = self.vi
+        broken_indices = set(broken_wires(vi))
         prm = vi.simulation
         self.loop = LoopFrameItem(vi.diagram.loop_bounds, f"{prm.solver}, {prm.step_size:g} s")
         self.addItem(self.loop)
@@ -225,18 +248,46 @@ class DiagramScene(QGraphicsScene):
         for block in vi.diagram.blocks:
             inputs, outputs = block_ports(block, vi)
             item = BlockItem(block, inputs, outputs, broken=block.id in broken_blocks)
+            if self.editable:
+                item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable, True)
+                item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsMovable, True)
+                item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemSendsGeometryChanges, True)
+                item.setSelected(block.id in selected)
             self.blocks[block.id] = item
             self.addItem(item)
         self.wires = []
-        for wire in vi.diagram.wires:
-            source, target = self.blocks.get(wire.source.block), self.blocks.get(wire.target.block)
-            if source is None or target is None:
-                continue  # a wire to a missing block: the Error List names it
-            broken = wire.source.port not in source.outputs or wire.target.port not in target.inputs
-            item = WireItem(wire, source.output_point(wire.source.port), target.input_point(wire.target.port), broken)
+        for index, wire in enumerate(vi.diagram.wires):
+            ends = self._wire_ends(wire)
+            if ends is None:
+                continue  # a wire to a missing block, with nowhere to draw it: the Error List names it
+            item = WireItem(wire, ends[0], ends[1], index in broken_indices, index)
+            if self.editable:
+                item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable, True)
             self.wires.append(item)
             self.addItem(item)
         self.setSceneRect(self.itemsBoundingRect().adjusted(-20, -20, 20, 20))
+
+    def _wire_ends(self, wire: Wire) -> tuple[QPointF, QPointF] | None:
+        """Where a wire starts and ends; a dangling end (no such block) sits at its last routing point."""
+        source, target = self.blocks.get(wire.source.block), self.blocks.get(wire.target.block)
+        if source is None and target is None:
+            return None
+        if (source is None or target is None) and not wire.points:
+            return None
+        loose = QPointF(*wire.points[-1]) if wire.points else QPointF()
+        start = source.output_point(wire.source.port) if source is not None else loose
+        end = target.input_point(wire.target.port) if target is not None else loose
+        return start, end
+
+    def block_moved(self, item: BlockItem) -> None:
+        """Wires follow a block while it is dragged."""
+        for wire_item in self.wires:
+            w = wire_item.wire
+            if item.block.id in (w.source.block, w.target.block):
+                ends = self._wire_ends(w)
+                if ends is not None:
+                    bends = w.points if w.source.block in self.blocks and w.target.block in self.blocks else w.points[:-1]
+                    wire_item.setPath(WireItem.route(ends[0], ends[1], bends))
 
     def loop_menu(self) -> QMenu:
         menu = QMenu()

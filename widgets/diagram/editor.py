@@ -1,0 +1,440 @@
+"""The block-diagram editor: the Functions palette beside an editable view of the one diagram model.
+
+Every edit goes through `DiagramEditor.apply(text, change)`: `change` is a pure model operation from
+`engines.diagram.edit`; the VI is snapshotted before and after, one `EditCommand` is pushed onto the
+undo stack, and the scene is rebuilt from the model. So the scene only mirrors the model, and undo
+and redo give back exactly each earlier state.
+
+Gestures, as in LabVIEW: click a palette entry then click the diagram to place it; drag blocks to
+move them; drag a box to select; drag from a terminal to a terminal to wire (either direction; the
+wire runs from the output); Delete removes; double-click opens a block's parameters (or a
+subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Callable
+
+from PySide6.QtCore import QMimeData, QPointF, Qt, Signal
+from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QMouseEvent, QPainterPath, QPen, QUndoStack
+from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QLabel, QMenu, QSplitter, QVBoxLayout,
+                               QWidget)
+
+from engines.blocks import get_block_type
+from engines.diagram import VI, Endpoint, save
+from engines.diagram import edit
+from widgets.diagram.commands import EditCommand
+from widgets.diagram.items import BlockItem, DiagramScene, WireItem, WIRE_COLOUR
+from widgets.diagram.palette import SELECT_VI, Palette
+from widgets.diagram.view import DiagramView
+from widgets.dialogs.block_params import BlockParamsDialog
+
+
+class EditorView(DiagramView):
+    """The diagram view with editing gestures; the editor does the edits."""
+
+    def __init__(self, scene: DiagramScene, editor: "DiagramEditor"):
+        super().__init__(scene)
+        self.editor = editor
+        self.setDragMode(QGraphicsView.DragMode.RubberBandDrag)
+        self.setMouseTracking(True)
+        self._wiring: tuple[BlockItem, str, str] | None = None  # (block item, 'in'|'out', port)
+        self._rubber_wire: QGraphicsPathItem | None = None
+        self._press_positions: dict[str, tuple[float, float]] = {}
+        self._pan_from: QPointF | None = None
+
+    def terminal_at(self, scene_point: QPointF) -> tuple[BlockItem, str, str] | None:
+        for item in self.editor.scene.blocks.values():
+            if item.sceneBoundingRect().adjusted(-8, -8, 8, 8).contains(scene_point):
+                hit = item.port_at(scene_point)
+                if hit is not None:
+                    return item, hit[0], hit[1]
+        return None
+
+    def block_at(self, scene_point: QPointF) -> BlockItem | None:
+        for item in self.scene().items(scene_point):
+            if isinstance(item, BlockItem):
+                return item
+        return None
+
+    def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
+        pos = self.mapToScene(event.position().toPoint())
+        if event.button() == Qt.MouseButton.MiddleButton:
+            self._pan_from = event.position()
+            event.accept()
+            return
+        if event.button() == Qt.MouseButton.LeftButton:
+            if self.editor.armed is not None:
+                self.editor.place_armed((pos.x(), pos.y()))
+                event.accept()
+                return
+            terminal = self.terminal_at(pos)
+            if terminal is not None:
+                self._wiring = terminal
+                self._rubber_wire = QGraphicsPathItem()
+                self._rubber_wire.setPen(QPen(WIRE_COLOUR, 1.5, Qt.PenStyle.DotLine))
+                self.scene().addItem(self._rubber_wire)
+                event.accept()
+                return
+            self._press_positions = {b.id: b.position for b in self.editor.vi.diagram.blocks}
+        super().mousePressEvent(event)
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
+        if self._pan_from is not None:
+            delta = event.position() - self._pan_from
+            self._pan_from = event.position()
+            self.horizontalScrollBar().setValue(self.horizontalScrollBar().value() - int(delta.x()))
+            self.verticalScrollBar().setValue(self.verticalScrollBar().value() - int(delta.y()))
+            return
+        if self._wiring is not None and self._rubber_wire is not None:
+            item, side, port = self._wiring
+            start = item.output_point(port) if side == "out" else item.input_point(port)
+            end = self.mapToScene(event.position().toPoint())
+            path = WireItem.route(start, end, []) if side == "out" else WireItem.route(end, start, [])
+            self._rubber_wire.setPath(path)
+            return
+        super().mouseMoveEvent(event)
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
+        if self._pan_from is not None and event.button() == Qt.MouseButton.MiddleButton:
+            self._pan_from = None
+            return
+        if self._wiring is not None:
+            item, side, port = self._wiring
+            self._wiring = None
+            if self._rubber_wire is not None:
+                self.scene().removeItem(self._rubber_wire)
+                self._rubber_wire = None
+            pos = self.mapToScene(event.position().toPoint())
+            start = Endpoint(item.block.id, port)
+            target = self.terminal_at(pos)
+            if target is not None and not (target[0] is item and target[2] == port):
+                self.editor.wire(start, Endpoint(target[0].block.id, target[2]))
+            elif target is None and self.block_at(pos) is None:
+                origin = item.output_point(port) if side == "out" else item.input_point(port)
+                if (pos - origin).manhattanLength() > 12:
+                    self.editor.apply("Wire", lambda vi: edit.connect_dangling(vi, start, (pos.x(), pos.y())))
+            return
+        super().mouseReleaseEvent(event)
+        if event.button() == Qt.MouseButton.LeftButton and self._press_positions:
+            moved = {}
+            for block_id, item in self.editor.scene.blocks.items():
+                new = (item.pos().x(), item.pos().y())
+                if block_id in self._press_positions and new != tuple(self._press_positions[block_id]):
+                    moved[block_id] = new
+            self._press_positions = {}
+            if moved:
+                self.editor.apply("Move", lambda vi: edit.move_blocks(vi, moved))
+
+    def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
+        item = self.block_at(self.mapToScene(event.position().toPoint()))
+        if item is not None and event.button() == Qt.MouseButton.LeftButton:
+            self.editor.open_block(item.block.id)
+            event.accept()
+            return
+        super().mouseDoubleClickEvent(event)
+
+    def contextMenuEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        pos = self.mapToScene(event.pos())
+        terminal = self.terminal_at(pos)
+        if terminal is not None:
+            self.show_menu(self.editor.terminal_menu(Endpoint(terminal[0].block.id, terminal[2]), terminal[1]),
+                           event.globalPos())
+            event.accept()
+            return
+        super().contextMenuEvent(event)
+
+    def keyPressEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        if event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) and not event.modifiers():
+            self.editor.delete_selection()
+            return
+        if event.key() == Qt.Key.Key_Escape:
+            self.editor.disarm()
+            return
+        super().keyPressEvent(event)
+
+
+class DiagramEditor(QWidget):
+    """Palette + editable diagram of one VI. `changed` fires after every edit, undo and redo;
+    `openSubsystemRequested(path)` when a subsystem block is double-clicked."""
+
+    changed = Signal()
+    openSubsystemRequested = Signal(str)
+    message = Signal(str)
+
+    def __init__(self, vi: VI, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.setObjectName("diagram editor")
+        self.vi = vi
+        self.undo_stack = QUndoStack(self)
+        self.scene = DiagramScene(vi, editable=True)
+        self.view = EditorView(self.scene, self)
+        self.view.setObjectName("diagram view")
+        self.palette = Palette()
+        self.palette.blockChosen.connect(self.arm)
+        self.armed: str | None = None
+        self.armed_params: dict = {}
+        self.broken_blocks: set[str] = set()
+        self.status = QLabel("")
+        self.status.setObjectName("editor status")
+        # Hooks a test (or the app) may replace: they would otherwise open file dialogs.
+        self.choose_file: Callable[[], str | None] = self._choose_file
+        self.choose_save_path: Callable[[], str | None] = self._choose_save_path
+        self.dialog_hook: Callable[[BlockParamsDialog], None] | None = None
+        splitter = QSplitter()
+        splitter.addWidget(self.palette)
+        splitter.addWidget(self.view)
+        splitter.setStretchFactor(1, 1)
+        splitter.setSizes([230, 900])
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(splitter)
+        layout.addWidget(self.status)
+        self._make_actions()
+
+    # -- actions --------------------------------------------------------------------------------------
+    def _make_actions(self) -> None:
+        def act(text, shortcut, slot, name):
+            action = QAction(text, self)
+            action.setObjectName(name)
+            if shortcut:
+                action.setShortcut(QKeySequence(shortcut))
+            action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+            action.triggered.connect(lambda _=False: slot())
+            self.addAction(action)
+            return action
+
+        self.undo_action = self.undo_stack.createUndoAction(self, "Undo")
+        self.undo_action.setShortcut(QKeySequence("Ctrl+Z"))
+        self.undo_action.setObjectName("Undo")
+        self.redo_action = self.undo_stack.createRedoAction(self, "Redo")
+        self.redo_action.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
+        self.redo_action.setObjectName("Redo")
+        self.addAction(self.undo_action)
+        self.addAction(self.redo_action)
+        self.cut_action = act("Cut", "Ctrl+X", self.cut, "Cut")
+        self.copy_action = act("Copy", "Ctrl+C", self.copy, "Copy")
+        self.paste_action = act("Paste", "Ctrl+V", self.paste, "Paste")
+        self.delete_action = act("Delete", None, self.delete_selection, "Delete")
+        self.select_all_action = act("Select All", "Ctrl+A", self.select_all, "Select All")
+        self.remove_broken_action = act("Remove Broken Wires", "Ctrl+B", self.remove_broken_wires,
+                                        "Remove Broken Wires")
+        self.subsystem_action = act("Create Simulation Subsystem", None, self.create_subsystem,
+                                    "Create Simulation Subsystem")
+        self.quick_drop_action = act("Quick Drop", "Ctrl+Space", self.quick_drop, "Quick Drop")
+
+    def edit_actions(self) -> list[QAction | None]:
+        """The Edit menu, in LabVIEW's order (None: a separator)."""
+        return [self.undo_action, self.redo_action, None, self.cut_action, self.copy_action, self.paste_action,
+                self.delete_action, self.select_all_action, None, self.remove_broken_action, None,
+                self.subsystem_action, self.quick_drop_action]
+
+    # -- the one way to change the model ---------------------------------------------------------------
+    def apply(self, text: str, change: Callable[[VI], object]) -> bool:
+        """Do one edit as an undoable command; an edit that is refused changes nothing and says why."""
+        before = edit.snapshot(self.vi)
+        try:
+            change(self.vi)
+        except edit.EditError as exc:
+            edit.restore(self.vi, before)
+            self.say(str(exc)[:1].upper() + str(exc)[1:] + ".")
+            return False
+        after = edit.snapshot(self.vi)
+        if after == before:
+            return False
+        self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh))
+        return True
+
+    def refresh(self) -> None:
+        self.scene.rebuild(self.broken_blocks)
+        self.changed.emit()
+
+    def say(self, text: str) -> None:
+        self.status.setText(text)
+        self.message.emit(text)
+
+    # -- placing -------------------------------------------------------------------------------------------
+    def arm(self, name: str) -> None:
+        """A palette entry was chosen: the next click on the diagram places it."""
+        if name == SELECT_VI:
+            chosen = self.choose_file()
+            if not chosen:
+                return
+            target = Path(chosen).resolve()
+            rel = os.path.relpath(target, self.vi.folder.resolve()).replace(os.sep, "/")
+            self.armed, self.armed_params = "Subsystem", {"path": rel}
+            self.say(f"Click on the diagram to place the subsystem {target.name}.")
+        elif get_block_type(name) is not None:
+            self.armed, self.armed_params = name, {}
+            self.say(f"Click on the diagram to place a {name}.")
+        self.view.viewport().setCursor(Qt.CursorShape.CrossCursor)
+
+    def disarm(self) -> None:
+        self.armed = None
+        self.view.viewport().unsetCursor()
+        self.say("")
+
+    def place_armed(self, position: tuple[float, float]) -> str | None:
+        kind, params = self.armed, dict(self.armed_params)
+        self.disarm()
+        if kind is None:
+            return None
+        label = ""
+        if kind == "Subsystem":
+            label = Path(params["path"]).stem
+        elif kind in ("Control", "Indicator", "Chart"):
+            label = edit._unique_label(self.vi, kind)
+        placed: list[str] = []
+        pos = (position[0] - 55.0, position[1] - 23.0)
+        self.apply(f"Place {kind}", lambda vi: placed.append(edit.add_block(vi, kind, pos, params, label).id))
+        return placed[0] if placed else None
+
+    def quick_drop(self) -> None:
+        self.palette.search.setFocus()
+        self.palette.search.selectAll()
+
+    # -- wiring ----------------------------------------------------------------------------------------------
+    def wire(self, a: Endpoint, b: Endpoint) -> None:
+        self.apply("Wire", lambda vi: edit.connect(vi, a, b))
+
+    def remove_broken_wires(self) -> int:
+        count = len(edit.broken_wires(self.vi))
+        if count:
+            self.apply("Remove Broken Wires", edit.remove_broken_wires)
+        self.say(f"Removed {count} broken wire{'s' if count != 1 else ''}.")
+        return count
+
+    # -- selection -----------------------------------------------------------------------------------------------
+    def selected_blocks(self) -> list[str]:
+        return [i.block.id for i in self.scene.selectedItems() if isinstance(i, BlockItem)]
+
+    def selected_wires(self) -> list[int]:
+        return [i.index for i in self.scene.selectedItems() if isinstance(i, WireItem)]
+
+    def select(self, block_ids) -> None:
+        self.scene.clearSelection()
+        for block_id in block_ids:
+            item = self.scene.blocks.get(block_id)
+            if item is not None:
+                item.setSelected(True)
+
+    def select_all(self) -> None:
+        self.select(list(self.scene.blocks))
+
+    def delete_selection(self) -> None:
+        blocks, wires = self.selected_blocks(), self.selected_wires()
+        if not blocks and not wires:
+            return
+
+        def change(vi: VI) -> None:
+            edit.disconnect(vi, wires)
+            edit.remove_blocks(vi, blocks)
+
+        self.apply("Delete", change)
+
+    # -- clipboard -----------------------------------------------------------------------------------------------
+    def copy(self) -> bool:
+        blocks = self.selected_blocks()
+        if not blocks:
+            return False
+        mime = QMimeData()
+        text = edit.copy_fragment(self.vi, blocks)
+        mime.setData(edit.MIME_TYPE, text.encode("utf-8"))
+        QGuiApplication.clipboard().setMimeData(mime)
+        return True
+
+    def cut(self) -> None:
+        if self.copy():
+            self.delete_selection()
+
+    def paste(self) -> list[str]:
+        mime = QGuiApplication.clipboard().mimeData()
+        if mime is None or not mime.hasFormat(edit.MIME_TYPE):
+            self.say("The clipboard holds no LabPanel blocks; copy blocks from a diagram first.")
+            return []
+        text = bytes(mime.data(edit.MIME_TYPE)).decode("utf-8", errors="replace")
+        new: list[str] = []
+        if self.apply("Paste", lambda vi: new.extend(edit.paste_fragment(vi, text))):
+            self.select(new)
+        return new
+
+    # -- configuration -----------------------------------------------------------------------------------------
+    def open_block(self, block_id: str) -> BlockParamsDialog | None:
+        """Double-click: a subsystem opens its VI; any other block its parameters dialog."""
+        block = self.vi.diagram.block(block_id)
+        if block is None:
+            return None
+        if block.type == "Subsystem":
+            sub, problem = edit.resolve_subsystem(block, self.vi.folder)
+            if sub is None or sub.path is None:
+                self.say(f"{block.name}: the subsystem {problem or 'cannot be opened'}.")
+                return None
+            self.openSubsystemRequested.emit(str(sub.path))
+            return None
+        kind = get_block_type(block.type)
+        if kind is None:
+            self.say(f"{block.name} is of an unknown type {block.type!r}; delete it.")
+            return None
+        dialog = BlockParamsDialog(kind, block.params, block.label, parent=self)
+        dialog.accepted.connect(lambda: self._configure(block_id, dialog))
+        if self.dialog_hook is not None:
+            self.dialog_hook(dialog)
+        else:
+            dialog.open()
+        return dialog
+
+    def _configure(self, block_id: str, dialog: BlockParamsDialog) -> None:
+        params, label = dialog.values()
+        self.apply("Configure", lambda vi: edit.set_params(vi, block_id, params, label))
+
+    def terminal_menu(self, end: Endpoint, side: str) -> QMenu:
+        menu = QMenu(self)
+        menu.setObjectName("terminal menu")
+        create = menu.addMenu("Create")
+        kinds = ("Constant", "Control") if side == "in" else ("Indicator",)
+        for kind in kinds:
+            create.addAction(kind).triggered.connect(
+                lambda _=False, k=kind: self.apply(f"Create {k}", lambda vi: edit.create_terminal(vi, end, k)))
+        return menu
+
+    # -- subsystems ---------------------------------------------------------------------------------------------
+    def create_subsystem(self) -> str | None:
+        """Edit > Create Simulation Subsystem: the selection becomes a subsystem saved beside this VI."""
+        blocks = self.selected_blocks()
+        if not blocks:
+            self.say("Select the blocks for the subsystem first: drag a box around them.")
+            return None
+        if self.vi.path is None:
+            chosen = self.choose_save_path()
+            if not chosen:
+                self.say("Save the VI first: the subsystem is saved beside it.")
+                return None
+            save(self.vi, Path(chosen).with_suffix(".lpvi"))
+        path = edit.subsystem_path_for(self.vi)
+        made: list[str] = []
+
+        def change(vi: VI) -> None:
+            result = edit.create_subsystem(vi, blocks, path, name=f"{vi.name} subsystem")
+            made.append(result.block.id)
+
+        try:
+            ok = self.apply("Create Simulation Subsystem", change)
+        except OSError as exc:
+            self.say(f"Could not save the subsystem at {path}: {exc.strerror or exc}.")
+            return None
+        if ok:
+            self.select(made)
+            self.say(f"Saved the subsystem as {path.name}; double-click it to edit it.")
+            return made[0]
+        return None
+
+    # -- file dialogs (replaceable) --------------------------------------------------------------------------------
+    def _choose_file(self) -> str | None:
+        path, _ = QFileDialog.getOpenFileName(self, "Select a VI", str(self.vi.folder), "LabPanel VI (*.lpvi)")
+        return path or None
+
+    def _choose_save_path(self) -> str | None:
+        path, _ = QFileDialog.getSaveFileName(self, "Save VI", str(self.vi.folder / f"{self.vi.name}.lpvi"),
+                                              "LabPanel VI (*.lpvi)")
+        return path or None
