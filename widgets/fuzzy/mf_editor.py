@@ -263,10 +263,12 @@ class MFEditor(QWidget):
         for h in self.handles:
             plot.removeItem(h)
         self.handles = []
+        self._handle_type = None
         var = self.variable
         if not var.mfs:
             return
         mf = var.mfs[self.mf_index]
+        self._handle_type = mf.type
         for spec in handle_specs(mf.type):
             h = Handle(self.mf_index, spec, "#2050c0")
             h.sigPositionChanged.connect(self._handle_moved)
@@ -340,6 +342,8 @@ class MFEditor(QWidget):
         if what == "mf" and len(self.curves) == len(self.variable.mfs):
             for j in range(len(self.curves)):
                 self._update_curve(j)
+            if self._handle_type != self.variable.mfs[self.mf_index].type:
+                self._make_handles()
             self._place_handles()
             self._show_fields()
             return
