@@ -153,6 +153,11 @@ def _helper_imports(helpers: set[str]) -> str:
 
 
 def _source_hash(module: str) -> str:
+    """A module's `ABI_TAG` when it declares one (a hash covering the modules it compiles in, as the
+    compiled FIS does), else a hash of its own source."""
+    tag = getattr(sys.modules.get(module) or importlib.import_module(module), "ABI_TAG", None)
+    if isinstance(tag, str):
+        return tag
     spec = importlib.util.find_spec(module)
     origin = spec.origin if spec else None
     if not origin or not os.path.isfile(origin):
