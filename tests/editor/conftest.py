@@ -1,0 +1,123 @@
+"""A 'student' fixture: drives the diagram editor with simulated mouse and keyboard, as a student would."""
+from __future__ import annotations
+
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtTest import QTest
+from PySide6.QtWidgets import QApplication, QLineEdit
+
+from engines.diagram import VI
+from widgets.diagram.editor import DiagramEditor
+
+
+class Student:
+    def __init__(self, qtbot):
+        self.qtbot = qtbot
+
+    # -- where things are on screen ---------------------------------------------------------------
+    @staticmethod
+    def viewport_point(editor: DiagramEditor, scene_point: QPointF) -> QPoint:
+        editor.view.ensureVisible(scene_point.x() - 5, scene_point.y() - 5, 10, 10, 20, 20)
+        return editor.view.mapFromScene(scene_point)
+
+    def block_centre(self, editor: DiagramEditor, block_id: str) -> QPoint:
+        item = editor.scene.blocks[block_id]
+        return self.viewport_point(editor, item.mapToScene(item.body_rect().center()))
+
+    def terminal(self, editor: DiagramEditor, block_id: str, port: str) -> QPoint:
+        item = editor.scene.blocks[block_id]
+        point = item.output_point(port) if port in item.outputs else item.input_point(port)
+        assert port in item.outputs or port in item.inputs, f"{block_id} has no terminal {port!r}"
+        return self.viewport_point(editor, point)
+
+    # -- gestures ------------------------------------------------------------------------------------
+    def place(self, editor: DiagramEditor, entry: str, at: tuple[float, float]) -> str:
+        """Click the palette entry, then click the diagram: the new block's id."""
+        item = editor.palette.entry(entry)
+        assert item is not None, entry
+        tree = editor.palette.tree
+        tree.scrollToItem(item)
+        QTest.mouseClick(tree.viewport(), Qt.MouseButton.LeftButton, pos=tree.visualItemRect(item).center())
+        before = {b.id for b in editor.vi.diagram.blocks}
+        QTest.mouseClick(editor.view.viewport(), Qt.MouseButton.LeftButton,
+                         pos=self.viewport_point(editor, QPointF(*at)))
+        new = [b.id for b in editor.vi.diagram.blocks if b.id not in before]
+        assert len(new) == 1, f"placing {entry} made {new}"
+        return new[0]
+
+    def drag(self, editor: DiagramEditor, start: QPoint, end: QPoint) -> None:
+        vp = editor.view.viewport()
+        QTest.mousePress(vp, Qt.MouseButton.LeftButton, pos=start)
+        for k in range(1, 5):
+            QTest.mouseMove(vp, start + (end - start) * (k / 4))
+        QTest.mouseRelease(vp, Qt.MouseButton.LeftButton, pos=end)
+
+    def wire(self, editor: DiagramEditor, a: str, b: str) -> None:
+        """Drag from terminal 'block.port' to terminal 'block.port'."""
+        (ab, ap), (bb, bp) = a.split(".", 1), b.split(".", 1)
+        start = self.terminal(editor, ab, ap)
+        end = self.terminal(editor, bb, bp)
+        n = len(editor.vi.diagram.wires)
+        self.drag(editor, start, end)
+        assert len(editor.vi.diagram.wires) == n + 1, f"no wire from {a} to {b}"
+
+    def box_select(self, editor: DiagramEditor, top_left: tuple[float, float], bottom_right: tuple[float, float]):
+        editor.view.ensureVisible(top_left[0], top_left[1], 1, 1)
+        start = editor.view.mapFromScene(QPointF(*top_left))
+        end = editor.view.mapFromScene(QPointF(*bottom_right))
+        self.drag(editor, start, end)
+
+    def configure(self, editor: DiagramEditor, block_id: str, label: str | None = None, **fields) -> None:
+        """Double-click the block, type into its parameter fields, click OK."""
+        dialogs = []
+        editor.dialog_hook = dialogs.append
+        QTest.mouseDClick(editor.view.viewport(), Qt.MouseButton.LeftButton, pos=self.block_centre(editor, block_id))
+        editor.dialog_hook = None
+        assert dialogs, f"double-clicking {block_id} opened no dialog"
+        dialog = dialogs[0]
+        dialog.show()
+        if label is not None:
+            self.type_into(dialog.label_edit, label)
+        for name, text in fields.items():
+            field = dialog.fields[name]
+            if isinstance(field, QLineEdit):
+                self.type_into(field, str(text))
+            else:
+                field.setCurrentText(str(text))
+        ok = dialog.buttons.button(dialog.buttons.StandardButton.Ok)
+        assert ok.isEnabled(), dialog.summary.text() or [p.text() for p in dialog.problems.values() if p.text()]
+        QTest.mouseClick(ok, Qt.MouseButton.LeftButton)
+
+    @staticmethod
+    def type_into(field: QLineEdit, text: str) -> None:
+        field.setFocus()
+        field.selectAll()
+        QTest.keyClick(field, Qt.Key.Key_Delete)
+        QTest.keyClicks(field, text)
+
+    def terminal_menu_choose(self, editor: DiagramEditor, block_id: str, port: str, choice: str) -> None:
+        """Right-click a terminal and choose Create > choice."""
+        menus = []
+        editor.view.show_menu = lambda menu, _pos: menus.append(menu)
+        pos = self.terminal(editor, block_id, port)
+        from PySide6.QtGui import QContextMenuEvent
+        event = QContextMenuEvent(QContextMenuEvent.Reason.Mouse, pos, editor.view.viewport().mapToGlobal(pos))
+        QApplication.sendEvent(editor.view.viewport(), event)
+        assert menus, "no terminal menu"
+        create = next(a.menu() for a in menus[0].actions() if a.text() == "Create")
+        next(a for a in create.actions() if a.text() == choice).trigger()
+
+
+@pytest.fixture
+def student(qtbot):
+    return Student(qtbot)
+
+
+@pytest.fixture
+def editor(qtbot):
+    ed = DiagramEditor(VI("Untitled"))
+    qtbot.addWidget(ed)
+    ed.resize(1400, 900)
+    ed.show()
+    qtbot.waitExposed(ed)
+    return ed
