@@ -219,6 +219,15 @@ class RuleList(QWidget):
         for k, rule in enumerate(fis.rules, start=1):
             self.list.addItem(rule_text(fis, rule, k))
         self.list.blockSignals(False)
+        signature = tuple((v.name, tuple(m.name for m in v.mfs)) for v in fis.inputs + fis.outputs) + (fis.n_inputs,)
+        if signature != getattr(self, "_signature", None):
+            self._signature = signature
+            self._build_choices()
+        if fis.rules:
+            self.list.setCurrentRow(min(max(row, 0), len(fis.rules) - 1))
+
+    def _build_choices(self) -> None:
+        fis = self.doc.fis
         while self.choices.count():
             w = self.choices.takeAt(0).widget()
             if w is not None:
@@ -237,8 +246,6 @@ class RuleList(QWidget):
             self.choices.addWidget(box, 1, col)
             self.choices.addWidget(negate, 2, col)
             self.boxes.append((kind, box, negate))
-        if fis.rules:
-            self.list.setCurrentRow(min(max(row, 0), len(fis.rules) - 1))
 
     def _show_rule(self, row: int) -> None:
         fis = self.doc.fis
