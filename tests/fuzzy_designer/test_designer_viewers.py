@@ -1,0 +1,96 @@
+"""Rule viewer and surface viewer: the numbers they show are the engine's."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+
+from engines.fuzzy import load_builtin, speed_controller
+from fuzzy_designer_helpers import mouse_drag, open_designer
+
+
+def test_rule_viewer_output_equals_evaluate_as_sliders_move(qtbot, monkeypatch):
+    d = open_designer(qtbot, monkeypatch, load_builtin("fuzzy_pid"))
+    d.tabs.setCurrentWidget(d.rule_viewer)
+    rv = d.rule_viewer
+    e_slider, de_slider = rv.sliders
+    e_slider.setFocus()
+    for _ in range(3):
+        qtbot.keyClick(e_slider, Qt.Key.Key_PageUp)        # +10 steps of 1000 each
+    for _ in range(17):
+        qtbot.keyClick(de_slider, Qt.Key.Key_Left)
+    x = [-1 + 2 * e_slider.value() / 1000, -1 + 2 * de_slider.value() / 1000]
+    assert x[0] != 0 and x[1] != 0
+    assert rv.values == pytest.approx(x)
+    expected = d.fis.evaluate(x)
+    assert np.array_equal(rv.output_values(), np.asarray(expected))
+    np.testing.assert_array_equal(rv.inference.firing, d.fis.evaluate_detailed(x).firing)
+    assert rv.output_label.text().startswith(f"dKp = {float(expected[0]):.6g}")
+    # typing a value; the firing bars show the engine's firing strengths
+    rv.value_edits[0].clear()
+    qtbot.keyClicks(rv.value_edits[0], "-0.42")
+    qtbot.keyClick(rv.value_edits[0], Qt.Key.Key_Return)
+    assert rv.values[0] == -0.42 and e_slider.value() == 290
+    x2 = [-0.42, x[1]]
+    np.testing.assert_array_equal(rv.output_values(), d.fis.evaluate(x2))
+    np.testing.assert_array_equal(rv.fire_bars.opts["width"], d.fis.evaluate_detailed(x2).firing)
+    # the aggregate curve is the engine's aggregate set
+    agg_x, agg_y = rv.aggregates[2][0].getData()
+    np.testing.assert_array_equal(agg_y, d.fis.evaluate_detailed(x2).output_details[2].aggregate)
+
+
+def test_rule_viewer_follows_an_mf_edit(qtbot, monkeypatch):
+    d = open_designer(qtbot, monkeypatch, speed_controller())
+    rv = d.rule_viewer
+    rv.set_inputs([0.1, -0.05])
+    before = rv.output_values().copy()
+    d.tabs.setCurrentWidget(d.mf_editor)
+    ed = d.mf_editor
+    ed.variables.setCurrentRow(2)          # output u
+    ed.mf_list.setCurrentRow(4)            # PS: trimf [0 1/3 2/3]
+    mouse_drag(ed.plot, (1 / 3, 1.0), (0.55, 1.0))
+    assert d.fis.outputs[0].mfs[4].params[1] == pytest.approx(0.55, abs=0.02)
+    after = rv.output_values()
+    assert after[0] != before[0]
+    np.testing.assert_array_equal(after, d.fis.evaluate([0.1, -0.05]))
+
+
+def test_surface_equals_a_batch_evaluation_and_follows_a_drag(qtbot, monkeypatch):
+    d = open_designer(qtbot, monkeypatch, load_builtin("fuzzy_pid"))
+    sv = d.surface
+    sv.out_box.setCurrentIndex(2)
+    sv.out_box.activated.emit(2)
+    sv.grid_box.setValue(31)
+    qtbot.waitSignal(sv.computed, timeout=5000) if sv._timer.isActive() else None
+    qtbot.waitUntil(lambda: sv.Z is not None and sv.Z.shape == (31, 31), timeout=5000)
+
+    def batch():
+        g = np.linspace(-1, 1, 31)
+        X, Y = np.meshgrid(g, g)
+        return np.asarray(d.fis.evaluate(np.column_stack([X.ravel(), Y.ravel()])))[:, 2].reshape(31, 31)
+
+    np.testing.assert_allclose(sv.Z, batch(), rtol=0, atol=1e-12)
+    assert sv.image.image.shape == (31, 31)
+    # drag an MF of e: the surface is recomputed from the edited system
+    old = sv.Z.copy()
+    d.tabs.setCurrentWidget(d.mf_editor)
+    d.mf_editor.mf_list.setCurrentRow(2)        # NS of e
+    with qtbot.waitSignal(sv.computed, timeout=5000):
+        mouse_drag(d.mf_editor.plot, (-1 / 3, 1.0), (-0.1, 1.0))
+    qtbot.waitUntil(lambda: not sv._busy and not sv._timer.isActive(), timeout=5000)
+    np.testing.assert_allclose(sv.Z, batch(), rtol=0, atol=1e-12)
+    assert np.abs(sv.Z - old).max() > 1e-3
+
+
+def test_surface_of_a_three_input_system_holds_the_other_input(qtbot, monkeypatch):
+    from widgets.fuzzy.document import add_variable
+
+    fis = add_variable(speed_controller(), "input")
+    d = open_designer(qtbot, monkeypatch, fis)
+    sv = d.surface
+    sv.reference_boxes[2].setValue(0.8)
+    qtbot.waitUntil(lambda: not sv._timer.isActive(), timeout=5000)
+    g = np.linspace(-1, 1, 51)
+    X, Y = np.meshgrid(g, g)
+    want = np.asarray(fis.evaluate(np.column_stack([X.ravel(), Y.ravel(), np.full(X.size, 0.8)])))[:, 0]
+    np.testing.assert_allclose(sv.Z.ravel(), want, atol=1e-12)
