@@ -111,8 +111,11 @@ def hand_over(fis: FIS, vi, block_id: str, simulation=None) -> HandOver:
                         "no recompile); it takes effect from the next chunk")
     from engines.sim.run import Simulation
 
+    import dataclasses
+
     simulation.abort()
-    fresh = Simulation(vi)
+    settings = {f.name: getattr(simulation.params, f.name) for f in dataclasses.fields(simulation.params)}
+    fresh = Simulation(vi, memory_budget=simulation.memory_budget, **settings)
     return HandOver(block_id, "recompiled", fresh,
                     f"'{fis.name}' has a different structure from the running FIS of '{block_id}': the run was "
                     "stopped and the model recompiled; run it again")
