@@ -77,9 +77,7 @@ def main() -> None:
             return wrapper
 
         for chart, refresh in zip(charts, original):
-            chart.refresh = counted(refresh)
-            chart._refresh_timer.timeout.disconnect()
-            chart._refresh_timer.timeout.connect(chart.refresh)
+            chart.refresh = counted(refresh)  # the shared frame clock calls chart.refresh()
 
         def tick():  # a 1 ms timer: the gap between ticks is the GUI's longest stall
             now = time.perf_counter()

@@ -9,6 +9,7 @@ from __future__ import annotations
 import copy
 import math
 import time
+import weakref
 from typing import Any, ClassVar
 
 import numpy as np
@@ -24,6 +25,80 @@ from widgets.charts.config import ChartConfigError, normalise_config
 from widgets.style import CHART_AXIS_TEXT, CHART_BACKGROUND, CHART_CURSOR, PANEL_GREY, plot_colour
 
 REFRESH_INTERVAL_MS = 16  # redraw at most ~60 times a second however fast data arrives
+DECIMATE_ABOVE = 4  # samples per pixel beyond which a sorted chart draws min/max per pixel column
+
+
+class FrameClock(QObject):
+    """One frame timer for every chart: charts with new data redraw together, once a frame.
+
+    Each chart having its own timer let two charts redraw at different moments, so the window
+    was repainted twice a frame; one shared, precise timer repaints it once.
+    """
+
+    _instance: "FrameClock | None" = None
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._due: "weakref.WeakSet[ChartBase]" = weakref.WeakSet()
+        self._last_tick = -math.inf
+        self._timer = QTimer(self)
+        self._timer.setSingleShot(True)
+        self._timer.setTimerType(Qt.TimerType.PreciseTimer)
+        self._timer.timeout.connect(self.tick)
+
+    @classmethod
+    def instance(cls) -> "FrameClock":
+        if cls._instance is None:
+            cls._instance = FrameClock()
+        return cls._instance
+
+    def schedule(self, chart: "ChartBase") -> None:
+        self._due.add(chart)
+        if not self._timer.isActive():
+            elapsed_ms = (time.perf_counter() - self._last_tick) * 1000
+            self._timer.start(int(max(0.0, REFRESH_INTERVAL_MS - elapsed_ms)))
+
+    def cancel(self, chart: "ChartBase") -> None:
+        self._due.discard(chart)
+
+    def pending(self, chart: "ChartBase") -> bool:
+        return chart in self._due
+
+    def tick(self) -> None:
+        self._last_tick = time.perf_counter()
+        due, self._due = list(self._due), weakref.WeakSet()
+        for chart in due:
+            try:
+                chart.refresh()
+            except RuntimeError:  # the chart's widget was deleted before its frame came
+                pass
+
+
+def decimate(x: np.ndarray, values: np.ndarray, view: tuple[float, float], width: int) -> tuple[np.ndarray, np.ndarray]:
+    """The samples of sorted ``x`` inside ``view`` (one beyond each edge), reduced to each pixel
+    column's first-sample x with its min and max when there are more than DECIMATE_ABOVE per pixel.
+    A column holding a NaN gap draws as a gap."""
+    n = x.size
+    if n < 2:
+        return x, values
+    i0 = max(int(np.searchsorted(x, view[0], side="left")) - 1, 0)
+    i1 = min(int(np.searchsorted(x, view[1], side="right")) + 1, n)
+    x, values = x[i0:i1], values[:, i0:i1]
+    m = x.size
+    width = max(int(width), 1)
+    if m <= DECIMATE_ABOVE * width:
+        return x, values
+    ds = m // width
+    blocks = m // ds
+    cut = blocks * ds
+    xb = np.repeat(x[:cut:ds], 2)
+    shaped = values[:, :cut].reshape(values.shape[0], blocks, ds)
+    peaks = np.empty((values.shape[0], blocks, 2))
+    with np.errstate(invalid="ignore"):
+        peaks[:, :, 0] = shaped.min(axis=2)
+        peaks[:, :, 1] = shaped.max(axis=2)
+    return (np.concatenate([xb, x[cut:]]),
+            np.concatenate([peaks.reshape(values.shape[0], 2 * blocks), values[:, cut:]], axis=1))
 AXIS_END_FRACTION = 0.25  # a double-click in the outer quarter of an axis edits that end
 
 
@@ -69,9 +144,6 @@ class ChartBase(QWidget):
         self.setObjectName(self._config["label"])
         self._curves: list[pg.PlotDataItem] = []
         self._last_refresh = -math.inf
-        self._refresh_timer = QTimer(self)
-        self._refresh_timer.setSingleShot(True)
-        self._refresh_timer.timeout.connect(self.refresh)
         self._editor: AxisLimitEditor | None = None
         self._build()
         self._rebuild_traces()
@@ -139,10 +211,9 @@ class ChartBase(QWidget):
         self._curves = []
         for index, name in enumerate(self._config["traces"]):
             curve = self.plot_item.plot(name=name, pen=pg.mkPen(plot_colour(index), width=1), connect="finite")
-            # Draw only what is on screen, decimated to min/max per pixel: 50k points stay cheap.
-            if self.SORTED_X:
-                curve.setClipToView(True)
-                curve.setDownsampling(auto=True, method="peak")
+            # Sorted charts draw only what is on screen, decimated to min/max per pixel column by
+            # refresh() itself: pyqtgraph's own clipping re-clips on every range change, during
+            # the paint, which asked for a second paint each frame.
             self._curves.append(curve)
 
     def _apply_labels(self) -> None:
@@ -254,25 +325,28 @@ class ChartBase(QWidget):
 
     # ---------------------------------------------------------------- drawing
     def schedule_refresh(self) -> None:
-        """Redraw soon, coalescing bursts of data into one redraw per frame."""
-        if self._refresh_timer.isActive():
-            return
-        elapsed_ms = (time.perf_counter() - self._last_refresh) * 1000
-        self._refresh_timer.start(int(max(0, REFRESH_INTERVAL_MS - elapsed_ms)))
+        """Redraw soon, coalescing bursts of data into one redraw per frame (for all charts at once)."""
+        FrameClock.instance().schedule(self)
+
+    def refresh_pending(self) -> bool:
+        """New data waits for the next frame."""
+        return FrameClock.instance().pending(self)
 
     def refresh(self) -> None:
         """Redraw the curves and apply the axis ranges now."""
-        self._refresh_timer.stop()
+        FrameClock.instance().cancel(self)
         self._last_refresh = time.perf_counter()
         x, values, x_view = self._display()
-        for curve, y in zip(self._curves, values):
-            curve.setData(x, y, connect="finite")
         view_box = self.plot_item.getViewBox()
         if x_view is None:
             if x.size and np.isfinite(x[[0, -1]]).all() and x[-1] > x[0]:
                 x_view = (float(x[0]), float(x[-1]))
             else:
                 x_view = self._config["x_range"]
+        drawn_x, drawn = (decimate(x, values, x_view, int(view_box.width()) or self.width())
+                          if self.SORTED_X and x.size else (x, values))
+        for curve, y in zip(self._curves, drawn):
+            curve.setData(drawn_x, y, connect="finite")
         if tuple(view_box.viewRange()[0]) != x_view:
             view_box.setXRange(*x_view, padding=0)
         if self._config["autoscale_y"]:
@@ -283,10 +357,17 @@ class ChartBase(QWidget):
             view_box.enableAutoRange(axis="y", enable=False)
             if tuple(view_box.viewRange()[1]) != self._config["y_range"]:
                 view_box.setYRange(*self._config["y_range"], padding=0)
+        # Apply a range change now: pyqtgraph otherwise applies it while painting, and the axes'
+        # update then asks for a second paint of the whole chart every frame.
+        view_box.updateMatrix()
         self._after_refresh(x, values)
 
     def _after_refresh(self, x: np.ndarray, values: np.ndarray) -> None:
         """Hook for extra items (the sweep line)."""
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        super().resizeEvent(event)
+        self.schedule_refresh()  # the decimation is per pixel column: redo it for the new width
 
     # ---------------------------------------------------------------- cursor readout
     def _mouse_moved(self, scene_pos: QPointF) -> None:
