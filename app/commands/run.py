@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from pathlib import Path
 
 from app.errors import UserError
@@ -22,6 +23,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, metavar="OUT.csv", help="where to write the signals")
     p.add_argument("--plot", metavar="OUT.png", help="also draw the charts, with their axis ranges, to a PNG")
     p.add_argument("--metrics", action="store_true", help="print step-response metrics of each setpoint-tracking chart")
+    p.add_argument("--supply", type=_number, metavar="VOLTS",
+                   help="set the simulated myDAQ's 0-30 V bench supply (wired to AI0) before the run")
     p.set_defaults(func=run_command)
 
 
@@ -65,6 +68,7 @@ def run_command(args: argparse.Namespace) -> int:
     from engines.datafiles import DataFileError, write_csv
     from engines.diagram import VIFormatError
     from engines.sim.run import Diverged, Simulation, SimulationError
+    from hardware.hil import HardwareLoop, HilError, needs_hardware
 
     overrides = {}
     if args.final_time is not None:
@@ -83,12 +87,20 @@ def run_command(args: argparse.Namespace) -> int:
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"--plot {args.plot}: give a file name ending in .png")
     values = _parse_values(args.values)
+    if args.supply is not None:
+        _set_bench_supply(args.supply)
     try:
         sim = Simulation(resolve_vi_path(args.vi), values=values, **overrides)
-        if math.isinf(sim.params.final_time):
-            result = _run_until_interrupted(sim)
+        if needs_hardware(sim.analysis):
+            # DAQ and FieldPoint blocks trade values with their devices between chunks.
+            with HardwareLoop(sim, on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr)) as loop:
+                result = _collect(sim, loop.chunks())
+        elif math.isinf(sim.params.final_time):
+            result = _collect(sim, sim.chunks())
         else:
             result = sim.run()
+    except HilError as exc:
+        raise UserError(str(exc)) from None
     except Diverged as exc:
         if exc.result is not None and exc.result.t.size:
             write_csv(out, exc.result.t, exc.result.signals, exc.result.units)
@@ -113,23 +125,29 @@ def run_command(args: argparse.Namespace) -> int:
     return 0
 
 
-def _run_until_interrupted(sim):
-    """An Inf final time runs until Ctrl+C; what ran until then is the result."""
-    import numpy as np
+def _set_bench_supply(volts: float) -> None:
+    from hardware.sim.mydaq import simulated_device
 
-    from engines.sim.run import Result
+    if not 0.0 <= volts <= 30.0:
+        raise UserError(f"--supply {volts:g}: the bench supply gives 0 to 30 V; choose a voltage in that range")
+    simulated_device("myDAQ1").bench.power_supply.voltage = volts
+
+
+def _collect(sim, chunks):
+    """Collect chunks into a Result; Ctrl+C ends the run (an Inf final time runs until then)."""
+    from engines.sim.run import Diverged
 
     ts, vs = [], []
     try:
-        for chunk in sim.chunks():
+        for chunk in chunks:
             ts.append(chunk.t)
             vs.append(chunk.values)
     except KeyboardInterrupt:
         sim.abort()
-    names = sim.model.record_names
-    values = np.concatenate(vs) if vs else np.zeros((0, len(names)))
-    return Result(np.concatenate(ts) if ts else np.zeros(0), {n: values[:, k] for k, n in enumerate(names)},
-                  sim.params, dict(sim.model.units), sim.chart_configs(), aborted=True)
+    except Diverged as exc:
+        exc.result = sim.result_from(ts, vs)
+        raise
+    return sim.result_from(ts, vs)
 
 
 def run_default_example() -> int:
@@ -137,5 +155,6 @@ def run_default_example() -> int:
     out = Path("out")
     out.mkdir(exist_ok=True)
     ns = argparse.Namespace(vi="dc_motor", values=[], final_time=None, step=None, solver=None, decimation=None,
-                            out=str(out / "dc_motor.csv"), plot=str(out / "dc_motor.png"), metrics=False)
+                            out=str(out / "dc_motor.csv"), plot=str(out / "dc_motor.png"), metrics=False,
+                            supply=None)
     return run_command(ns)

@@ -285,6 +285,17 @@ BUILDERS = {"dc_motor": dc_motor, "dc_motor_load_step": dc_motor_load_step,
 ORDER += ["dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid", "electrical_subsystem_driven"]
 
 
+def _add_mydaq() -> None:
+    # The myDAQ example builds on the driven electrical subsystem above, so it is added last.
+    from engines.examples.build_mydaq import NAME, dc_motor_mydaq
+
+    BUILDERS[NAME] = dc_motor_mydaq
+    ORDER.append(NAME)
+
+
+_add_mydaq()
+
+
 def texts() -> dict[str, str]:
     """Each example's file text, as the builders make it."""
     return {name: dumps(build()) for name, build in BUILDERS.items()}

@@ -187,11 +187,12 @@ class Simulation:
                 ts.append(chunk.t)
                 vs.append(chunk.values)
         except Diverged as exc:
-            exc.result = self._result(ts, vs)
+            exc.result = self.result_from(ts, vs)
             raise
-        return self._result(ts, vs)
+        return self.result_from(ts, vs)
 
-    def _result(self, ts: list[np.ndarray], vs: list[np.ndarray]) -> Result:
+    def result_from(self, ts: list[np.ndarray], vs: list[np.ndarray]) -> Result:
+        """A Result from collected chunk times and values (what `run` returns)."""
         names = self.model.record_names
         t = np.concatenate(ts) if ts else np.zeros(0)
         values = np.concatenate(vs) if vs else np.zeros((0, len(names)))

@@ -92,3 +92,23 @@ def test_examples_list_and_copy(tmp_path, capsys):
     copied = tmp_path / "mine" / "dc_motor.lpvi"
     out = tmp_path / "m.csv"
     assert run(["run", str(copied), "--out", str(out)], capsys)[0] == 0  # subsystems travel with it
+
+
+def test_mydaq_vi_follows_the_bench_supply_and_warns_when_it_clips(tmp_path, capsys):
+    from engines.plants.dc_motor import MANUAL
+    from hardware.sim.mydaq import forget_simulated_devices
+
+    out = tmp_path / "daq.csv"
+    try:
+        code, _, err = run(["run", "dc_motor_mydaq", "--final-time", "0.3", "--supply", "4", "--out", str(out)], capsys)
+        assert code == 0 and err == ""
+        t, signals, _ = read_csv(out)
+        assert signals["omega"][-1] == pytest.approx(MANUAL.steady_speed(4.0), rel=1e-2)
+        code, _, err = run(["run", "dc_motor_mydaq", "--final-time", "0.05", "--supply", "25", "--out", str(out)],
+                           capsys)
+        assert code == 0 and "beyond the ±10 V range" in err
+        assert read_csv(out)[1]["AI0 voltage"].max() == pytest.approx(10.0, abs=1e-3)
+        code, _, err = run(["run", "dc_motor_mydaq", "--supply", "40", "--out", str(out)], capsys)
+        assert code == 1 and "0 to 30 V" in err
+    finally:
+        forget_simulated_devices()
