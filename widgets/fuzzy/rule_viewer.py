@@ -9,7 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import QGridLayout, QLabel, QLineEdit, QSlider, QVBoxLayout, QWidget
+from PySide6.QtGui import QPainterPath
+from PySide6.QtWidgets import QGraphicsPathItem, QGridLayout, QLabel, QLineEdit, QSlider, QVBoxLayout, QWidget
 
 from engines.fuzzy import FIS, FISError, evaluate_mf
 from engines.fuzzy.model import Inference
@@ -17,7 +18,7 @@ from widgets.fuzzy.document import FISDocument
 
 STEPS = 1000
 ROW = 1.25          # vertical spacing of stacked rules
-N_X = 201
+N_X = 101
 FIRE_BRUSH = (255, 220, 0, 200)
 IMPLIED_BRUSH = (60, 110, 255, 170)
 
@@ -49,6 +50,7 @@ class RuleViewer(QWidget):
         layout.addWidget(self.output_label)
         layout.addWidget(self.plots, 1)
         self._shape = None
+        self._stale = True
         doc.changed.connect(self._doc_changed)
         self._build()
 
@@ -130,20 +132,17 @@ class RuleViewer(QWidget):
             plot = self.plots.addPlot(row=0, col=col, title=var.name)
             self._style(plot, var.range, ymin)
             x = np.linspace(var.range[0], var.range[1], N_X)
-            outlines, fills = [], []
-            for r in range(n_rules):
-                base = -ROW * (r + 1)
-                outline = pg.PlotDataItem(pen=pg.mkPen("#606060", width=1))
-                fill = pg.PlotDataItem(pen=pg.mkPen(None), fillLevel=base,
-                                       brush=pg.mkBrush(FIRE_BRUSH if kind == "input" else IMPLIED_BRUSH))
-                plot.addItem(fill)
-                plot.addItem(outline)
-                outlines.append(outline)
-                fills.append(fill)
+            # one outline item and one filled path per column, all rules in each (NaN-separated)
+            fill = QGraphicsPathItem()
+            fill.setPen(pg.mkPen(None))
+            fill.setBrush(pg.mkBrush(FIRE_BRUSH if kind == "input" else IMPLIED_BRUSH))
+            plot.addItem(fill)
+            outline = pg.PlotDataItem(pen=pg.mkPen("#606060", width=1), connect="finite")
+            plot.addItem(outline)
             line = pg.InfiniteLine(angle=90, pen=pg.mkPen("#d00000", width=2)) if kind == "input" else None
             if line is not None:
                 plot.addItem(line)
-            self.columns.append({"kind": kind, "plot": plot, "x": x, "outlines": outlines, "fills": fills, "line": line})
+            self.columns.append({"kind": kind, "plot": plot, "x": x, "outline": outline, "fill": fill, "line": line})
         # firing strengths
         fire = self.plots.addPlot(row=0, col=len(self.columns), title="firing")
         self._style(fire, (0.0, 1.0), ymin)
@@ -183,7 +182,17 @@ class RuleViewer(QWidget):
         plot.hideButtons()
         plot.setMenuEnabled(False)
 
-    def _update(self) -> None:
+    def showEvent(self, event) -> None:
+        super().showEvent(event)
+        if self._stale:
+            self._update()
+
+    def _update(self, force: bool = False) -> None:
+        """Evaluate and redraw (only while shown; a hidden viewer catches up when shown)."""
+        if not (force or self.isVisible()):
+            self._stale = True
+            return
+        self._stale = False
         fis = self.doc.fis
         try:
             inf = fis.evaluate_detailed(np.array(self.values, dtype=float))
@@ -194,32 +203,43 @@ class RuleViewer(QWidget):
         variables = list(fis.inputs) + list(fis.outputs)
         for col, (column, var) in enumerate(zip(self.columns, variables)):
             x = column["x"]
+            is_input = column["kind"] == "input"
+            ox, oy, fx, fy = [], [], [], []
             for r, rule in enumerate(fis.rules):
                 base = -ROW * (r + 1)
-                if column["kind"] == "input":
-                    k = rule.antecedent[col]
-                else:
-                    k = rule.consequent[col - fis.n_inputs]
-                outline, fill = column["outlines"][r], column["fills"][r]
+                k = rule.antecedent[col] if is_input else rule.consequent[col - fis.n_inputs]
                 if k == 0:
-                    outline.setData([], [])
-                    fill.setData([], [])
                     continue
                 mf = var.mfs[abs(k) - 1]
-                if column["kind"] == "output" and fis.type == "sugeno":
+                if not is_input and fis.type == "sugeno":
                     z = inf.output_details[col - fis.n_inputs].rule_outputs[r]
-                    outline.setData([z, z], [base, base + 1.0])
-                    fill.setData([z - 1e-9, z, z + 1e-9], [base, base + inf.firing[r], base])
+                    ox += [np.array([z, z, np.nan])]
+                    oy += [np.array([base, base + 1.0, np.nan])]
+                    fx += [np.array([z - 0.004 * (var.range[1] - var.range[0]), z,
+                                     z + 0.004 * (var.range[1] - var.range[0]), np.nan])]
+                    fy += [np.array([base, base + inf.firing[r], base, np.nan])]
                     continue
                 g = _grades(mf, x)
                 if k < 0:
                     g = 1.0 - g
-                outline.setData(x, base + g)
-                if column["kind"] == "input":
-                    fill.setData(x, base + np.minimum(g, inf.antecedent_grades[r, col]))
+                ox += [x, [np.nan]]
+                oy += [base + g, [np.nan]]
+                if is_input:
+                    fx_r, fy_r = x, np.minimum(g, inf.antecedent_grades[r, col])
                 else:
                     detail = inf.output_details[col - fis.n_inputs]
-                    fill.setData(detail.samples, base + detail.rule_sets[r])
+                    fx_r, fy_r = detail.samples, detail.rule_sets[r]
+                if fy_r.max() > 0:
+                    fx += [[fx_r[0]], fx_r, [fx_r[-1], np.nan]]
+                    fy += [[base], base + fy_r, [base, np.nan]]
+            if ox:
+                column["outline"].setData(np.concatenate(ox), np.concatenate(oy))
+            else:
+                column["outline"].setData([], [])
+            if fx:
+                column["fill"].setPath(pg.arrayToQPath(np.concatenate(fx), np.concatenate(fy), connect="finite"))
+            else:
+                column["fill"].setPath(QPainterPath())
             if column["line"] is not None:
                 column["line"].setValue(float(inf.used_inputs[col]))
         self.fire_bars.setOpts(width=np.asarray(inf.firing, dtype=float))
@@ -241,4 +261,7 @@ class RuleViewer(QWidget):
         self.evaluated.emit(inf)
 
     def output_values(self) -> np.ndarray:
+        if self._stale:
+            self._stale = False
+            self._update(force=True)
         return np.array(self.inference.outputs) if self.inference is not None else np.zeros(0)
