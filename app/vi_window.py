@@ -60,6 +60,9 @@ class VIController(QObject):
         self.panel_window = FrontPanelWindow(self)
         self.diagram_window = BlockDiagramWindow(self)
         self.tuning = attach_tuning(self)  # the PID Tuning dock, for a VI with Kp, Ki, Kd
+        from app.settings import restore_layout
+
+        restore_layout(self)  # where its windows were when it was last closed
         self.recheck()
         self._update_titles()
 
@@ -337,9 +340,13 @@ class VIController(QObject):
         self.compare_window.show()
         return self.compare_window
 
-    def show_context_help(self) -> None:
-        text = self.vi.description or "No description."
-        QMessageBox.information(self.active_window(), f"Context Help: {self.vi.name}", text)
+    def show_context_help(self):
+        """Ctrl+H: show or hide the Context Help window (the hovered or selected object's description)."""
+        from app.context_help import context_help
+
+        helper = context_help(self)
+        helper.toggle()
+        return helper
 
     # -- windows -------------------------------------------------------------------------------------
     def active_window(self) -> QMainWindow:
@@ -425,6 +432,11 @@ class VIController(QObject):
             thread.wait(ABORT_WAIT_MS)
         if self.error_list is not None:
             self.error_list.close()
+        from app.settings import save_layout
+
+        save_layout(self)
+        if getattr(self, "_context_help", None) is not None:
+            self._context_help.close()
         if self.tuning is not None:
             self.tuning.close()
         self.diagram_window.hide()

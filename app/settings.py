@@ -1,0 +1,46 @@
+"""Window layout remembered between sessions (QSettings): each VI's panel and diagram window
+geometry and the panel window's docks (PID Tuning, Context Help), by the VI's file or name.
+Recent files live beside it (`app.vi_window.recent_files`)."""
+from __future__ import annotations
+
+from PySide6.QtCore import QSettings
+
+
+def settings() -> QSettings:
+    return QSettings("LabPanel", "LabPanel")
+
+
+def _key(controller) -> str:
+    vi = controller.vi
+    name = str(vi.path.resolve()) if vi.path else vi.name
+    return "layout/" + name.replace("/", "|").replace("\\", "|")
+
+
+def save_layout(controller) -> None:
+    store = settings()
+    key = _key(controller)
+    store.setValue(f"{key}/panel_geometry", controller.panel_window.saveGeometry())
+    store.setValue(f"{key}/panel_state", controller.panel_window.saveState())
+    store.setValue(f"{key}/panel_size", controller.panel_window.size())
+    store.setValue(f"{key}/diagram_geometry", controller.diagram_window.saveGeometry())
+    store.sync()
+
+
+def restore_layout(controller) -> bool:
+    """Put the VI's windows where they were last closed; False when nothing was stored."""
+    store = settings()
+    key = _key(controller)
+    geometry = store.value(f"{key}/panel_geometry")
+    if geometry is None:
+        return False
+    state = store.value(f"{key}/panel_state")
+    if state is not None:  # the docks first: hiding one must not shrink the restored window
+        controller.panel_window.restoreState(state)
+    controller.panel_window.restoreGeometry(geometry)
+    size = store.value(f"{key}/panel_size")
+    if size is not None:  # restoreGeometry alone lets the docks' restored state shrink a window not yet shown
+        controller.panel_window.resize(size)
+    diagram = store.value(f"{key}/diagram_geometry")
+    if diagram is not None:
+        controller.diagram_window.restoreGeometry(diagram)
+    return True
