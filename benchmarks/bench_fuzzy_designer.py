@@ -79,14 +79,19 @@ def bench_drag(moves: int = 60) -> dict[str, float]:
 
     left, none = Qt.MouseButton.LeftButton, Qt.MouseButton.NoButton
     send(QEvent.Type.MouseMove, 0.0, 1.0, none, none)
+    time.sleep(0.011)
     send(QEvent.Type.MouseButtonPress, 0.0, 1.0, left, left)
-    times = []
+    times, seen = [], set()
     for k, x in enumerate(0.25 * np.sin(np.linspace(0, 4 * np.pi, moves))):
+        time.sleep(0.011)    # pyqtgraph drops moves closer than 10 ms apart (mouseRateLimit); a mouse is slower
         t0 = time.perf_counter()
         send(QEvent.Type.MouseMove, float(x), 1.0, none, left)
         app.processEvents()                             # the surface's coalesced recompute runs here
         viewport.repaint()
         times.append(time.perf_counter() - t0)
+        seen.add(designer.fis.inputs[0].mfs[3].params[1])
+    if len(seen) < moves - 5:
+        raise RuntimeError(f"the drag moved the vertex to only {len(seen)} positions; the benchmark measured nothing")
     send(QEvent.Type.MouseButtonRelease, float(x), 1.0, left, none)
     moved = designer.fis.inputs[0].mfs[3].params[1]
     designer.doc._set_dirty(False)

@@ -1,11 +1,15 @@
 """Helpers shared by the fuzzy designer's tests: open a designer, drag with the mouse."""
 from __future__ import annotations
 
+import time
+
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QMessageBox
 
 from widgets.fuzzy import FuzzyDesigner
+
+MOVE_GAP = 0.012
 
 
 def open_designer(qtbot, monkeypatch, source=None) -> FuzzyDesigner:
@@ -20,6 +24,8 @@ def open_designer(qtbot, monkeypatch, source=None) -> FuzzyDesigner:
 
 
 def _send(widget, kind, pos: QPoint, button, buttons) -> None:
+    if kind == QEvent.Type.MouseMove:
+        time.sleep(MOVE_GAP)   # pyqtgraph drops moves closer than 10 ms (mouseRateLimit), as a real mouse never sends
     global_pos = QPointF(widget.mapToGlobal(pos))
     event = QMouseEvent(kind, QPointF(pos), global_pos, button, buttons, Qt.KeyboardModifier.NoModifier)
     QApplication.sendEvent(widget, event)

@@ -152,3 +152,17 @@ def test_cli_screenshot(tmp_path, capsys):
     out = tmp_path / "designer.png"
     assert cli_main(["fuzzy", "fuzzy_pid", "--screenshot", str(out), "--tab", "Rules"]) == 0
     assert out.stat().st_size > 10_000
+
+
+def test_export_dialog_lists_the_fuzzy_blocks_of_a_vi_file(qtbot, tmp_path):
+    from widgets.fuzzy.export_dialog import ExportDialog
+
+    vi = _vi(tmp_path)
+    dialog = ExportDialog([("open VI", vi, None)])
+    qtbot.addWidget(dialog)
+    assert dialog.block_box.count() == 1 and dialog.block_box.currentData() == "flc"
+    dialog.add_vi_file(str(EXAMPLES / "dc_motor_fuzzy_pid.lpvi"))
+    pid_vi, block_id, sim, from_file = dialog.choice()
+    assert from_file and sim is None and pid_vi.diagram.block(block_id).type == "Fuzzy PID"
+    dialog.add_vi_file(str(EXAMPLES / "dc_motor_pid.lpvi"))
+    assert dialog.block_box.count() == 0 and "no Fuzzy Logic Controller" in dialog.note.text()

@@ -103,3 +103,23 @@ def test_rename_add_remove_and_automf(designer, qtbot):
         assert len(peaks) == n
     # after 3 MFs, rules naming e's MFs 4..7 were dropped clauses; every rule still valid
     assert all(abs(r.antecedent[0]) <= 7 for r in designer.fis.rules)
+
+
+def test_gaussian_centre_and_width_handles(designer, qtbot):
+    ed = designer.mf_editor
+    ed.mf_list.setCurrentRow(3)
+    type_into(qtbot, ed.params_edit, "[0 0 0]")   # trimf with a zero-width is valid (a spike): accepted
+    ed.type_box.setCurrentText("gaussmf")
+    ed.type_box.activated.emit(ed.type_box.currentIndex())
+    type_into(qtbot, ed.params_edit, "[0.2 0]")
+    assert [h.param_index for h in ed.handles] == [1, 0]
+    mouse_drag(ed.plot, (0.0, 1.0), (0.3, 1.0))           # the centre
+    sigma, c = designer.fis.inputs[0].mfs[3].params
+    assert sigma == 0.2 and c == pytest.approx(0.3, abs=0.02)
+    width_x = c + sigma
+    mouse_drag(ed.plot, (width_x, np.exp(-0.5)), (c + 0.1, np.exp(-0.5)))   # the width
+    sigma2, c2 = designer.fis.inputs[0].mfs[3].params
+    assert c2 == c and sigma2 == pytest.approx(0.1, abs=0.02)
+    # dragging the width through the centre keeps it positive
+    mouse_drag(ed.plot, (c2 + sigma2, np.exp(-0.5)), (c2 - 0.3, np.exp(-0.5)))
+    assert 0 < designer.fis.inputs[0].mfs[3].params[0] < 1e-3

@@ -94,3 +94,22 @@ def test_surface_of_a_three_input_system_holds_the_other_input(qtbot, monkeypatc
     X, Y = np.meshgrid(g, g)
     want = np.asarray(fis.evaluate(np.column_stack([X.ravel(), Y.ravel(), np.full(X.size, 0.8)])))[:, 0]
     np.testing.assert_allclose(sv.Z.ravel(), want, atol=1e-12)
+
+
+def test_sugeno_system_in_the_viewers(qtbot, monkeypatch):
+    d = open_designer(qtbot, monkeypatch, speed_controller())
+    fe = d.fis_editor
+    fe.type_box.setCurrentText("sugeno")
+    fe.type_box.activated.emit(1)
+    fis = d.fis
+    assert fis.type == "sugeno" and fis.defuzz_method == "wtaver"
+    assert [m.type for m in fis.outputs[0].mfs] == ["constant"] * 7
+    d.tabs.setCurrentWidget(d.rule_viewer)
+    d.rule_viewer.set_inputs([0.3, -0.7])
+    np.testing.assert_array_equal(d.rule_viewer.output_values(), fis.evaluate([0.3, -0.7]))
+    d.tabs.setCurrentWidget(d.surface)
+    d.surface.recompute(sync=True)
+    g = np.linspace(-1, 1, 51)
+    X, Y = np.meshgrid(g, g)
+    np.testing.assert_allclose(d.surface.Z.ravel(), np.asarray(fis.evaluate(np.column_stack([X.ravel(), Y.ravel()])))[:, 0],
+                               atol=1e-12)
