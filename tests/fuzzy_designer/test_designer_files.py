@@ -5,7 +5,6 @@ import dataclasses
 import shutil
 
 import numpy as np
-import pytest
 from PySide6.QtWidgets import QMessageBox
 
 from app.cli import main as cli_main
@@ -15,7 +14,6 @@ from engines.fuzzy import automf, read_fis
 from engines.sim import simulate
 from engines.sim.run import Simulation
 from fuzzy_designer_helpers import mouse_drag, open_designer
-from widgets.fuzzy.document import replace_mf
 from pathlib import Path
 
 EXAMPLES = Path(examples_init).parent

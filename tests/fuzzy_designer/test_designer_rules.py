@@ -1,10 +1,9 @@
 """Rule editor: the textbook grid equals the files' rules; grid cells and the rule list edit rules."""
 from __future__ import annotations
 
-import pytest
 from PySide6.QtCore import Qt
 
-from engines.fuzzy import Rule, load_builtin, read_fis
+from engines.fuzzy import Rule, read_fis
 from engines.fuzzy.builtin import DKD, DKI, DKP, builtin_path
 from fuzzy_designer_helpers import open_designer
 from widgets.fuzzy.rule_editor import EMPTY

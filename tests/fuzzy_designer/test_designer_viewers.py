@@ -113,3 +113,21 @@ def test_sugeno_system_in_the_viewers(qtbot, monkeypatch):
     X, Y = np.meshgrid(g, g)
     np.testing.assert_allclose(d.surface.Z.ravel(), np.asarray(fis.evaluate(np.column_stack([X.ravel(), Y.ravel()])))[:, 0],
                                atol=1e-12)
+
+
+def test_surface_beside_the_mf_editor_follows_a_drag_in_view(qtbot, monkeypatch):
+    d = open_designer(qtbot, monkeypatch, speed_controller())
+    d.actions["Surface beside the editors"].trigger()      # View > Surface beside the editors
+    assert d.surface_dock.isVisible() and d.tabs.indexOf(d.surface) == -1
+    d.tabs.setCurrentWidget(d.mf_editor)
+    assert d.surface.isVisible() and d.mf_editor.isVisible()
+    d.mf_editor.mf_list.setCurrentRow(3)
+    with qtbot.waitSignal(d.surface.computed, timeout=5000):
+        mouse_drag(d.mf_editor.plot, (0.0, 1.0), (0.2, 1.0))
+    qtbot.waitUntil(lambda: not d.surface._timer.isActive() and not d.surface._busy, timeout=5000)
+    g = np.linspace(-1, 1, 51)
+    X, Y = np.meshgrid(g, g)
+    np.testing.assert_allclose(d.surface.Z.ravel(),
+                               np.asarray(d.fis.evaluate(np.column_stack([X.ravel(), Y.ravel()])))[:, 0], atol=1e-12)
+    d.set_surface_beside(False)
+    assert d.tabs.indexOf(d.surface) == 4 and not d.surface_dock.isVisible()

@@ -14,7 +14,8 @@ from pathlib import Path
 
 from PySide6.QtCore import Signal
 from PySide6.QtGui import QAction, QKeySequence
-from PySide6.QtWidgets import QFileDialog, QMainWindow, QMessageBox, QTabWidget
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QDockWidget, QFileDialog, QMainWindow, QMessageBox, QTabWidget
 
 from engines.fuzzy import FIS, FISError
 from widgets.fuzzy.document import FISDocument
@@ -47,6 +48,10 @@ class FuzzyDesigner(QMainWindow):
         for title, w in zip(TABS, (self.fis_editor, self.mf_editor, self.rule_editor, self.rule_viewer, self.surface)):
             self.tabs.addTab(w, title)
         self.setCentralWidget(self.tabs)
+        self.surface_dock = QDockWidget("Surface", self)
+        self.surface_dock.setObjectName("Surface dock")
+        self.surface_dock.hide()
+        self.surface_dock.visibilityChanged.connect(self._dock_visibility)
         apply_panel_style(self)
         self.fis_editor.variable_chosen.connect(self._edit_variable)
         self._actions()
@@ -78,7 +83,44 @@ class FuzzyDesigner(QMainWindow):
         self.actions["Redo"] = self._action(edit, "Redo", QKeySequence("Ctrl+Shift+Z"), self.doc.redo)
         view = self.menuBar().addMenu("&View")
         for k, title in enumerate(TABS):
-            self._action(view, title, QKeySequence(f"Ctrl+{k + 1}"), lambda _=False, k=k: self.tabs.setCurrentIndex(k))
+            self._action(view, title, QKeySequence(f"Ctrl+{k + 1}"), lambda _=False, k=k: self.show_tab(k))
+        view.addSeparator()
+        beside = QAction("Surface beside the editors", self, checkable=True)
+        beside.setShortcut(QKeySequence("Ctrl+Shift+F"))
+        beside.toggled.connect(self.set_surface_beside)
+        view.addAction(beside)
+        self.addAction(beside)
+        self.actions["Surface beside the editors"] = beside
+
+    def show_tab(self, k: int) -> None:
+        widget = (self.fis_editor, self.mf_editor, self.rule_editor, self.rule_viewer, self.surface)[k]
+        if widget is self.surface and self.surface_dock.isVisible():
+            self.surface.setFocus()
+            return
+        self.tabs.setCurrentWidget(widget)
+
+    def set_surface_beside(self, beside: bool) -> None:
+        """Show the surface in a dock beside the editors (so it follows an MF drag in view), or as a tab."""
+        action = self.actions["Surface beside the editors"]
+        if action.isChecked() != beside:
+            action.setChecked(beside)       # re-enters through toggled
+            return
+        if beside:
+            self.tabs.removeTab(self.tabs.indexOf(self.surface))
+            self.surface_dock.setWidget(self.surface)
+            self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.surface_dock)
+            self.surface_dock.show()
+            self.resizeDocks([self.surface_dock], [max(360, self.width() // 3)], Qt.Orientation.Horizontal)
+            self.surface.show()
+        elif self.tabs.indexOf(self.surface) < 0:
+            self.surface_dock.hide()
+            self.tabs.addTab(self.surface, TABS[4])
+
+    def _dock_visibility(self, visible: bool) -> None:
+        # closing the dock with its own button puts the surface back in its tab
+        if not visible and self.surface_dock.widget() is self.surface and not self.surface_dock.isVisible() \
+                and self.actions["Surface beside the editors"].isChecked() and not self.isHidden():
+            self.actions["Surface beside the editors"].setChecked(False)
 
     def _action(self, menu, text, key, slot) -> QAction:
         action = QAction(text, self)

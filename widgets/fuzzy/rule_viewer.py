@@ -12,7 +12,7 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QPainterPath
 from PySide6.QtWidgets import QGraphicsPathItem, QGridLayout, QLabel, QLineEdit, QSlider, QVBoxLayout, QWidget
 
-from engines.fuzzy import FIS, FISError, evaluate_mf
+from engines.fuzzy import FISError, evaluate_mf
 from engines.fuzzy.model import Inference
 from widgets.fuzzy.document import FISDocument
 
