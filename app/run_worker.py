@@ -36,6 +36,7 @@ class RunThread(QThread):
     chunkReady = Signal(object)  # engines.sim.run.Chunk
     finishedRun = Signal(object)  # RunOutcome
     valueRefused = Signal(str)  # a live value change the model could not take, and why
+    hardwareWarning = Signal(str)  # a device problem during a hardware-in-the-loop run (overrange, stale link)
 
     def __init__(self, vi: VI, values: dict[str, float] | None = None, parent=None, **overrides: Any):
         super().__init__(parent)
@@ -100,9 +101,19 @@ class RunThread(QThread):
         if self._abort.is_set():
             return RunOutcome("aborted", "aborted before the run started")
         self.compiled.emit(list(sim.model.record_names))
+        from hardware.hil import HardwareLoop, HilError, needs_hardware
+
+        loop = None
+        if needs_hardware(sim.analysis):
+            # DAQ and FieldPoint blocks trade values with their devices between chunks.
+            loop = HardwareLoop(sim, on_warning=self.hardwareWarning.emit)
+            try:
+                loop.open()
+            except HilError as exc:
+                return RunOutcome("failed", str(exc))
         samples = 0
         try:
-            for chunk in sim.chunks():
+            for chunk in (loop.chunks() if loop else sim.chunks()):
                 samples += len(chunk.t)
                 self.chunkReady.emit(chunk)
                 self._apply_pending(sim)
@@ -117,6 +128,9 @@ class RunThread(QThread):
         except Exception as exc:  # an engine fault must not kill the app silently; say what happened
             return RunOutcome("failed", f"the run stopped on an internal error ({type(exc).__name__}: {exc}); "
                                         "please report it with the VI file", samples=samples)
+        finally:
+            if loop is not None:
+                loop.close()
         if sim.aborted or self._abort.is_set():
             return RunOutcome("aborted", "aborted", samples=samples)
         return RunOutcome("done", "", samples=samples)

@@ -10,8 +10,12 @@ from PySide6.QtCore import Qt
 from engines.examples import examples
 from engines.sim import simulate
 
-CHARTED = [e for e in examples() if any(b["type"] == "Chart" for b in
-                                         json.loads(e.path.read_text())["diagram"]["blocks"])]
+def _runs_to_an_end(data) -> bool:
+    return data["simulation"].get("final_time") != "Inf"
+
+
+CHARTED = [e for e in examples() if any(b["type"] == "Chart" for b in json.loads(e.path.read_text())["diagram"]["blocks"])
+           and _runs_to_an_end(json.loads(e.path.read_text()))]
 
 
 @pytest.mark.parametrize("example", CHARTED, ids=[e.name for e in CHARTED])
