@@ -164,3 +164,23 @@ def test_export_dialog_lists_the_fuzzy_blocks_of_a_vi_file(qtbot, tmp_path):
     assert from_file and sim is None and pid_vi.diagram.block(block_id).type == "Fuzzy PID"
     dialog.add_vi_file(str(EXAMPLES / "dc_motor_pid.lpvi"))
     assert dialog.block_box.count() == 0 and "no Fuzzy Logic Controller" in dialog.note.text()
+
+
+def test_fis_editor_refuses_an_inverted_range_with_the_reason(qtbot, monkeypatch):
+    d = open_designer(qtbot, monkeypatch)
+    table = d.fis_editor.tables["input"]
+    before = d.fis
+    table.item(0, 1).setText("2")            # lower limit of e above its upper limit
+    assert d.fis == before
+    assert "inverted range [2 1]" in d.fis_editor.reason.text()
+    assert table.item(0, 1).text() == "-1"   # the table shows the system again
+    table.item(0, 2).setText("5")
+    assert d.fis.inputs[0].range == (-1.0, 5.0) and d.fis_editor.reason.text() == ""
+    table.item(0, 0).setText("error")
+    assert d.fis.inputs[0].name == "error"
+    assert d.mf_editor.variables.item(0).text() == "input 1: error"
+
+
+def test_cli_opens_a_new_system(tmp_path):
+    out = tmp_path / "new.png"
+    assert cli_main(["fuzzy", "--screenshot", str(out)]) == 0 and out.stat().st_size > 5_000

@@ -2,7 +2,7 @@
 
 Grid: rows are the first input's MFs, columns the second's; a cell is the output MF of the rule
 ``IF in1 is row AND in2 is column`` (weight 1), for the output chosen above the grid. An empty
-cell (shown "·") means no rule. Rules the grid cannot show (NOT, don't care, OR, weight below 1)
+cell (shown "—" on grey) means no rule. Rules the grid cannot show (NOT, don't care, OR, weight below 1)
 are listed below it and edited in the list.
 
 List: every rule in MATLAB's verbal form; below it one choice per variable (an MF, "none" = don't
@@ -22,7 +22,7 @@ from PySide6.QtWidgets import (
 from engines.fuzzy import FIS, FISError, Rule
 from widgets.fuzzy.document import FISDocument
 
-EMPTY = "·"
+EMPTY = "—"
 
 
 def rule_text(fis: FIS, rule: Rule, number: int | None = None) -> str:
@@ -141,7 +141,8 @@ class RuleGrid(QWidget):
                 item = QTableWidgetItem(name or EMPTY)
                 item.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
                 if not name:
-                    item.setForeground(QColor("#909090"))
+                    item.setForeground(QColor("#808080"))
+                    item.setBackground(QColor("#ececec"))
                     item.setToolTip("no rule")
                 self.table.setItem(r, c, item)
         others = [k + 1 for k, r in enumerate(fis.rules) if not is_grid_rule(r)]
