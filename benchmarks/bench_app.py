@@ -3,7 +3,8 @@
     .venv/bin/python benchmarks/bench_app.py
 
 Targets: start under 1.5 s, abort under 100 ms, >= 60 frames/s and no GUI stall over 50 ms while
-two 50000-point charts stream the PID VI paced at real time.
+two 50000-point charts stream the PID VI paced at real time; a PID Tuning slide move to the
+redrawn (and painted) response under 33 ms.
 """
 from __future__ import annotations
 
@@ -115,7 +116,38 @@ def main() -> None:
         print(f"abort latency: median {sorted(latencies)[2] * 1000:.1f} ms, worst {max(latencies) * 1000:.1f} ms "
               "(target < 100 ms)")
         controller.close()
+    slider_to_response()
     del app
+
+
+def slider_to_response(moves: int = 20) -> None:
+    """Move dc_motor_pid's Kp slide; time each move to the new response drawn and painted."""
+    from PySide6.QtCore import QCoreApplication
+
+    from app.vi_window import VIController
+    from engines.examples import FOLDER
+
+    controller = VIController.open(FOLDER / "dc_motor_pid.lpvi")
+    controller.panel_window.resize(1300, 900)
+    controller.show()
+    tuning = controller.tuning
+    kp = tuning.widget.sliders["pid.Kp"]
+
+    def move(value: float) -> float:
+        asked = time.perf_counter()
+        kp.setValue(value)
+        while tuning.drawn_seq < tuning.requested_seq:
+            QCoreApplication.processEvents()
+            time.sleep(0.0002)
+        QCoreApplication.processEvents()  # the paint
+        return time.perf_counter() - asked
+
+    move(0.2)  # compiles (or loads numba's cache) the first time
+    times = sorted(move(0.1 + 0.3 * k / moves) for k in range(moves))
+    print(f"PID Tuning slide move to redrawn response (dc_motor_pid, 3 charts of 10001 points): median "
+          f"{times[len(times) // 2] * 1000:.1f} ms, worst {times[-1] * 1000:.1f} ms (target < 33 ms)")
+    controller.modified = False
+    controller.close()
 
 
 if __name__ == "__main__":
