@@ -24,6 +24,7 @@ class Experiment:
     title: str
     aim: str
     example: str | None = None  # the built-in VI's name; None: coming in a later release
+    tool: str | None = None  # or a tool that starts the experiment: "daq_assistant", "explorer"
 
 
 # The manual's experiments in its order; a VI named here opens when it exists, else it is "coming".
@@ -47,11 +48,14 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
                    "dc_motor_fuzzy_pid"),
     ]),
     ("NI myDAQ", [
-        Experiment("Acquire an analog or digital signal", "Read a supply voltage on AI0 with the DAQ Assistant."),
-        Experiment("Drive the DC motor model from myDAQ", "Apply the motor's input voltage through myDAQ."),
+        Experiment("Acquire an analog or digital signal", "Read a supply voltage on AI0 with the DAQ Assistant.",
+                   tool="daq_assistant"),
+        Experiment("Drive the DC motor model from myDAQ (step 10)", "The supply on AI0 is the motor's input voltage.",
+                   "dc_motor_mydaq"),
     ]),
     ("Compact FieldPoint", [
-        Experiment("Hardware and software configuration", "Configure a cFP controller and its I/O modules."),
+        Experiment("Hardware and software configuration", "Configure a cFP controller and its I/O modules.",
+                   tool="explorer"),
     ]),
     ("FACTS and hybrid microgrid", [
         Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC)."),
@@ -61,6 +65,7 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
 ]
 COMING = "coming in a later release"
 ROLE_PATH = Qt.ItemDataRole.UserRole
+ROLE_TOOL = Qt.ItemDataRole.UserRole + 1
 
 
 def _first_sentence(text: str) -> str:
@@ -129,8 +134,11 @@ class Launcher(QMainWindow):
             group.setFont(0, font)
             for exp in experiments:
                 example = available.get(exp.example) if exp.example else None
-                item = QTreeWidgetItem(group, [exp.title, exp.aim if example else f"{exp.aim} ({COMING})"])
-                if example is not None:
+                ready = example is not None or exp.tool is not None
+                item = QTreeWidgetItem(group, [exp.title, exp.aim if ready else f"{exp.aim} ({COMING})"])
+                if exp.tool:
+                    item.setData(0, ROLE_TOOL, exp.tool)
+                elif example is not None:
                     item.setData(0, ROLE_PATH, str(example.path))
                     item.setToolTip(1, example.description)
                     listed.add(example.name)
@@ -165,9 +173,49 @@ class Launcher(QMainWindow):
 
     # -- opening -----------------------------------------------------------------------------
     def _activated(self, item: QTreeWidgetItem, _column: int) -> None:
-        path = item.data(0, ROLE_PATH)
-        if path:
+        tool = item.data(0, ROLE_TOOL)
+        if tool == "daq_assistant":
+            self.open_daq_assistant()
+        elif tool == "explorer":
+            self.open_explorer()
+        elif path := item.data(0, ROLE_PATH):
             self.open_path(path)
+
+    def open_daq_assistant(self):
+        """The manual's myDAQ steps 4-9: a blank VI, the DAQ Assistant, its value on an indicator."""
+        from app.vi_window import VIController
+        from widgets.daq import DAQAssistant
+
+        vi = _blank_acquisition_vi("myDAQ acquisition")
+        self.daq_assistant = DAQAssistant(vi, self)
+        if self.daq_assistant.exec():
+            self._show_controller(VIController(vi))
+        return self.daq_assistant
+
+    def open_explorer(self):
+        """The configuration explorer after NI MAX; points added to its VI open in a VI window."""
+        from widgets.explorer import ConfigurationExplorer
+
+        vi = _blank_acquisition_vi("FieldPoint I/O")
+        self.explorer = ConfigurationExplorer(vi)
+        self.explorer.setWindowTitle("Configuration Explorer - LabPanel")
+        self.explorer.pointAdded.connect(lambda _placed: self._reopen_explorer_vi(vi))
+        self.explorer.show()
+        return self.explorer
+
+    def _reopen_explorer_vi(self, vi) -> None:
+        from app.vi_window import VIController
+
+        old = getattr(self, "explorer_vi_window", None)
+        if old is not None:
+            old.close()
+        self.explorer_vi_window = VIController(vi)
+        self._show_controller(self.explorer_vi_window)
+
+    def _show_controller(self, controller) -> None:
+        controller.closed.connect(lambda: self.open_vis.remove(controller) if controller in self.open_vis else None)
+        self.open_vis.append(controller)
+        controller.show()
 
     def open_compare(self):
         from app.compare_window import CompareWindow
@@ -234,6 +282,18 @@ class Launcher(QMainWindow):
                 event.ignore()
                 return
         event.accept()
+
+
+def _blank_acquisition_vi(name: str):
+    """A new VI whose loop runs in real time until stopped, as a LabVIEW acquisition VI does."""
+    import math
+
+    from engines.diagram import VI
+    from engines.sim.params import SimulationParams
+
+    return VI(name, "Live values from a device, read once per loop iteration.",
+              simulation=SimulationParams(final_time=math.inf, solver="Runge-Kutta 1 (Euler)", step_size=1e-3,
+                                          synchronize_to_timing_source=True))
 
 
 def application() -> QApplication:
