@@ -146,6 +146,35 @@ class Simulation:
         with self._lock:
             self._pending.append((node, param, value))
 
+    def replace_params(self, block_id: str, changes: dict[str, Any]) -> None:
+        """Change parameters of one block while running, structural ones included, as long as the
+        compiled kernel stays the same (a FIS swapped for one of the same shape); from the next chunk on.
+
+        Raises SimulationError when the change is invalid or would need a recompile.
+        """
+        from engines.sim.compiler import generate, plan
+
+        node = self.analysis.nodes.get(block_id)
+        if node is None:
+            raise SimulationError(f"the running model has no block {block_id!r}")
+        trial = dict(node.params, **changes)
+        problems = node.kind.check_params({k: v for k, v in trial.items() if k in {p.name for p in node.kind.params}})
+        if problems:
+            name, problem = problems[0]
+            raise SimulationError(f"{block_id}: {name} {problem}")
+        before = node.params
+        node.params = trial
+        try:
+            same = generate(self.analysis, plan(self.analysis)) == self.model.source
+        finally:
+            node.params = before
+        if not same:
+            raise SimulationError(f"the change to {block_id} alters the model's structure; stop the run and run again "
+                                  "to recompile it")
+        with self._lock:
+            node.params.update(changes)
+            self._pending.append((node, "", None))
+
     def _apply_pending(self) -> None:
         with self._lock:
             pending, self._pending = self._pending, []

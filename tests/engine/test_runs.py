@@ -149,3 +149,16 @@ def test_real_time_pacing_keeps_to_the_wall_clock():
     started = time.perf_counter()
     simulate(example_path("dc_motor"), final_time=0.3, synchronize_to_timing_source=True, speed_factor=1.0)
     assert 0.25 < time.perf_counter() - started < 3.0
+
+
+def test_replace_params_keeps_the_kernel_or_refuses():
+    sim = Simulation(example_path("dc_motor"), final_time=0.3)
+    with pytest.raises(SimulationError, match="alters the model's structure"):
+        sim.replace_params("electrical/sum", {"signs": "+-+"})
+    with pytest.raises(SimulationError, match="no block"):
+        sim.replace_params("nowhere", {"value": 1.0})
+    with pytest.raises(SimulationError, match="NaN"):
+        sim.replace_params("electrical/Vapp", {"value": float("nan")})
+    sim.replace_params("electrical/Vapp", {"value": 3.0})
+    result = sim.run()
+    assert result.signals["omega"][-1] == pytest.approx(MANUAL.steady_speed(3.0), rel=1e-3)

@@ -97,15 +97,12 @@ def hand_over(fis: FIS, vi, block_id: str, simulation=None) -> HandOver:
         raise HandOverError(f"the running model has no block '{block_id}'")
     old = load_block_fis(node.params)
     if same_structure(old, fis):
-        new_params = dict(node.params, **fis_params(fis))
-        problem = next((p for _, p in node.kind.check_consistency(new_params)), None)
-        if problem:
-            raise HandOverError(f"block '{block_id}': the FIS {problem}")
-        # Simulation.set refuses structural parameters; this change keeps the structure, so queue the
-        # repack the way a live value change is queued (applied between chunks).
-        with simulation._lock:
-            node.params.update(fis_params(fis))
-            simulation._pending.append((node, "fis_text", node.params["fis_text"]))
+        from engines.sim.run import SimulationError
+
+        try:
+            simulation.replace_params(block_id, fis_params(fis))
+        except SimulationError as exc:
+            raise HandOverError(f"block '{block_id}': {exc}") from None
         return HandOver(block_id, "in place", simulation,
                         f"'{fis.name}' replaced the FIS of '{block_id}' in the running model (same structure, "
                         "no recompile); it takes effect from the next chunk")
