@@ -46,6 +46,9 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
                    "dc_motor_fuzzy"),
         Experiment("Fuzzy-PID speed control", "Fuzzy rules adapt Kp, Ki and Kd to the error and its change.",
                    "dc_motor_fuzzy_pid"),
+        Experiment("Fuzzy Logic Designer (steps 4-6, 10)",
+                   "Membership functions and rules for e and de; export the system to a controller block.",
+                   tool="fuzzy_designer"),
     ]),
     ("NI myDAQ", [
         Experiment("Acquire an analog or digital signal", "Read a supply voltage on AI0 with the DAQ Assistant.",
@@ -178,6 +181,8 @@ class Launcher(QMainWindow):
             self.open_daq_assistant()
         elif tool == "explorer":
             self.open_explorer()
+        elif tool == "fuzzy_designer":
+            self.open_fuzzy_designer()
         elif path := item.data(0, ROLE_PATH):
             self.open_path(path)
 
@@ -191,6 +196,22 @@ class Launcher(QMainWindow):
         if self.daq_assistant.exec():
             self._show_controller(VIController(vi))
         return self.daq_assistant
+
+    def open_fuzzy_designer(self, source=None):
+        """MATLAB's `fuzzy`: the designer, able to export to the controller blocks of the open VIs."""
+        from widgets.fuzzy import FuzzyDesigner
+
+        self.fuzzy_designer = FuzzyDesigner(source, export_targets=self.export_targets)
+        self.fuzzy_designer.show()
+        return self.fuzzy_designer
+
+    def export_targets(self) -> list[tuple]:
+        """(title, VI, running Simulation or None) of every open VI, for the designer's Export."""
+        targets = []
+        for controller in self.open_vis:
+            thread = getattr(controller, "thread", None)
+            targets.append((controller.vi.name, controller.vi, getattr(thread, "simulation", None)))
+        return targets
 
     def open_explorer(self):
         """The configuration explorer after NI MAX; points added to its VI open in a VI window."""

@@ -61,3 +61,15 @@ def test_acquire_a_voltage_with_the_daq_assistant_and_run_the_vi(qtbot, launcher
     qtbot.waitUntil(lambda: abs(widget.value() - 2.5) < 1e-3, timeout=10_000)
     with qtbot.waitSignal(controller.runFinished, timeout=5_000):
         controller.abort()
+
+
+def test_fuzzy_designer_opens_and_lists_the_open_vis_as_export_targets(qtbot, launcher):
+    from engines.examples import example_path
+
+    launcher.open_path(example_path("dc_motor_fuzzy"))
+    launcher.tree.itemActivated.emit(launcher.experiment_items()["Fuzzy Logic Designer (steps 4-6, 10)"], 0)
+    designer = launcher.fuzzy_designer
+    qtbot.addWidget(designer)
+    targets = designer.export_targets()
+    assert [title for title, _, _ in targets] == [launcher.open_vis[0].vi.name]
+    assert targets[0][1] is launcher.open_vis[0].vi and targets[0][2] is None
