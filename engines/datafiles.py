@@ -36,6 +36,7 @@ __all__ = [
     "read_tdms",
     "TIME_COLUMN",
     "atomic_target",
+    "write_text_atomic",
 ]
 
 TIME_COLUMN = "t"
@@ -46,8 +47,10 @@ Signals = dict[str, np.ndarray]
 Units = dict[str, str]
 
 
-class DataFileError(ValueError):
-    """A data file could not be written or read; the message says why and how to fix it."""
+class DataFileError(OSError, ValueError):
+    """A data file could not be written or read; the message says why and how to fix it.
+
+    An OSError too, so callers that guard a save with `except OSError` keep catching it."""
 
 
 # --------------------------------------------------------------------------- validation
@@ -129,6 +132,8 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     temp = Path(temp_name)
     try:
         yield temp
+        # mkstemp makes the file private (0600); give it the mode the target has, or would get.
+        os.chmod(temp, _mode_for(target))
         os.replace(temp, target)
     except OSError as exc:
         temp.unlink(missing_ok=True)
@@ -136,6 +141,20 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
+
+
+def _mode_for(target: Path) -> int:
+    try:
+        return target.stat().st_mode & 0o7777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+def write_text_atomic(path: str | os.PathLike, text: str) -> None:
+    """Write a whole text file atomically: a failed write leaves any previous file untouched."""
+    _write_text_atomically(path, lambda stream: stream.write(text))
 
 
 def _write_text_atomically(path: str | os.PathLike, write: Callable[[IO[str]], None]) -> None:

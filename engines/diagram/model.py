@@ -6,11 +6,21 @@ with the same id holding where it sits on the front panel.
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from engines.sim.params import SimulationParams
+
+
+# A block id: letters, digits, '_' and '-' (no '.', which separates the port, nor '/', which
+# separates subsystem levels; nothing that could break the generated kernel's text).
+BLOCK_ID = re.compile(r"^\w[\w-]*$")
+
+
+def valid_block_id(block_id: object) -> bool:
+    return isinstance(block_id, str) and BLOCK_ID.fullmatch(block_id) is not None
 
 
 @dataclass

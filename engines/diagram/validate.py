@@ -12,7 +12,7 @@ from typing import Any
 from engines.blocks import BlockType, WidthError, get_block_type
 from engines.diagram.errors import DiagramError
 from engines.diagram.flatten import FlatDiagram, flatten
-from engines.diagram.model import VI, Block
+from engines.diagram.model import VI, Block, valid_block_id
 
 
 @dataclass
@@ -69,6 +69,10 @@ def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, N
     nodes: dict[str, Node] = {}
     for block in flat.blocks:
         if block.id in flat.broken:
+            continue
+        if not all(valid_block_id(part) for part in block.id.split("/")):
+            errors.append(DiagramError(block.id, None, "the block's id may hold only letters, digits, '_' and '-'",
+                                       "rename the block", kind="bad block id"))
             continue
         kind = get_block_type(block.type)
         if kind is None or block.type == "Subsystem":

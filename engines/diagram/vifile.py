@@ -9,11 +9,10 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, Callable
 
-from engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire
+from engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire, valid_block_id
 from engines.sim.params import SimulationParams
 
 FORMAT = "labpanel-vi"
@@ -140,8 +139,8 @@ class _Reader:
         extra = set(data) - {"id", "type", "params", "position", "label"}
         self.require(not extra, where, f"unknown field(s) {sorted(extra)}")
         block_id = self.text(data.get("id"), f"{where}.id")
-        self.require(bool(block_id) and "/" not in block_id and "." not in block_id, f"{where}.id",
-                     f"{block_id!r} is not a usable id (non-empty, without '/' or '.')")
+        self.require(valid_block_id(block_id), f"{where}.id",
+                     f"{block_id!r} is not a usable id (letters, digits, '_' and '-' only)")
         params = self.obj(data.get("params", {}), f"{where}.params")
         return Block(id=block_id, type=self.text(data.get("type"), f"{where}.type"), params=params,
                      position=self.point(data.get("position", [0, 0]), f"{where}.position"),
@@ -243,25 +242,12 @@ def dumps(vi: VI) -> str:
 
 
 def save(vi: VI, path: str | os.PathLike[str]) -> Path:
-    """Write a VI file atomically: a failed write leaves any previous file untouched."""
+    """Write a VI file atomically: a failed write leaves any previous file untouched.
+
+    Raises engines.datafiles.DataFileError saying why the file could not be written."""
+    from engines.datafiles import write_text_atomic
+
     path = Path(path)
-    text = dumps(vi)
-    write_text_atomic(path, text)
+    write_text_atomic(path, dumps(vi))
     vi.path = path.resolve()
     return path
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    """Write text to a temporary file beside `path`, then move it into place."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise

@@ -379,10 +379,10 @@ def format_fis(fis: FIS) -> str:
 
 def write_fis(fis: FIS, path: str | os.PathLike) -> None:
     """Write the FIS as a MATLAB `.fis` file, atomically (the old file stays whole on failure)."""
-    from engines.datafiles import DataFileError, _write_text_atomically
+    from engines.datafiles import DataFileError, write_text_atomic
 
     text = format_fis(fis)
     try:
-        _write_text_atomically(path, lambda stream: stream.write(text))
+        write_text_atomic(path, text)
     except DataFileError as exc:
         raise FISError(str(exc)) from None

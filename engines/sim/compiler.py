@@ -26,7 +26,7 @@ import numpy as np
 from engines.blocks import Emit
 from engines.diagram.validate import Analysis, Node
 
-CODEGEN_VERSION = "3"
+CODEGEN_VERSION = "4"
 
 
 def cache_dir() -> Path:
@@ -124,7 +124,7 @@ def generate(analysis: Analysis, layout: Layout) -> str:
                      layout.x_offset[node_id], layout.z_offset[node_id])
             method(e, node.params)
             if e.lines:
-                target.append(f"# {node.kind.name} {node_id}")
+                target.append(f"# {node.kind.name} {node_id!r}")  # repr: never file text as code
                 target.extend(e.lines)
     imports = _helper_imports(helpers)
     parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
@@ -166,7 +166,7 @@ def _source_hash(module: str) -> str:
 
 
 def _function(signature: str, lines: list[str]) -> str:
-    return f"@njit(cache=True)\ndef {signature}:\n" + _indent(lines or ["pass"], 1)
+    return f"@njit(cache=True, error_model=\"numpy\")\ndef {signature}:\n" + _indent(lines or ["pass"], 1)
 
 
 def _indent(lines: list[str], level: int) -> str:
@@ -229,12 +229,14 @@ def _run_fixed(order: int, outputs: list[str], derivs: list[str], update: list[s
     return _RUN_FIXED_TEMPLATE.format(order=order, outputs=body, update=upd, advance=adv, fresh=fresh)
 
 
+# numba's "numpy" error model: x/0 gives Inf or NaN, as LabVIEW does, and the NaN/Inf check
+# reports it, instead of an exception from inside the kernel.
 # Steps k0 .. k1_end-1 from t0 + k*h, recording every `every`-th step. Returns (next k, samples
 # recorded, status): status 1 NaN/Inf, 2 a state beyond 1e12. A step that a breakpoint (a Step's
 # edge) falls inside is split there; `tm`, the time the (sub)step started, is what jumping
 # signals read, so they are constant inside every (sub)step. `fresh` says the signals were just
 # computed at the step's start, so the first stage need not compute them again.
-_RUN_FIXED_TEMPLATE = """@njit(cache=True)
+_RUN_FIXED_TEMPLATE = """@njit(cache=True, error_model="numpy")
 def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y, check):
     nx = x.shape[0]
     ka = np.empty(nx)

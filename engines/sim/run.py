@@ -331,7 +331,8 @@ def fastest_time_constant(model: CompiledModel) -> float | None:
         xj[j] += dxj
         fj = np.empty(n)
         kernel.derivatives(t0, t0, xj, model.z0.copy(), model.p, s, fj)
-        jac[:, j] = (fj - f0) / dxj
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            jac[:, j] = (fj - f0) / dxj
     if not np.all(np.isfinite(jac)):
         return None
     rate = float(np.max(np.abs(np.linalg.eigvals(jac))))

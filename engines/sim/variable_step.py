@@ -29,6 +29,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
     method = METHODS[prm.solver]
     t0, tf = prm.initial_time, prm.final_time
     dt_out = prm.step_size * prm.every
+    t_last = tf + 1e-9 * dt_out  # the final sample counts even when k·dt lands a rounding hair past tf
     x = model.x0.copy()
     z, p = model.z0.copy(), model.p
     s = np.zeros(max(1, model.layout.n_signals))
@@ -47,11 +48,17 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
         return dx
 
     def record(t: float, y: np.ndarray) -> None:
-        xs = y.copy()
-        kernel.outputs(t, tm, xs, z, p, s)
+        kernel.outputs(t, tm, y.copy(), z, p, s)
         rows_t.append(t)
         rows_y.append(s[rec].copy())
-        kernel.update(t, dt_out, xs, z, p, s)
+
+    def after_step(t: float, y: np.ndarray, h: float) -> np.ndarray:
+        """Memories (Derivative, Rate Limiter) and limits (Integrator) act once per accepted step,
+        whatever the output grid; returns the state, held at any limit it crossed."""
+        held = y.copy()
+        kernel.outputs(t, tm, held, z, p, s)
+        kernel.update(t, h, held, z, p, s)
+        return held
 
     def flush() -> Chunk:
         chunk = Chunk(np.array(rows_t), np.array(rows_y).reshape(len(rows_t), len(rec)), names)
@@ -60,6 +67,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
         return chunk
 
     seg_start = t0
+    started = False
     while not sim.aborted:
         sim._apply_pending()
         horizon = tf if math.isfinite(tf) else seg_start + HORIZON_STEPS * dt_out
@@ -68,11 +76,16 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
         tm = seg_start
         # Samples due exactly at the segment's start take the value after any edge there.
         while k_out * dt_out + t0 <= seg_start + 1e-12 * max(1.0, abs(seg_start)) and (
-                t0 + k_out * dt_out <= tf):
+                t0 + k_out * dt_out <= t_last):
             record(t0 + k_out * dt_out, x)
             k_out += 1
+        if not started:
+            x = after_step(t0, x, 0.0)
+            started = True
+        restart_at = None
         if x.size == 0:
-            while t0 + k_out * dt_out < seg_end or (seg_end == tf and t0 + k_out * dt_out <= tf):
+            held = x
+            while t0 + k_out * dt_out < seg_end or (seg_end == tf and t0 + k_out * dt_out <= t_last):
                 record(t0 + k_out * dt_out, x)
                 k_out += 1
         else:
@@ -95,19 +108,26 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
                 at_end = solver.t >= seg_end
                 while True:
                     tk = t0 + k_out * dt_out
-                    if tk > tf or tk > solver.t or (at_end and tk >= seg_end and seg_end < tf):
+                    if tk > t_last or (tk > solver.t and not (at_end and seg_end == tf)) or (
+                            at_end and tk >= seg_end and seg_end < tf):
                         break
+                    tk = min(tk, solver.t)
                     dense = dense or solver.dense_output()
                     record(tk, dense(tk))
                     k_out += 1
+                held = after_step(solver.t, solver.y, taken)
                 if time.perf_counter() - last_yield > CHUNK_SECONDS and rows_t:
                     yield flush()
                     last_yield = time.perf_counter()
                     if prm.synchronize_to_timing_source:
                         sim._pace(wall0, (rows_t[-1] if rows_t else solver.t - t0) / prm.speed_factor)
-            x = solver.y.copy()
-        seg_start = seg_end
-        if seg_end >= tf:
+                if not np.array_equal(held, solver.y) and solver.t < seg_end:
+                    restart_at = solver.t  # a state was held at a limit: go on from there
+                    break
+                x = held
+            x = held if restart_at is not None else solver.y.copy()
+        seg_start = seg_end if restart_at is None else restart_at
+        if seg_start >= tf:
             break
     if rows_t:
         yield flush()

@@ -162,3 +162,29 @@ def test_replace_params_keeps_the_kernel_or_refuses():
     sim.replace_params("electrical/Vapp", {"value": 3.0})
     result = sim.run()
     assert result.signals["omega"][-1] == pytest.approx(MANUAL.steady_speed(3.0), rel=1e-3)
+
+
+@pytest.mark.parametrize("solver", ["Runge-Kutta 4", "Runge-Kutta 23", "Runge-Kutta 45", "BDF", "Rosenbrock"])
+def test_limited_integrator_holds_its_limit_with_every_solver(solver):
+    from tests.engine.build import probe, vi_of
+
+    blocks = [("u", "Step", {"step_time": 1.0, "initial_value": 1.0, "final_value": -1.0}),
+              ("i", "Integrator", {"limited": True, "upper_limit": 0.5, "lower_limit": -5.0})]
+    pb, pw = probe("i.out")
+    r = simulate(vi_of(blocks + pb, [("u.out", "i.in")] + pw, final_time=1.5, solver=solver, step_size=1e-3))
+    k = int(np.searchsorted(r.t, 1.2 - 1e-9))
+    # Held at 0.5 until the input turns at t = 1, then falling at 1/s: no wind-up above the limit.
+    assert r.signals["y"][k] == pytest.approx(0.3, abs=1e-9)
+
+
+def test_variable_step_results_do_not_depend_on_decimation():
+    full = simulate(example_path("dc_motor_fuzzy"), solver="Runge-Kutta 45", final_time=0.03)
+    tenth = simulate(example_path("dc_motor_fuzzy"), solver="Runge-Kutta 45", final_time=0.03, decimation=10)
+    np.testing.assert_allclose(tenth.t, full.t[::10], rtol=0, atol=1e-15)
+    assert tenth.t[-1] == pytest.approx(0.03)
+    np.testing.assert_allclose(tenth.signals["omega"], full.signals["omega"][::10], rtol=0, atol=1e-9)
+
+
+def test_division_by_zero_is_reported_as_divergence_not_a_crash():
+    with pytest.raises(Diverged, match="NaN or Inf"):
+        simulate(example_path("dc_motor"), values={"L": 0.0})

@@ -1,6 +1,7 @@
 """VI files: exact round trip, clear refusals, and never a crash on a mangled file."""
 import json
 import math
+import os
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -50,6 +51,17 @@ def test_bad_files_are_refused_clearly(text, expect):
     assert expect in str(info.value) and "bad.lpvi" in str(info.value)
 
 
+def test_saved_files_keep_an_ordinary_mode(tmp_path):
+    path = tmp_path / "motor.lpvi"
+    save(load(example_path("dc_motor")), path)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert path.stat().st_mode & 0o777 == 0o666 & ~umask
+    path.chmod(0o640)
+    save(load(example_path("dc_motor")), path)
+    assert path.stat().st_mode & 0o777 == 0o640
+
+
 def test_missing_file(tmp_path):
     with pytest.raises(VIFormatError, match="no such file"):
         load(tmp_path / "absent.lpvi")
@@ -61,13 +73,13 @@ def test_failed_save_keeps_the_old_file(tmp_path, monkeypatch):
     save(vi, path)
     before = path.read_text()
     vi.name = "changed"
-    import engines.diagram.vifile as vifile
+    import engines.datafiles as datafiles
 
     def broken_replace(src, dst):
-        raise OSError("disk full")
+        raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(vifile.os, "replace", broken_replace)
-    with pytest.raises(OSError):
+    monkeypatch.setattr(datafiles.os, "replace", broken_replace)
+    with pytest.raises(datafiles.DataFileError, match="No space left"):
         save(vi, path)
     assert path.read_text() == before
     assert [p.name for p in tmp_path.iterdir()] == ["motor.lpvi"]
