@@ -4,6 +4,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import pkgutil
+import re
 import sys
 
 import app.commands
@@ -15,7 +16,22 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(app.commands.__path__), key=lambda m: m.name):
         importlib.import_module(f"app.commands.{info.name}").add_parser(sub)
+    for each in _parsers(parser):
+        # argparse takes '-1e-3' for an option; students type such numbers as values.
+        each._negative_number_matcher = NEGATIVE_NUMBER
+        each._has_negative_number_optionals = []
     return parser
+
+
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+def _parsers(parser: argparse.ArgumentParser):
+    yield parser
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for child in action.choices.values():
+                yield from _parsers(child)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -7,6 +7,9 @@ import math
 from app.errors import UserError
 
 
+MAX_SAMPLES = 100_000
+
+
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser("fis", help="work with MATLAB .fis fuzzy inference systems",
                                    description="Work with MATLAB .fis fuzzy inference systems.")
@@ -35,6 +38,9 @@ def run_eval(args: argparse.Namespace) -> int:
 
     if args.samples < 2:
         raise UserError(f"--samples {args.samples} is too small; give at least 2 (MATLAB's default is 101)")
+    if args.samples > MAX_SAMPLES:
+        raise UserError(f"--samples {args.samples} is more than the {MAX_SAMPLES} output samples LabPanel evaluates; "
+                        "give a smaller number (MATLAB's default is 101)")
     try:
         fis = read_fis(args.file, num_samples=args.samples)
     except FISError as exc:

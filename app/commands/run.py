@@ -86,6 +86,8 @@ def run_command(args: argparse.Namespace) -> int:
         raise UserError(f"--out {out}: the folder {out.parent} does not exist; create it or choose another")
     if args.plot and not args.plot.lower().endswith(".png"):
         raise UserError(f"--plot {args.plot}: give a file name ending in .png")
+    if args.plot and not Path(args.plot).parent.exists():
+        raise UserError(f"--plot {args.plot}: the folder {Path(args.plot).parent} does not exist; create it or choose another")
     values = _parse_values(args.values)
     if args.supply is not None:
         _set_bench_supply(args.supply)
@@ -116,7 +118,10 @@ def run_command(args: argparse.Namespace) -> int:
     if args.plot:
         from widgets.charts import render_charts_png
 
-        render_charts_png(result.charts, result.t, result.signals, args.plot)
+        try:
+            render_charts_png(result.charts, result.t, result.signals, args.plot)
+        except DataFileError as exc:
+            raise UserError(f"the signals are in {out}, but the plot could not be drawn: {exc}") from None
         print(f"drew {len(result.charts)} chart(s) to {args.plot}")
     if args.metrics:
         from engines.analysis.vi_metrics import result_metrics_table

@@ -165,6 +165,8 @@ class BlockType:
     direct_feedthrough: bool = True
     #: Terminal blocks that are also front-panel objects: "control", "indicator", "chart" or "".
     panel_kind: str = ""
+    #: Its value comes from a device each chunk (a DAQ or FieldPoint input), so it is not settable.
+    device_input: bool = False
     #: The helper functions its generated code calls: 'name' from engines.sim.kernel_lib, or
     #: 'package.module:name' from another module.
     kernel_helpers: tuple[str, ...] = ()

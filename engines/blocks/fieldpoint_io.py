@@ -22,6 +22,7 @@ def _address_params():
 @register
 class FieldPointInput(BlockType):
     name = "FieldPoint Input"
+    device_input = True
     category = "Measurement I/O"
     description = "The Value pin of a Compact FieldPoint input point (analog, thermocouple or digital)."
     params = (

@@ -32,7 +32,7 @@ def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
 
 
 def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None]:
-    """The VI a Subsystem block names (by relative path or embedded), or (None, problem)."""
+    """The VI a Subsystem block names (by relative path or embedded), or (None, "what is wrong; what to do")."""
     from engines.diagram.vifile import VIFormatError, from_json, load
 
     params = block.params
@@ -46,10 +46,10 @@ def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None
         return vi, None
     rel = params.get("path")
     if not isinstance(rel, str) or not rel:
-        return None, "names no subsystem VI; set its path to a .lpvi file or embed one"
+        return None, "the subsystem block names no VI; set its path to a .lpvi file or embed one"
     path = (folder / rel).resolve()
     if not path.is_file():
-        return None, f"its subsystem file {rel!r} is missing (looked in {folder}); put the file there or fix the path"
+        return None, f"the subsystem file {rel!r} is missing (looked in {folder}); put the file there or fix the path"
     try:
         return load(path), None
     except VIFormatError as exc:
@@ -90,9 +90,11 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
             continue
         child, problem = resolve_subsystem(block, vi.folder)
         if child is not None and child.path is not None and child.path.resolve() in ancestry:
-            child, problem = None, "includes itself (directly or through another subsystem)"
+            child, problem = None, ("the subsystem includes itself (directly or through another subsystem); "
+                                    "point it at another VI")
         if child is None:
-            flat.errors.append(DiagramError(full, None, f"subsystem {problem}", "fix the subsystem and reload",
+            what, _, fix = problem.partition("; ")
+            flat.errors.append(DiagramError(full, None, what, fix or "fix the subsystem VI and reload",
                                             kind="missing subsystem file"))
             flat.broken.add(full)
             flat.blocks.append(Block(full, block.type, block.params, block.position, block.label))

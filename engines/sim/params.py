@@ -88,7 +88,8 @@ class SimulationParams:
             out.append(("solver", f"{self.solver!r} is not a solver; choose one of: {', '.join(SOLVERS)}"))
         if not self.step_size > 0 or not math.isfinite(self.step_size):
             out.append(("step_size", f"is {self.step_size:g} s; the step size must be a positive number of seconds"))
-        elif math.isfinite(self.final_time) and self.step_size > self.final_time - self.initial_time:
+        elif (math.isfinite(self.final_time) and self.final_time > self.initial_time
+              and self.step_size > self.final_time - self.initial_time):
             out.append(("step_size", f"({self.step_size:g} s) is longer than the run "
                         f"({self.final_time - self.initial_time:g} s); enter a smaller step or a later final time"))
         if not self.fixed_step and self.solver in SOLVERS:

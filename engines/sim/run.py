@@ -95,13 +95,14 @@ class Simulation:
             self._assign(name, value)
         self.model: CompiledModel = compile_model(analysis)
         self._abort = threading.Event()
-        self._pending: list[tuple[Node, str, Any]] = []
+        self._pending: list[tuple[Node, dict[str, Any]]] = []
         self._lock = threading.Lock()
 
     # -- values ----------------------------------------------------------------------------
     def settable(self) -> list[str]:
         """The names `set` and `--set` accept for a value: controls' and constants' labels or ids."""
-        return sorted({n.block.name for n in self.analysis.nodes.values() if "value" in n.params})
+        return sorted({n.block.name for n in self.analysis.nodes.values()
+                       if "value" in n.params and not n.kind.device_input})
 
     def resolve(self, name: str) -> tuple[Node, str]:
         """The node and parameter a name refers to: 'label', 'block id', or 'block id.parameter'."""
@@ -125,7 +126,8 @@ class Simulation:
         raise SimulationError(f"nothing called {name!r} can be set; settable values are: "
                               f"{', '.join(self.settable()) or 'none'} (or use BLOCK_ID.PARAMETER)")
 
-    def _assign(self, name: str, value: Any) -> tuple[Node, str]:
+    def _check(self, name: str, value: Any) -> tuple[Node, str]:
+        """The node and parameter `name` refers to, once `value` is known to suit it."""
         node, param = self.resolve(name)
         spec = node.kind.param(param)
         problem = spec.check(value)
@@ -134,6 +136,10 @@ class Simulation:
             problem = next((p for n, p in node.kind.check_consistency(trial)), None)
         if problem:
             raise SimulationError(f"{name} = {value!r}: {param} {problem}")
+        return node, param
+
+    def _assign(self, name: str, value: Any) -> tuple[Node, str]:
+        node, param = self._check(name, value)
         node.params[param] = value
         return node, param
 
@@ -142,9 +148,11 @@ class Simulation:
         node, param = self.resolve(name)
         if node.kind.param(param).structural:
             raise SimulationError(f"{param} of {node.id} changes the model's structure; stop the run to change it")
-        self._assign(name, value)
+        self._check(name, value)
         with self._lock:
-            self._pending.append((node, param, value))
+            # Applied between chunks, so what the solver splits steps at (a Step's time) and what the
+            # kernel compares against change together.
+            self._pending.append((node, {param: value}))
 
     def replace_params(self, block_id: str, changes: dict[str, Any]) -> None:
         """Change parameters of one block while running, structural ones included, as long as the
@@ -172,13 +180,13 @@ class Simulation:
             raise SimulationError(f"the change to {block_id} alters the model's structure; stop the run and run again "
                                   "to recompile it")
         with self._lock:
-            node.params.update(changes)
-            self._pending.append((node, "", None))
+            self._pending.append((node, dict(changes)))
 
     def _apply_pending(self) -> None:
         with self._lock:
             pending, self._pending = self._pending, []
-        for node, _, _ in pending:
+        for node, changes in pending:
+            node.params.update(changes)
             self.model.pack_node(node)
 
     def abort(self) -> None:

@@ -112,3 +112,16 @@ def test_mydaq_vi_follows_the_bench_supply_and_warns_when_it_clips(tmp_path, cap
         assert code == 1 and "0 to 30 V" in err
     finally:
         forget_simulated_devices()
+
+
+def test_numbers_with_exponents_and_bad_plot_folders(tmp_path, capsys):
+    code, stdout, _ = run(["fis", "eval", "engines/fuzzy/systems/speed_controller.fis", "0", "-1e-3"], capsys)
+    assert code == 0 and stdout.startswith("u = ")
+    code, _, err = run(["fis", "eval", "engines/fuzzy/systems/speed_controller.fis", "0", "0", "--samples", "1000000000"],
+                       capsys)
+    assert code == 1 and "smaller number" in err
+    code, _, err = run(["run", "dc_motor", "--step", "-1e-5", "--out", str(tmp_path / "o.csv")], capsys)
+    assert code == 1 and "positive number of seconds" in err
+    code, _, err = run(["run", "dc_motor", "--out", str(tmp_path / "o.csv"), "--plot", str(tmp_path / "no" / "p.png")],
+                       capsys)
+    assert code == 1 and "does not exist" in err and not (tmp_path / "o.csv").exists()
