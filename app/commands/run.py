@@ -96,9 +96,9 @@ def run_command(args: argparse.Namespace) -> int:
         if needs_hardware(sim.analysis):
             # DAQ and FieldPoint blocks trade values with their devices between chunks.
             with HardwareLoop(sim, on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr)) as loop:
-                result = _collect(sim, loop.chunks())
+                result = sim.collect(loop.chunks())
         elif math.isinf(sim.params.final_time):
-            result = _collect(sim, sim.chunks())
+            result = sim.collect(sim.chunks())  # until Ctrl+C
         else:
             result = sim.run()
     except HilError as exc:
@@ -136,23 +136,6 @@ def _set_bench_supply(volts: float) -> None:
     if not 0.0 <= volts <= 30.0:
         raise UserError(f"--supply {volts:g}: the bench supply gives 0 to 30 V; choose a voltage in that range")
     simulated_device("myDAQ1").bench.power_supply.voltage = volts
-
-
-def _collect(sim, chunks):
-    """Collect chunks into a Result; Ctrl+C ends the run (an Inf final time runs until then)."""
-    from engines.sim.run import Diverged
-
-    ts, vs = [], []
-    try:
-        for chunk in chunks:
-            ts.append(chunk.t)
-            vs.append(chunk.values)
-    except KeyboardInterrupt:
-        sim.abort()
-    except Diverged as exc:
-        exc.result = sim.result_from(ts, vs)
-        raise
-    return sim.result_from(ts, vs)
 
 
 def run_default_example() -> int:

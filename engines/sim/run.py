@@ -217,19 +217,26 @@ class Simulation:
         if math.isinf(self.params.final_time):
             raise SimulationError("the final time is Inf (run until stopped); give a final time to collect a "
                                   "result, or consume Simulation.chunks() and abort")
-        self.check_memory()
-        ts, vs = [], []
+        return self.collect(self.chunks())
+
+    def collect(self, chunks: Iterator[Chunk]) -> Result:
+        """One Result from chunks (this run's, or a hardware loop's around them). A KeyboardInterrupt
+        ends the run there; a divergence re-raises with what ran before it as `exc.result`."""
+        ts: list[np.ndarray] = []
+        vs: list[np.ndarray] = []
         try:
-            for chunk in self.chunks():
+            for chunk in chunks:
                 ts.append(chunk.t)
                 vs.append(chunk.values)
+        except KeyboardInterrupt:
+            self.abort()
         except Diverged as exc:
             exc.result = self.result_from(ts, vs)
             raise
         return self.result_from(ts, vs)
 
     def result_from(self, ts: list[np.ndarray], vs: list[np.ndarray]) -> Result:
-        """A Result from collected chunk times and values (what `run` returns)."""
+        """A Result from collected chunk times and values."""
         names = self.model.record_names
         t = np.concatenate(ts) if ts else np.zeros(0)
         values = np.concatenate(vs) if vs else np.zeros((0, len(names)))
