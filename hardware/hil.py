@@ -246,12 +246,14 @@ class HardwareLoop:
 
     def _write(self, b: _Binding, value: float) -> None:
         p = b.params
-        digital = p.get("signal") == "Digital Output" or (b.client is not None and "DO-" in p["point"].upper())
-        if not digital and b.client is None:
-            low, high = float(p["min_val"]), float(p["max_val"])
+        digital = p.get("signal") == "Digital Output" or (b.client is not None
+                                                          and b.client.point(p["point"]).module.kind == "do")
+        if not digital:
+            # Analog outputs clip to their range with a warning, on a myDAQ and a FieldPoint alike.
+            low, high, unit, where = self._output_range(b)
             if not low <= value <= high:
-                self._warn(f"{b.name}: {value:.4g} V is outside the {low:g} to {high:g} V output range of "
-                           f"{p['channel']}; it is clipped to the range")
+                self._warn(f"{b.name}: {value:.4g} {unit} is outside the {low:g} to {high:g} {unit} output range of "
+                           f"{where}; it is clipped to the range")
                 value = min(max(value, low), high)
         try:
             if b.client is not None:
@@ -263,6 +265,14 @@ class HardwareLoop:
             self._warn(f"{b.name}: {exc}")
         except (ConfigurationError, HardwareError) as exc:
             self._warn(f"{b.name}: {exc}")
+
+    @staticmethod
+    def _output_range(b: _Binding) -> tuple[float, float, str, str]:
+        p = b.params
+        if b.client is None:
+            return float(p["min_val"]), float(p["max_val"]), "V", p["channel"]
+        selected = b.client.selected_range(p["point"])
+        return selected.low, selected.high, selected.unit, p["point"]
 
     # -- warnings -----------------------------------------------------------------------------
     def _collect_task_warnings(self, b: _Binding) -> None:

@@ -187,9 +187,13 @@ class FieldPointClient:
     def point(self, name: str) -> Point:
         return resolve_point(name, self.modules())
 
-    def range_of(self, name: str) -> str:
+    def selected_range(self, name: str):
+        """The range (low, high, unit) a channel is set to."""
         point = self.point(name)
-        return point.module.ranges[self._ranges.get((point.slot, point.channel), point.module.default_range)].name
+        return point.module.ranges[self._ranges.get((point.slot, point.channel), point.module.default_range)]
+
+    def range_of(self, name: str) -> str:
+        return self.selected_range(name).name
 
     def set_range(self, name: str, range_name: str) -> None:
         """Select one of the module's ranges (or thermocouple types) for a channel."""

@@ -241,12 +241,16 @@ class FieldPointServer:
         self._thread = threading.Thread(target=self._serve, name=f"cfp-modbus-{self.port}", daemon=True)
         self._thread.start()
         if not self._ready.wait(timeout):
-            raise FieldPointError(f"the FieldPoint server did not start within {timeout:g} s")
+            self.stop(timeout)  # never leave a half-started server thread behind
+            raise FieldPointError(f"the FieldPoint server did not start within {timeout:g} s; try again, or "
+                                  "choose another --port")
         if self._failure is not None:
             self._thread.join(timeout)
             self._thread = None
-            raise FieldPointError(f"cannot listen on {self.host}:{self.port} ({self._failure}); "
-                                  "the port may be in use, choose another with --port") from self._failure
+            # pymodbus reports a busy port and a wrong address alike, so name both.
+            raise FieldPointError(f"cannot listen on {self.host}:{self.port} ({self._failure}); the port may be in "
+                                  "use (choose another with --port), or the --host address is not one of this "
+                                  "computer's") from self._failure
         return self
 
     def _serve(self) -> None:
