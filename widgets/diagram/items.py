@@ -157,6 +157,8 @@ class WireItem(QGraphicsPathItem):
     @staticmethod
     def route(start: QPointF, end: QPointF, bends: list[tuple[float, float]]) -> QPainterPath:
         path = QPainterPath(start)
+        if bends and QPointF(*bends[-1]) == end:
+            bends = bends[:-1]  # a dangling wire's loose end: routed like any other end
         for x, y in bends:
             path.lineTo(QPointF(x, y))
         if bends:
