@@ -149,11 +149,23 @@ def test_a_broken_vi_shows_the_broken_arrow_and_the_error_list_names_the_block(q
     entries = errors.entries()
     assert any(entry.startswith("Mechanical (mechanical), port current: the subsystem has no input") for entry in entries), entries
     assert "How to fix it" in errors.details.toPlainText()
+    from PySide6.QtWidgets import QLabel
+
+    heading = errors.findChild(QLabel, "Error heading").text()
+    assert heading.startswith(f"{len(entries)} error{'s keep' if len(entries) != 1 else ' keeps'} "), heading
     errors.show_error()
     assert controller.diagram_window.scene.blocks["mechanical"].isSelected()
     assert controller.diagram_window.scene.blocks["mechanical"].broken
     qtbot.keyClick(controller.panel_window, Qt.Key.Key_L, Qt.KeyboardModifier.ControlModifier)
     assert controller.error_list is not errors and controller.error_list.isVisible()
+
+
+def test_the_error_list_heading_agrees_with_its_count() -> None:
+    from widgets.dialogs.error_list import error_heading
+
+    assert error_heading("broken.lpvi", 1) == "1 error keeps “broken.lpvi” from running:"
+    assert error_heading("broken.lpvi", 2) == "2 errors keep “broken.lpvi” from running:"
+    assert error_heading("ok.lpvi", 0) == "“ok.lpvi” has no errors; it can run."
 
 
 def test_unsaved_changes_prompt_on_close(qtbot, open_vi, vi_copy, monkeypatch) -> None:

@@ -18,6 +18,15 @@ def error_title(error: DiagramError, labels: dict[str, str]) -> str:
     return f"{where}: {error.message}"
 
 
+def error_heading(vi_name: str, count: int) -> str:
+    """'1 error keeps “x” from running:', '2 errors keep ...', or that it can run."""
+    if count == 0:
+        return f"“{vi_name}” has no errors; it can run."
+    if count == 1:
+        return f"1 error keeps “{vi_name}” from running:"
+    return f"{count} errors keep “{vi_name}” from running:"
+
+
 class ErrorListDialog(QDialog):
     """Lists the VI's errors; selecting one shows its details and how to fix it.
 
@@ -34,8 +43,9 @@ class ErrorListDialog(QDialog):
         self.setObjectName("Error List")
         self.errors = list(errors)
         labels = labels or {}
-        heading = QLabel(f"{len(errors)} error{'s' if len(errors) != 1 else ''} keep “{vi_name}” from running:"
-                         if errors else f"“{vi_name}” has no errors; it can run.")
+        heading = QLabel(error_heading(vi_name, len(errors)))
+        heading.setObjectName("Error heading")
+        heading.setWordWrap(True)
         self.list = QListWidget()
         self.list.setObjectName("errors")
         for error in self.errors:
