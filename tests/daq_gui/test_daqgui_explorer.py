@@ -60,9 +60,14 @@ def test_create_remote_system_test_channels_and_add_to_vi(qtbot, explorer, field
     modules = [system_item.child(k).text(0) for k in range(system_item.childCount())]
     assert modules == ["cFP-AI-110 @ slot 1", "cFP-AO-210 @ slot 2", "cFP-DI-300 @ slot 3", "cFP-DO-400 @ slot 4"]
     assert system_item.child(0).childCount() == 8
+    # channels carry LabVIEW/MAX's display names; the I/O point names stay the client's
+    ai = system_item.child(0)
+    assert [ai.child(k).text(0) for k in range(3)] == ["Channel 0", "Channel 1", "Channel 2"]
+    assert ai.child(3).data(0, Qt.ItemDataRole.UserRole)["point"] == "cFP-AI-110@1/ch3"
+    assert "cFP-AI-110@1/ch3" in ai.child(3).toolTip(0)
 
     # the test panel reads an AI value live
-    click(qtbot, tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110", "ch3"]))
+    click(qtbot, tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110", "Channel 3"]))
     panel = explorer.test_panel
     qtbot.waitUntil(lambda: panel.last is not None and not panel.last.stale, timeout=3000)
     assert panel.value_display.value() == pytest.approx(4.25, abs=1e-6)
@@ -71,7 +76,7 @@ def test_create_remote_system_test_channels_and_add_to_vi(qtbot, explorer, field
     assert panel.write_button is None  # inputs cannot be written
 
     # ... and writes an AO value, read back from the controller
-    click(qtbot, tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AO-210", "ch1"]))
+    click(qtbot, tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AO-210", "Channel 1"]))
     panel = explorer.test_panel
     qtbot.keyClicks(panel.write_edit, "6.5")
     qtbot.mouseClick(panel.write_button, Qt.MouseButton.LeftButton)
@@ -85,7 +90,7 @@ def test_create_remote_system_test_channels_and_add_to_vi(qtbot, explorer, field
     assert backplane.output("cFP-AO-210@2/ch1") == pytest.approx(6.5, abs=1e-6)
 
     # Add to VI: the AI point becomes a FieldPoint block with a panel indicator
-    click(qtbot, tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110", "ch3"]))
+    click(qtbot, tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110", "Channel 3"]))
     added = []
     explorer.pointAdded.connect(added.append)
     qtbot.mouseClick(explorer.test_panel.add_button, Qt.MouseButton.LeftButton)
@@ -99,7 +104,7 @@ def test_create_remote_system_test_channels_and_add_to_vi(qtbot, explorer, field
     assert chunks[-1].signals[placed.terminal.name][-1] == pytest.approx(-1.5, abs=1e-6)
 
     # the same point dragged out carries its address
-    item = explorer.find_item(["Remote Systems", "cFP", "cFP-AO-210", "ch0"])
+    item = explorer.find_item(["Remote Systems", "cFP", "cFP-AO-210", "Channel 0"])
     mime = tree.mimeData([item])
     assert mime.hasFormat(POINT_MIME)
     assert decode_point_mime(mime) == {"host": "127.0.0.1", "port": fieldpoint_server.port,
@@ -110,7 +115,7 @@ def test_stale_values_are_shown_as_stale_when_the_controller_stops(qtbot, explor
     fieldpoint_server.backplane.set_input("cFP-AI-110@1/ch0", 2.0)
     explorer.create_fieldpoint("127.0.0.1", fieldpoint_server.port)
     qtbot.waitUntil(lambda: explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110"]) is not None, timeout=5000)
-    click(qtbot, explorer.tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110", "ch0"]))
+    click(qtbot, explorer.tree, explorer.find_item(["Remote Systems", "cFP", "cFP-AI-110", "Channel 0"]))
     panel = explorer.test_panel
     qtbot.waitUntil(lambda: panel.last is not None and not panel.last.stale, timeout=3000)
     fieldpoint_server.stop()

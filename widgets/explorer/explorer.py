@@ -40,6 +40,11 @@ def decode_point_mime(mime: QMimeData) -> dict[str, Any] | None:
     return json.loads(bytes(mime.data(POINT_MIME)).decode("utf-8"))
 
 
+def channel_display_name(channel: int) -> str:
+    """A FieldPoint channel as LabVIEW and MAX name it ("Channel 0"); the I/O point stays "...@slot/ch0"."""
+    return f"Channel {channel}"
+
+
 class FieldPointAddressDialog(QDialog):
     """Create New > FieldPoint Ethernet: the controller's IP address and Modbus/TCP port."""
 
@@ -105,7 +110,9 @@ class ChannelTestPanel(QWidget):
         self.system, self.point, self.module = system, point, module
         self.last = None  # the last PointValue shown
         layout = QVBoxLayout(self)
-        layout.addWidget(QLabel(f"<b>{point}</b> — {module.model}: {module.description}"))
+        short = point.rsplit("/ch", 1)
+        title = f"{channel_display_name(int(short[1]))} ({point})" if len(short) == 2 and short[1].isdigit() else point
+        layout.addWidget(QLabel(f"<b>{title}</b> — {module.model}: {module.description}"))
         unit = module.ranges[module.default_range].unit if module.analog else ""
         self.unit = unit
         row = QHBoxLayout()
@@ -340,7 +347,9 @@ class ConfigurationExplorer(QWidget):
                 unit = module.ranges[module.default_range].unit if module.analog else ""
                 for ch in range(module.channels):
                     point = f"{module.model}@{slot}/ch{ch}"
-                    c_item = QTreeWidgetItem([f"ch{ch}"])
+                    c_item = QTreeWidgetItem([channel_display_name(ch)])
+                    c_item.setToolTip(0, f"{channel_display_name(ch)} of {module.model} in slot {slot}; "
+                                         f"I/O point {point}")
                     c_item.setData(0, ROLE, {"kind": "channel", "point": point, "module": module, "system": system,
                                              "host": system.host, "port": system.port, "input": module.is_input,
                                              "unit": unit})
