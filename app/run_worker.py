@@ -36,7 +36,7 @@ class RunThread(QThread):
     chunkReady = Signal(object)  # engines.sim.run.Chunk
     finishedRun = Signal(object)  # RunOutcome
     valueRefused = Signal(str)  # a live value change the model could not take, and why
-    hardwareWarning = Signal(str)  # a device problem during a hardware-in-the-loop run (overrange, stale link)
+    hardwareWarning = Signal(str)  # a device problem (overrange, stale link) or an unstable step; the run goes on
 
     def __init__(self, vi: VI, values: dict[str, float] | None = None, parent=None, **overrides: Any):
         super().__init__(parent)
@@ -98,6 +98,8 @@ class RunThread(QThread):
         except SimulationError as exc:
             return RunOutcome("failed", str(exc))
         self.simulation = sim
+        for warning in sim.warnings:
+            self.hardwareWarning.emit(warning)
         if self._abort.is_set():
             return RunOutcome("aborted", "aborted before the run started")
         self.compiled.emit(list(sim.model.record_names))

@@ -231,6 +231,8 @@ class VIController(QObject):
         thread.chunkReady.connect(lambda chunk: panel.show_chunk(chunk.t, chunk.values, chunk.names))
         thread.finishedRun.connect(self._run_finished)
         thread.valueRefused.connect(lambda text: self.panel_window.statusBar().showMessage(text, 8000))
+        # Device problems and an unstable step: said in the status bar, the run goes on.
+        thread.hardwareWarning.connect(lambda text: self.panel_window.statusBar().showMessage(f"Warning: {text}", 15000))
         self.thread = thread
         self._set_running(True)
         self.panel_window.statusBar().showMessage("Running (compiling the model the first time)...")

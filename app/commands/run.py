@@ -93,6 +93,8 @@ def run_command(args: argparse.Namespace) -> int:
         _set_bench_supply(args.supply)
     try:
         sim = Simulation(resolve_vi_path(args.vi), values=values, **overrides)
+        for warning in sim.warnings:
+            print(f"labpanel: warning: {warning}", file=sys.stderr)
         if needs_hardware(sim.analysis):
             # DAQ and FieldPoint blocks trade values with their devices between chunks.
             with HardwareLoop(sim, on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr)) as loop:

@@ -71,6 +71,7 @@ class Result:
     charts: list[dict[str, Any]] = field(default_factory=list)  # chart configurations, for plots
     aborted: bool = False
     vi: VI | None = None  # the VI that ran (its values as run), for analyses such as the load-step time
+    warnings: list[str] = field(default_factory=list)  # what to know before trusting it (an unstable step)
 
 
 def simulate(vi_or_path: VI | str | os.PathLike[str], *, values: dict[str, float] | None = None,
@@ -94,6 +95,8 @@ class Simulation:
         for name, value in (values or {}).items():
             self._assign(name, value)
         self.model: CompiledModel = compile_model(analysis)
+        #: Things a student should know before trusting the result (an unstable step); the run goes on.
+        self.warnings: list[str] = self._step_warnings()
         self._abort = threading.Event()
         self._pending: list[tuple[Node, dict[str, Any]]] = []
         self._lock = threading.Lock()
@@ -241,7 +244,7 @@ class Simulation:
         t = np.concatenate(ts) if ts else np.zeros(0)
         values = np.concatenate(vs) if vs else np.zeros((0, len(names)))
         return Result(t, {n: values[:, k].copy() for k, n in enumerate(names)}, self.params,
-                      dict(self.model.units), self.chart_configs(), self.aborted, self.vi)
+                      dict(self.model.units), self.chart_configs(), self.aborted, self.vi, list(self.warnings))
 
     def chart_configs(self) -> list[dict[str, Any]]:
         """Each top-level chart's configuration (label, traces, history, axis ranges...)."""
@@ -313,6 +316,25 @@ class Simulation:
         shown = ", ".join(f"{n} = {states[n]:.4g}" for n in (bad + [n for n in names if n not in bad])[:4])
         return Diverged(f"the simulation diverged at t = {t:.6g} s: {what} ({shown}); {self.stability_hint()}",
                         t, states)
+
+    def _step_warnings(self) -> list[str]:
+        """A fixed step beyond what the method keeps stable on this model, linearised at its start.
+
+        A too-large Euler step on the manual's motor oscillates and grows for a while before any
+        value reaches the divergence limit, so a short run would end 'successfully' with nonsense.
+        """
+        prm = self.params
+        if not prm.fixed_step:
+            return []
+        tau = fastest_time_constant(self.model)
+        if tau is None:
+            return []
+        bound = _STABILITY_REACH[FIXED_STEP[prm.solver]] * tau
+        if prm.step_size <= bound:
+            return []
+        return [f"the step size {prm.step_size:g} s is above the stable step of {prm.solver} for this model "
+                f"(about {bound:.3g} s, from its fastest time constant {tau * 1e3:.3g} ms): the result may "
+                f"oscillate or grow; choose a step of {bound / 2:.2g} s or less"]
 
     def stability_hint(self) -> str:
         """What step would be stable, from the fastest time constant of the model at its start."""

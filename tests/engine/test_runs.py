@@ -188,3 +188,13 @@ def test_variable_step_results_do_not_depend_on_decimation():
 def test_division_by_zero_is_reported_as_divergence_not_a_crash():
     with pytest.raises(Diverged, match="NaN or Inf"):
         simulate(example_path("dc_motor"), values={"L": 0.0})
+
+
+def test_a_step_beyond_the_stable_step_is_warned_about_even_when_the_run_ends():
+    sim = Simulation(example_path("dc_motor"), step_size=5e-3)
+    [warning] = sim.warnings
+    bound = 2.0 * MANUAL.time_constants()[0]
+    assert f"about {bound:.3g} s" in warning and f"choose a step of {bound / 2:.2g} s or less" in warning
+    assert sim.run().warnings == [warning]
+    assert Simulation(example_path("dc_motor")).warnings == []  # the manual's 1e-5 s is fine
+    assert Simulation(example_path("dc_motor"), step_size=5e-3, solver="Runge-Kutta 45").warnings == []
