@@ -12,7 +12,11 @@ from app.errors import UserError
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="labpanel", description="LabPanel: a virtual lab bench.")
+    parser = argparse.ArgumentParser(
+        prog="labpanel",
+        description="LabPanel: a virtual lab bench. Run `labpanel` with no command to open the launcher "
+                    "(examples, experiments, recent files); give a command below to work from the command line.",
+        epilog="With no COMMAND, labpanel opens the launcher window. `labpanel COMMAND --help` describes a command.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(app.commands.__path__), key=lambda m: m.name):
         importlib.import_module(f"app.commands.{info.name}").add_parser(sub)

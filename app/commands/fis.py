@@ -16,11 +16,12 @@ def add_parser(subparsers) -> None:
     actions = parser.add_subparsers(dest="fis_action", metavar="ACTION")
     ev = actions.add_parser(
         "eval", help="print the outputs of a FIS for one input vector",
-        description="Evaluate FILE.fis at the inputs X1 X2 ... (one number per input, in the file's "
+        description="Evaluate FILE.fis (or a built-in system: speed_controller, fuzzy_pid) at the inputs X1 X2 ... (one number per input, in the file's "
                     "order) and print one 'name = value' line per output, as MATLAB's evalfis does. "
                     "Inputs outside their range are clipped and an output no rule fires for is its "
                     "range midpoint; a note line says so.")
-    ev.add_argument("file", metavar="FILE.fis", help="a MATLAB .fis file")
+    ev.add_argument("file", metavar="FILE.fis", help="a MATLAB .fis file, or a built-in system's name "
+                    "(speed_controller, fuzzy_pid)")
     ev.add_argument("values", metavar="X", nargs="+", help="input values, one per input")
     ev.add_argument("--samples", type=int, default=101, metavar="N",
                     help="number of output samples for Mamdani systems (MATLAB's default: 101)")
@@ -34,6 +35,7 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 
 
 def run_eval(args: argparse.Namespace) -> int:
+    from app.commands.fuzzy import fis_path
     from engines.fuzzy import FISError, read_fis
 
     if args.samples < 2:
@@ -42,7 +44,7 @@ def run_eval(args: argparse.Namespace) -> int:
         raise UserError(f"--samples {args.samples} is more than the {MAX_SAMPLES} output samples LabPanel evaluates; "
                         "give a smaller number (MATLAB's default is 101)")
     try:
-        fis = read_fis(args.file, num_samples=args.samples)
+        fis = read_fis(fis_path(args.file), num_samples=args.samples)
     except FISError as exc:
         raise UserError(f"{exc}") from None
     values = []

@@ -21,14 +21,28 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=fuzzy_command)
 
 
-def resolve_fis(text: str):
-    """The FIS a path or built-in name names, read before any window opens (UserError if bad)."""
-    from engines.fuzzy import FISError, read_fis
+def fis_path(text: str) -> Path:
+    """The .fis file a path or a built-in system's name names (UserError listing the built-ins if neither)."""
     from engines.fuzzy.builtin import builtin_names, builtin_path
 
     path = Path(text)
-    if not path.exists() and text in builtin_names():
-        path = builtin_path(text)
+    if path.exists():
+        return path
+    names = builtin_names()
+    if text in names:
+        return builtin_path(text)
+    if path.suffix.lower() == ".fis" or len(path.parts) > 1:
+        raise UserError(f"{text!r} does not exist; check the path, or give a built-in system's name: "
+                        f"{', '.join(names)}")
+    raise UserError(f"{text!r} is neither a .fis file nor a built-in fuzzy system; give the path of a .fis file "
+                    f"or one of the built-in systems: {', '.join(names)}")
+
+
+def resolve_fis(text: str):
+    """The FIS a path or built-in name names, read before any window opens (UserError if bad)."""
+    from engines.fuzzy import FISError, read_fis
+
+    path = fis_path(text)
     try:
         read_fis(path)
     except FISError as exc:

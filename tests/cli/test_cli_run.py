@@ -125,3 +125,21 @@ def test_numbers_with_exponents_and_bad_plot_folders(tmp_path, capsys):
     code, _, err = run(["run", "dc_motor", "--out", str(tmp_path / "o.csv"), "--plot", str(tmp_path / "no" / "p.png")],
                        capsys)
     assert code == 1 and "does not exist" in err and not (tmp_path / "o.csv").exists()
+
+
+def test_fis_eval_and_fuzzy_accept_the_built_in_system_names(capsys):
+    code, by_name, _ = run(["fis", "eval", "speed_controller", "0.3", "-0.1"], capsys)
+    assert code == 0 and by_name.startswith("u = ")
+    code, by_path, _ = run(["fis", "eval", "engines/fuzzy/systems/speed_controller.fis", "0.3", "-0.1"], capsys)
+    assert by_name == by_path
+    code, _, err = run(["fuzzy", "speed"], capsys)
+    assert code == 1 and "speed_controller" in err and "fuzzy_pid" in err and len(err.strip().splitlines()) == 1
+    code, _, err = run(["fis", "eval", "speed", "0", "0"], capsys)
+    assert code == 1 and "speed_controller" in err
+
+
+def test_help_says_no_command_opens_the_launcher(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "with no command to open the launcher" in text and "With no COMMAND, labpanel opens the launcher" in text
