@@ -8,9 +8,12 @@ side by side in a table (`engines.analysis.metrics_table`).
 from __future__ import annotations
 
 import copy
+import dataclasses
+import math
 from pathlib import Path
 
 import numpy as np
+import pyqtgraph as pg
 from PySide6.QtCore import QThread, Qt, Signal
 from PySide6.QtWidgets import (QFileDialog, QHBoxLayout, QHeaderView, QLabel, QListWidget, QListWidgetItem,
                                QMainWindow, QProgressBar, QPushButton, QSplitter, QTableWidget, QTableWidgetItem,
@@ -22,6 +25,62 @@ from widgets.charts import WaveformChart
 
 SPEED_CONTROL = ("dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid")
 ROLE_VI = Qt.ItemDataRole.UserRole
+SETPOINT = "Setpoint"
+SETPOINT_COLOUR = "#ffff00"  # yellow, dashed: stands out from the white, red and green responses
+Y_MARGIN = 0.06  # of the data's span, above and below, so no trace lies on the plot frame
+HINT = ("Press “Run and compare” to run the checked VIs to their final time; their responses "
+        "then fill the chart and their step-response metrics the table.")
+
+
+@dataclasses.dataclass
+class Plan:
+    """What a VI will contribute before it runs: time span, tracked trace, its chart's range and unit."""
+
+    initial_time: float
+    final_time: float
+    trace: str
+    y_range: tuple[float, float] | None
+    unit: str
+
+
+def vi_plan(vi: VI) -> Plan:
+    """Read the VI's simulation span and its tracking chart (the one with a Setpoint trace)."""
+    sim = vi.simulation
+    trace, y_range, unit = "", None, ""
+    for block in vi.diagram.blocks:
+        params = block.params or {}
+        traces = [str(name) for name in params.get("traces", [])] if block.type == "Chart" else []
+        if SETPOINT not in traces:
+            continue
+        trace = next((name for name in traces if name != SETPOINT), "")
+        if params.get("y_range"):
+            y_range = (float(params["y_range"][0]), float(params["y_range"][1]))
+        units = params.get("units", "")
+        unit = units if isinstance(units, str) else str(units.get(trace, ""))
+        break
+    return Plan(float(sim.initial_time), float(sim.final_time), trace, y_range, unit)
+
+
+def metric_labels(unit: str) -> list[str]:
+    """The metric rows of the table, as metrics_table labels them, for a response in ``unit``."""
+    from engines.analysis.metrics import StepMetrics
+
+    values = {f.name: math.nan for f in dataclasses.fields(StepMetrics)
+              if f.name not in ("settling_band", "t_start", "disturbance_time", "y_unit", "notes")}
+    return list(StepMetrics(**values, settling_band=0.02, t_start=0.0, disturbance_time=None,
+                            y_unit=unit).as_dict())
+
+
+def margin_range(values: np.ndarray, margin: float = Y_MARGIN) -> tuple[float, float] | None:
+    """The finite values' span widened by ``margin`` of itself each side, then out to round numbers
+    (a tenth of a power of ten), so the scale's end labels read well; None if there are none."""
+    finite = values[np.isfinite(values)]
+    if not finite.size:
+        return None
+    low, high = float(finite.min()), float(finite.max())
+    span = high - low if high > low else max(abs(high), 1.0)
+    step = 10.0 ** math.floor(math.log10(span)) / 10
+    return (math.floor((low - margin * span) / step) * step, math.ceil((high + margin * span) / step) * step)
 
 
 class CompareThread(QThread):
@@ -105,7 +164,7 @@ class CompareWindow(QMainWindow):
         self.chart = WaveformChart(label="Compared responses", traces=["Setpoint"], history_length=200000,
                                    autoscale_x=True, autoscale_y=True, y_label="response")
         self.chart.setToolTip("The trace that follows each VI's Setpoint, overlaid")
-        self.table = QTableWidget(0, 1)
+        self.table = QTableWidget(0, 0)
         self.table.setObjectName("compare metrics")
         self.table.setToolTip("Step-response metrics of each run, side by side")
         self.table.verticalHeader().hide()
@@ -122,6 +181,10 @@ class CompareWindow(QMainWindow):
         self.setCentralWidget(body)
         self.statusBar()
         self.resize(1150, 820)
+        self._plans: dict[str, Plan | None] = {}
+        self._style_chart()
+        self.show_plan()
+        self.vis.itemChanged.connect(lambda _item: self.show_plan() if not self.runs else None)
 
     # -- the list -------------------------------------------------------------------------------
     def add_vi(self, name: str, vi: VI | None, path: Path | None) -> QListWidgetItem:
@@ -131,6 +194,8 @@ class CompareWindow(QMainWindow):
         item.setData(ROLE_VI, (vi, str(path) if path else ""))
         item.setToolTip(str(path) if path else name)
         self.vis.addItem(item)
+        if hasattr(self, "_plans") and not self.runs:
+            self.show_plan()
         return item
 
     def add_dialog(self) -> None:
@@ -149,6 +214,72 @@ class CompareWindow(QMainWindow):
                 vi = load(path)
             named.append((item.text(), vi))
         return named
+
+    # -- before a run: what will be compared ---------------------------------------------------------
+    def _plan(self, item: QListWidgetItem) -> Plan | None:
+        vi, path = item.data(ROLE_VI)
+        key = path or item.text()
+        if key not in self._plans:
+            try:
+                self._plans[key] = vi_plan(vi if vi is not None else load(path))
+            except (VIFormatError, OSError, ValueError):
+                self._plans[key] = None  # said when it is run
+        return self._plans[key]
+
+    def show_plan(self) -> None:
+        """The empty table (metric names, the checked VIs) and the chart spanning the runs' time."""
+        names, plans = [], []
+        for k in range(self.vis.count()):
+            item = self.vis.item(k)
+            if item.checkState() == Qt.CheckState.Checked:
+                names.append(item.text())
+                plans.append(self._plan(item))
+        known = [p for p in plans if p is not None]
+        unit = next((p.unit for p in known if p.unit), "")
+        labels = metric_labels(unit)
+        self.table.clear()
+        self.table.setColumnCount(1 + len(names))
+        self.table.setHorizontalHeaderLabels(["Metric", *names])
+        self.table.setRowCount(len(labels))
+        for r, label in enumerate(labels):
+            self.table.setItem(r, 0, QTableWidgetItem(label))
+            for c in range(1, 1 + len(names)):
+                self.table.setItem(r, c, QTableWidgetItem(""))
+        config: dict = {"traces": [SETPOINT], "units": unit}
+        if known:
+            start = min(p.initial_time for p in known)
+            end = max(p.final_time for p in known)
+            if math.isfinite(end) and end > start:
+                config["x_range"] = (start, end)
+            ranges = [p.y_range for p in known if p.y_range]
+            if ranges:
+                config.update(y_range=(min(r[0] for r in ranges), max(r[1] for r in ranges)), autoscale_y=False)
+        self.chart.clear()
+        self.chart.apply_config(config)
+        self._style_chart()
+        self.chart.refresh()
+        span = f" ({config['x_range'][1]:g} s)" if "x_range" in config else ""
+        self.message.setText(HINT.replace("final time;", f"final time{span};") if names
+                             else "Check at least one VI to run.")
+
+    def _style_chart(self) -> None:
+        """Setpoint dashed and on top; the legend in one column inside the plot, at the lower right."""
+        for curve in self.chart.plot_item.listDataItems():
+            if curve.name() == SETPOINT:
+                curve.setPen(pg.mkPen(SETPOINT_COLOUR, width=2, style=Qt.PenStyle.DashLine))
+                curve.setZValue(10)
+        legend = self.chart.legend
+        legend.setColumnCount(1)
+        view_box = self.chart.plot_item.getViewBox()
+        if legend.parentItem() is not view_box:
+            legend.setParentItem(view_box)
+        legend.anchor(itemPos=(1, 1), parentPos=(1, 1), offset=(-8, -8))
+        legend.setBrush(pg.mkBrush(0, 0, 0, 210))
+        legend.setPen(pg.mkPen("#808080"))
+        legend.setLabelTextColor("#ffffff")
+        for _sample, label in legend.items:
+            label.setText(label.text, color="#ffffff")
+        legend.setZValue(30)
 
     # -- comparing --------------------------------------------------------------------------------
     def compare(self) -> bool:
@@ -206,11 +337,20 @@ class CompareWindow(QMainWindow):
                 if c:
                     item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
                 self.table.setItem(r, c, item)
-        setpoint = np.interp(t, runs[0].result.t, runs[0].result.signals["Setpoint"])
+        setpoint = np.interp(t, runs[0].result.t, runs[0].result.signals[SETPOINT])
         unit = runs[0].result.units.get(runs[0].trace, "")
-        self.chart.apply_config({"traces": list(columns) + ["Setpoint"], "units": unit})
-        self.chart.set_data(t, np.column_stack(list(columns.values()) + [setpoint]))
+        ys = np.column_stack(list(columns.values()) + [setpoint])
+        config: dict = {"traces": list(columns) + [SETPOINT], "units": unit}
+        y_range = margin_range(ys)
+        if y_range is not None:
+            config.update(y_range=y_range, autoscale_y=False)
+        if t.size > 1 and t[-1] > t[0]:
+            config["x_range"] = (float(t[0]), float(t[-1]))
+        self.chart.apply_config(config)
+        self._style_chart()
+        self.chart.set_data(t, ys)
         self.chart.refresh()
+        self.message.setText("")
         self.statusBar().showMessage(f"Compared {len(runs)} runs.")
         self.compared.emit()
 

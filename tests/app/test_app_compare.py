@@ -45,3 +45,44 @@ def test_compare_unchecked_vi_is_left_out(qtbot):
     window.vis.item(2).setCheckState(Qt.CheckState.Unchecked)
     assert not window.compare()
     assert "Check at least one" in window.message.text()
+
+
+def test_compare_before_a_run_shows_what_will_be_compared(qtbot):
+    from app.compare_window import CompareWindow
+
+    window = CompareWindow()
+    qtbot.addWidget(window)
+    header = [window.table.horizontalHeaderItem(c).text() for c in range(window.table.columnCount())]
+    assert header == ["Metric", "dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid"]
+    labels = [window.table.item(r, 0).text() for r in range(window.table.rowCount())]
+    assert labels[:3] == ["Setpoint (rad/s)", "Initial value (rad/s)", "Rise time 10-90 % (s)"]
+    assert all(window.table.item(r, 1).text() == "" for r in range(window.table.rowCount()))
+    assert "Run and compare" in window.message.text() and "0.1 s" in window.message.text()
+    assert window.chart.shown_range("x") == (0.0, 0.1)  # the runs' final time, not 0-10 s
+    assert window.chart.shown_range("y") == (0.0, 150.0)  # the VIs' chart range
+    window.vis.item(1).setCheckState(Qt.CheckState.Unchecked)
+    assert window.table.columnCount() == 3
+
+
+def test_compare_after_a_run_keeps_traces_off_the_frame_and_the_setpoint_visible(qtbot):
+    from app.compare_window import SETPOINT_COLOUR, CompareWindow
+
+    window = CompareWindow()
+    qtbot.addWidget(window)
+    window.show()
+    with qtbot.waitSignal(window.compared, timeout=60000):
+        window.compare()
+    t, ys = window.chart.data()
+    low, high = window.chart.shown_range("y")
+    assert low < np.nanmin(ys) and high > np.nanmax(ys) + 2  # a margin above 100 rad/s
+    assert window.chart.shown_range("x") == (0.0, 0.1)
+    setpoint = [c for c in window.chart.plot_item.listDataItems() if c.name() == "Setpoint"]
+    assert len(setpoint) == 1
+    pen = setpoint[0].opts["pen"]
+    assert pen.style() == Qt.PenStyle.DashLine and pen.color().name() == SETPOINT_COLOUR
+    others = [c for c in window.chart.plot_item.listDataItems() if c.name() and c.name() != "Setpoint"]
+    assert all(setpoint[0].zValue() > c.zValue() for c in others)
+    # the legend sits inside the plot, not in the title row over the chart's label
+    legend = window.chart.legend
+    assert legend.parentItem() is window.chart.plot_item.getViewBox()
+    window.close()
