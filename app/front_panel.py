@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from PySide6.QtCore import Signal
+from PySide6.QtCore import QEvent, QRect, Signal
 from PySide6.QtWidgets import QLabel, QWidget
 
 from engines.blocks import get_block_type
@@ -67,11 +67,16 @@ class FrontPanel(QWidget):
         self.controls: dict[str, QWidget] = {}
         self.indicators: dict[str, NumericIndicator] = {}
         self.charts: dict[str, WaveformChart] = {}
-        self.message = QLabel(self)  # why a run stopped (diverged, failed), over the panel's top edge
+        # Why a run stopped (diverged, failed): a banner across the top that pushes the panel's
+        # objects down while it shows, so it covers nothing.
+        self.message = QLabel(self)
         self.message.setObjectName("run message")
         self.message.setWordWrap(True)
         self.message.setStyleSheet("background: #fff2c0; color: #800000; border: 1px solid #c08000; padding: 4px;")
         self.message.hide()
+        self._placed: list[tuple[QWidget, QRect]] = []  # each object and where the VI puts it
+        self._base_size = (0, 0)
+        self._offset = 0
         self._build()
 
     def _build(self) -> None:
@@ -109,7 +114,9 @@ class FrontPanel(QWidget):
                 x, y, w, h = MARGIN, free_y, (560 if big else max(160, hint.width())), (270 if big else hint.height())
                 free_y += h + 12
             widget.setGeometry(int(x), int(y), int(w), int(max(h, widget.minimumSizeHint().height())))
+            self._placed.append((widget, widget.geometry()))
             width, height = max(width, x + w + MARGIN), max(height, y + h + MARGIN)
+        self._base_size = (int(width), int(height))
         self.setMinimumSize(int(width), int(height))
         self.message.raise_()
 
@@ -136,10 +143,47 @@ class FrontPanel(QWidget):
                 indicator.setValue(float(values[-1, k]))
 
     def show_message(self, text: str) -> None:
+        """Show ``text`` in a banner above the panel's objects (which move down under it); "" hides it."""
         self.message.setText(text)
         self.message.setVisible(bool(text))
-        if text:
-            self.message.setGeometry(8, 4, max(300, self.width() - 16), 10)
-            self.message.adjustSize()
-            self.message.setFixedWidth(max(300, self.width() - 16))
+        self._layout_message()
+
+    def _layout_message(self) -> None:
+        offset = 0
+        if self.message.isVisible():
+            # As wide as the part of the panel one sees: in a scroll area narrower than the panel,
+            # the text wraps to the viewport so all of it can be read without scrolling sideways.
+            seen = self.width()
+            if self.parentWidget() is not None:
+                seen = min(seen, self.parentWidget().width())
+            width = max(300, seen - 16)
+            height = max(self.message.heightForWidth(width), self.message.sizeHint().height())
+            self.message.setGeometry(8, 4, width, height)
             self.message.raise_()
+            offset = height + 12
+        if offset == self._offset:
+            return
+        self._offset = offset
+        for widget, rect in self._placed:
+            widget.move(rect.x(), rect.y() + offset)
+        self.setMinimumSize(self._base_size[0], self._base_size[1] + offset)
+
+    def message_offset(self) -> int:
+        """How far the banner pushes the panel's objects down (0 when it is hidden)."""
+        return self._offset
+
+    def resizeEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        super().resizeEvent(event)
+        if self.message.isVisible():
+            self._layout_message()  # the text wraps to the new width
+
+    def event(self, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.ParentChange and self.parentWidget() is not None:
+            self.parentWidget().installEventFilter(self)  # a scroll area's viewport: follow its width
+        return super().event(event)
+
+    def eventFilter(self, watched, event: QEvent) -> bool:  # noqa: N802 (Qt override)
+        if (event.type() == QEvent.Type.Resize and watched is self.parentWidget()
+                and self.message.isVisible()):
+            self._layout_message()
+        return False

@@ -99,5 +99,15 @@ def test_a_diverging_run_keeps_its_charts_and_says_why(qtbot, open_vi, vi_copy) 
     assert finished.args[0].status == "diverged"
     message = controller.panel_window.panel.findChild(type(controller.panel_window.panel.message), "run message")
     assert message.isVisible() and "diverged" in message.text() and "smaller step" in message.text()
+    panel = controller.panel_window.panel
+    for chart in panel.charts.values():  # the banner pushes the panel down: it covers no chart
+        assert not message.geometry().intersects(chart.geometry()), chart.objectName()
+    assert message.height() >= message.heightForWidth(message.width())  # the whole text shows
+    controller.panel_window.resize(640, 700)  # narrower than the panel: the text wraps to what is seen
+    qtbot.waitUntil(lambda: message.geometry().right() <= panel.parentWidget().width())
+    assert message.height() >= message.heightForWidth(message.width())
+    assert not any(message.geometry().intersects(chart.geometry()) for chart in panel.charts.values())
+    panel.show_message("")
+    assert panel.message_offset() == 0 and not message.isVisible()
     t, ys = controller.panel_window.panel.charts["i_chart"].data()
     assert t.size > 10 and np.all(np.isfinite(ys)), "what ran before the divergence stays charted"
