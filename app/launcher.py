@@ -71,6 +71,30 @@ ROLE_PATH = Qt.ItemDataRole.UserRole
 ROLE_TOOL = Qt.ItemDataRole.UserRole + 1
 
 
+def unique_recent(paths: list[str]) -> list[str]:
+    """``paths`` (newest first) with each file once, by its resolved path, keeping the newest place."""
+    seen: set[str] = set()
+    unique = []
+    for text in paths:
+        try:
+            key = str(Path(text).expanduser().resolve())
+        except (OSError, RuntimeError):
+            key = text
+        if os.path.normcase(key) in seen:
+            continue
+        seen.add(os.path.normcase(key))
+        unique.append(key)
+    return unique
+
+
+def _folder_text(folder: Path) -> str:
+    """A folder as a student reads it: under the home folder as ~/..."""
+    try:
+        return "~/" + folder.relative_to(Path.home()).as_posix() if folder != Path.home() else "~"
+    except ValueError:
+        return str(folder)
+
+
 def _first_sentence(text: str) -> str:
     return text.split(". ")[0].rstrip(".") + "." if text else ""
 
@@ -85,10 +109,16 @@ class Launcher(QMainWindow):
         self.tree = QTreeWidget()
         self.tree.setObjectName("experiments")
         self.tree.setHeaderLabels(["Experiment", "Aim"])
-        self.tree.setColumnWidth(0, 330)
+        self.tree.setWordWrap(True)  # a long aim wraps in its column rather than ending in "..."
+        self.tree.setUniformRowHeights(False)
+        self.tree.header().setStretchLastSection(True)
+        # Wrapped rows need their heights again when the Aim column's width changes.
+        self.tree.header().sectionResized.connect(lambda *_: self.tree.doItemsLayout())
         self.tree.itemActivated.connect(self._activated)
         self.recent = QListWidget()
         self.recent.setObjectName("recent files")
+        self.recent.setTextElideMode(Qt.TextElideMode.ElideLeft)  # a long folder keeps its last parts
+        self.recent.setSpacing(3)
         self.recent.itemActivated.connect(lambda item: self.open_path(item.data(ROLE_PATH)))
         open_button = QPushButton("Open...")
         open_button.setObjectName("Open...")
@@ -122,6 +152,8 @@ class Launcher(QMainWindow):
         file_menu.addAction(open_action)
         file_menu.addAction(quit_action)
         self._fill_tree()
+        self.tree.resizeColumnToContents(0)  # every experiment's title in full
+        self.tree.setColumnWidth(0, self.tree.columnWidth(0) + 16)
         self.refresh_recent()
         self.statusBar()
         self.resize(1200, 560)
@@ -138,12 +170,16 @@ class Launcher(QMainWindow):
             for exp in experiments:
                 example = available.get(exp.example) if exp.example else None
                 ready = example is not None or exp.tool is not None
-                item = QTreeWidgetItem(group, [exp.title, exp.aim if ready else f"{exp.aim} ({COMING})"])
+                aim = exp.aim if ready else f"{exp.aim} ({COMING})"
+                item = QTreeWidgetItem(group, [exp.title, aim])
+                item.setToolTip(0, f"{exp.title}: {aim}")
+                item.setToolTip(1, aim)
                 if exp.tool:
                     item.setData(0, ROLE_TOOL, exp.tool)
                 elif example is not None:
                     item.setData(0, ROLE_PATH, str(example.path))
-                    item.setToolTip(1, example.description)
+                    if example.description and example.description != exp.aim:
+                        item.setToolTip(1, f"{aim}\n\n{example.description}")
                     listed.add(example.name)
                 else:
                     item.setDisabled(True)
@@ -153,6 +189,8 @@ class Launcher(QMainWindow):
             group = QTreeWidgetItem(self.tree, ["More examples"])
             for e in others:
                 item = QTreeWidgetItem(group, [e.title, _first_sentence(e.description)])
+                item.setToolTip(0, f"{e.title}: {e.description}")
+                item.setToolTip(1, e.description)
                 item.setData(0, ROLE_PATH, str(e.path))
             group.setExpanded(True)
 
@@ -165,12 +203,18 @@ class Launcher(QMainWindow):
         return found
 
     def refresh_recent(self) -> None:
+        """Newest first, each file once (by its resolved path), as its name over its folder."""
         from app.vi_window import recent_files
 
         self.recent.clear()
-        for path in recent_files():
-            item = QListWidgetItem(Path(path).name)
-            item.setToolTip(path)
+        for path in unique_recent(recent_files()):
+            shown = Path(path)
+            item = QListWidgetItem(f"{shown.name}\n{_folder_text(shown.parent)}")
+            if not shown.exists():
+                item.setForeground(Qt.GlobalColor.gray)
+                item.setToolTip(f"{path}\n(not found: it was moved or deleted)")
+            else:
+                item.setToolTip(path)
             item.setData(ROLE_PATH, path)
             self.recent.addItem(item)
 

@@ -45,6 +45,37 @@ def test_a_bad_file_says_why_and_the_launcher_stays_usable_then_drop_opens_a_goo
     launcher.open_vis[0].close()
 
 
+def test_recent_files_show_name_and_folder_once_each_newest_first(qtbot, tmp_path) -> None:
+    from app.vi_window import RECENT_KEY, settings
+
+    folders = [tmp_path / "week1", tmp_path / "week2"]
+    for folder in folders:
+        folder.mkdir()
+        (folder / "motor.lpvi").write_text("{}")
+    first = folders[0] / "motor.lpvi"
+    again = tmp_path / "week1" / ".." / "week1" / "motor.lpvi"  # the same file by another path
+    settings().setValue(RECENT_KEY, [str(first), str(again), str(folders[1] / "motor.lpvi"), str(first)])
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    paths = [launcher.recent.item(k).data(Qt.ItemDataRole.UserRole) for k in range(launcher.recent.count())]
+    assert paths == [str(first.resolve()), str((folders[1] / "motor.lpvi").resolve())]
+    texts = [launcher.recent.item(k).text() for k in range(launcher.recent.count())]
+    assert [t.splitlines()[0] for t in texts] == ["motor.lpvi", "motor.lpvi"]
+    assert texts[0].splitlines()[1].endswith("week1") and texts[1].splitlines()[1].endswith("week2")
+
+
+def test_experiment_titles_show_in_full_and_aims_have_tooltips(qtbot) -> None:
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    launcher.show()
+    qtbot.waitExposed(launcher)
+    metrics = launcher.tree.fontMetrics()
+    for title, item in launcher.experiment_items().items():
+        room = launcher.tree.columnWidth(0) - launcher.tree.visualItemRect(item).left()
+        assert metrics.horizontalAdvance(title) <= room, title
+        assert item.text(1) in item.toolTip(1) and title in item.toolTip(0)
+
+
 def non_blank(image: QImage) -> int:
     """How many distinct colours a picture has (a blank one has one or two)."""
     ptr = image.convertToFormat(QImage.Format.Format_RGB32).constBits()
