@@ -39,6 +39,30 @@ def test_rule_viewer_output_equals_evaluate_as_sliders_move(qtbot, monkeypatch):
     np.testing.assert_array_equal(agg_y, d.fis.evaluate_detailed(x2).output_details[2].aggregate)
 
 
+def test_rule_viewer_rule_numbers_do_not_overlap_and_fired_ones_show(qtbot, monkeypatch):
+    from widgets.fuzzy.rule_viewer import LABEL_PX, ROW
+
+    d = open_designer(qtbot, monkeypatch, load_builtin("speed_controller"))
+    d.tabs.setCurrentWidget(d.rule_viewer)
+    rv = d.rule_viewer
+    d.resize(1100, 760)
+    qtbot.waitUntil(lambda: rv.fire_plot.getViewBox().height() > 100)
+    for inputs in ([0.0, 0.0], [0.3, -0.1], [-0.77, 0.52]):
+        rv.set_inputs(inputs)
+        view = rv.fire_plot.getViewBox()
+        low, high = view.viewRange()[1]
+        row_px = ROW * view.height() / (high - low)
+        numbers = rv.shown_rule_numbers
+        assert numbers and all((b - a) * row_px >= LABEL_PX for a, b in zip(numbers, numbers[1:])), numbers
+        firing = rv.inference.firing
+        strongest = int(np.argmax(firing)) + 1
+        assert strongest in numbers  # on the scale left of its bar, not under it
+        ticks = {text for _y, text in rv.fire_plot.getAxis("left")._tickLevels[0]}
+        assert ticks == {str(k) for k in numbers}
+        fired = [k + 1 for k in range(len(firing)) if firing[k] > 0]
+        assert all(f"rule {k} (" in rv.fired_label.text() for k in fired)
+
+
 def test_rule_viewer_follows_an_mf_edit(qtbot, monkeypatch):
     d = open_designer(qtbot, monkeypatch, speed_controller())
     rv = d.rule_viewer

@@ -21,6 +21,18 @@ ROW = 1.25          # vertical spacing of stacked rules
 N_X = 101
 FIRE_BRUSH = (255, 220, 0, 200)
 IMPLIED_BRUSH = (60, 110, 255, 170)
+LABEL_PX = 13       # a rule number's height on screen: closer labels would overlap
+LABEL_STEPS = (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000)
+
+
+def label_step(row_px: float) -> int:
+    """Label every n-th rule so that rule numbers ``row_px`` pixels apart do not overlap."""
+    return next((n for n in LABEL_STEPS if n * row_px >= LABEL_PX), LABEL_STEPS[-1])
+
+
+def rule_y(r: int) -> float:
+    """The middle of rule ``r``'s row (0-based; rule 1 on top)."""
+    return -ROW * (r + 1) + 0.5
 
 
 def _grades(mf, x):
@@ -42,12 +54,16 @@ class RuleViewer(QWidget):
         self.controls = QGridLayout()
         self.output_label = QLabel(objectName="Rule viewer outputs")
         self.output_label.setStyleSheet("font-weight: bold;")
+        self.fired_label = QLabel(objectName="Fired rules")
+        self.fired_label.setWordWrap(True)
+        self.fired_label.setToolTip("The rules that fire at these inputs, strongest first, with their firing strength")
         self.plots = pg.GraphicsLayoutWidget()
         self.plots.setObjectName("Rule plots")
         self.plots.setBackground("#ffffff")
         layout = QVBoxLayout(self)
         layout.addLayout(self.controls)
         layout.addWidget(self.output_label)
+        layout.addWidget(self.fired_label)
         layout.addWidget(self.plots, 1)
         self._shape = None
         self._stale = True
@@ -146,15 +162,20 @@ class RuleViewer(QWidget):
         # firing strengths
         fire = self.plots.addPlot(row=0, col=len(self.columns), title="firing")
         self._style(fire, (0.0, 1.0), ymin)
-        self.fire_bars = pg.BarGraphItem(x0=np.zeros(n_rules), y=-ROW * (np.arange(n_rules) + 1) + 0.5,
+        self.fire_plot = fire
+        self.fire_bars = pg.BarGraphItem(x0=np.zeros(n_rules), y=rule_y(np.arange(n_rules)),
                                          height=0.8, width=np.zeros(n_rules), brush="#2fa02f")
         fire.addItem(self.fire_bars)
-        self.rule_labels = []
-        for r in range(n_rules):
-            label = pg.TextItem(f"{r + 1}", color="#000000", anchor=(1.0, 0.5))
-            label.setPos(1.0, -ROW * (r + 1) + 0.5)
-            fire.addItem(label)
-            self.rule_labels.append(label)
+        # Rule numbers on the left scale, beside the bars (never under them): each fired rule's, and
+        # every n-th one as far as they fit between those; the line above the plots lists the fired.
+        axis = fire.getAxis("left")
+        fire.showAxis("left")
+        axis.setWidth(30)
+        axis.setStyle(tickLength=0)
+        axis.setPen(pg.mkPen("#606060"))
+        axis.setTextPen(pg.mkPen("#000000"))
+        self.shown_rule_numbers: list[int] = []  # the numbers on the scale now
+        fire.getViewBox().sigResized.connect(lambda *_: self._label_rules())
         # aggregates
         self.aggregates = []
         for m, var in enumerate(fis.outputs):
@@ -243,6 +264,10 @@ class RuleViewer(QWidget):
             if column["line"] is not None:
                 column["line"].setValue(float(inf.used_inputs[col]))
         self.fire_bars.setOpts(width=np.asarray(inf.firing, dtype=float))
+        self._label_rules()
+        fired = [r for r in np.argsort(-np.asarray(inf.firing), kind="stable") if inf.firing[r] > 0]
+        self.fired_label.setText("Fired: " + ", ".join(f"rule {r + 1} ({inf.firing[r]:.2f})" for r in fired)
+                                 if fired else "Fired: no rule fires at these inputs")
         texts = []
         for m, (var, detail) in enumerate(zip(fis.outputs, inf.output_details)):
             agg, value = self.aggregates[m]
@@ -259,6 +284,28 @@ class RuleViewer(QWidget):
             texts.append(f"{var.name} = {shown:.6g}{note}")
         self.output_label.setText("    ".join(texts))
         self.evaluated.emit(inf)
+
+    def _label_rules(self) -> None:
+        """Rule numbers that do not overlap: every n-th on the scale, and each fired rule's at its bar."""
+        fire = getattr(self, "fire_plot", None)
+        if fire is None:
+            return
+        n_rules = len(self.doc.fis.rules)
+        view = fire.getViewBox()
+        low, high = view.viewRange()[1]
+        px_per_unit = (view.height() or 400.0) / max(high - low, 1e-9)
+        row_px = ROW * px_per_unit
+        step = label_step(row_px)
+        firing = np.asarray(self.inference.firing, dtype=float) if self.inference is not None else np.zeros(0)
+        fired = [int(r) for r in np.argsort(-firing, kind="stable") if firing[r] > 0] if firing.size == n_rules else []
+        numbers: list[int] = []
+        for r in fired:  # strongest first; a weaker one right beside it is left to the list above
+            if all(abs(r + 1 - k) * row_px >= LABEL_PX for k in numbers):
+                numbers.append(r + 1)
+        regular = range(step, n_rules + 1, step) if step > 1 else range(1, n_rules + 1)  # 5, 10, ... when tight
+        numbers += [k for k in regular if all(abs(k - f) * row_px >= LABEL_PX for f in numbers)]
+        self.shown_rule_numbers = sorted(numbers)
+        fire.getAxis("left").setTicks([[(rule_y(k - 1), str(k)) for k in self.shown_rule_numbers], []])
 
     def output_values(self) -> np.ndarray:
         if self._stale:
