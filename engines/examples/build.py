@@ -27,18 +27,29 @@ def _chart(block_id: str, trace: str, y_range: list[float], units: str, position
     }, position, label=trace)
 
 
+# Diagram layout (positions only, never the result): columns 190 px apart leave every wire its own
+# track between 110 px blocks; the Simulation Loop frame holds them all with room to spare.
+COLUMN = 190.0
+SUBSYSTEM_LOOP = (20.0, 20.0, 1180.0, 480.0)
+
+
+def _col(k: int) -> float:
+    return 60.0 + COLUMN * k
+
+
 def electrical_subsystem() -> VI:
     d = Diagram()
-    for k, (name, value, unit) in enumerate((("Vapp", VAPP, "V"), ("Kemf", MANUAL.Kemf, "V·s/rad"),
-                                             ("R", MANUAL.R, "Ω"), ("L", MANUAL.L, "H"))):
-        d.add(Block(name, "Constant", {"value": value, "unit": unit}, (60.0, 60.0 + 70 * k), label=name))
-    d.add(Block("Theta_dot", "Control", {"value": 0.0, "unit": "rad/s"}, (60.0, 340.0), label="Theta dot"))
-    d.add(Block("R_i", "Multiplication", {"operations": "**"}, (240.0, 200.0), label="R·i"))
-    d.add(Block("Kemf_w", "Multiplication", {"operations": "**"}, (240.0, 100.0), label="Kemf·θ̇"))
-    d.add(Block("sum", "Summation", {"signs": "+--"}, (380.0, 120.0), label="Vapp − R·i − Kemf·θ̇"))
-    d.add(Block("over_L", "Multiplication", {"operations": "*/"}, (500.0, 150.0), label="÷ L"))
-    d.add(Block("integrator", "Integrator", {"initial_condition": 0.0}, (620.0, 150.0), label="∫ di/dt"))
-    d.add(Block("i", "Indicator", {"unit": "A"}, (740.0, 150.0), label="i"))
+    for name, value, unit, y in (("Vapp", VAPP, "V", 60.0), ("Kemf", MANUAL.Kemf, "V·s/rad", 150.0),
+                                 ("R", MANUAL.R, "Ω", 310.0), ("L", MANUAL.L, "H", 390.0)):
+        d.add(Block(name, "Constant", {"value": value, "unit": unit}, (_col(0), y), label=name))
+    d.add(Block("Theta_dot", "Control", {"value": 0.0, "unit": "rad/s"}, (_col(0), 230.0), label="Theta dot"))
+    d.add(Block("R_i", "Multiplication", {"operations": "**"}, (_col(1), 300.0), label="R·i"))
+    d.add(Block("Kemf_w", "Multiplication", {"operations": "**"}, (_col(1), 170.0), label="Kemf·θ̇"))
+    d.add(Block("sum", "Summation", {"signs": "+--"}, (_col(2), 150.0), label="Vapp − R·i − Kemf·θ̇"))
+    d.add(Block("over_L", "Multiplication", {"operations": "*/"}, (_col(3), 170.0), label="÷ L"))
+    d.add(Block("integrator", "Integrator", {"initial_condition": 0.0}, (_col(4), 170.0), label="∫ di/dt"))
+    d.add(Block("i", "Indicator", {"unit": "A"}, (_col(5), 170.0), label="i"))
+    d.loop_bounds = SUBSYSTEM_LOOP
     for src, dst in (("Kemf.out", "Kemf_w.in1"), ("Theta_dot.value", "Kemf_w.in2"), ("R.out", "R_i.in1"),
                      ("integrator.out", "R_i.in2"), ("Vapp.out", "sum.in1"), ("R_i.out", "sum.in2"),
                      ("Kemf_w.out", "sum.in3"), ("sum.out", "over_L.in1"), ("L.out", "over_L.in2"),
@@ -52,17 +63,18 @@ def electrical_subsystem() -> VI:
 
 def mechanical_subsystem() -> VI:
     d = Diagram()
-    for k, (name, value, unit) in enumerate((("Kt", MANUAL.Kt, "N·m/A"), ("B", MANUAL.B, "N·m·s/rad"),
-                                             ("J", MANUAL.J, "kg·m²"))):
-        d.add(Block(name, "Constant", {"value": value, "unit": unit}, (60.0, 60.0 + 70 * k), label=name))
-    d.add(Block("i", "Control", {"value": 0.0, "unit": "A"}, (60.0, 280.0), label="i"))
-    d.add(Block("T_load", "Control", {"value": 0.0, "unit": "N·m"}, (60.0, 350.0), label="T_load"))
-    d.add(Block("Kt_i", "Multiplication", {"operations": "**"}, (240.0, 80.0), label="Kt·i"))
-    d.add(Block("B_w", "Multiplication", {"operations": "**"}, (240.0, 180.0), label="B·ω"))
-    d.add(Block("sum", "Summation", {"signs": "+--"}, (380.0, 120.0), label="Kt·i − B·ω − T_load"))
-    d.add(Block("over_J", "Multiplication", {"operations": "*/"}, (500.0, 150.0), label="÷ J"))
-    d.add(Block("integrator", "Integrator", {"initial_condition": 0.0}, (620.0, 150.0), label="∫ dω/dt"))
-    d.add(Block("Theta_dot", "Indicator", {"unit": "rad/s"}, (740.0, 150.0), label="Theta dot"))
+    for name, value, unit, y in (("Kt", MANUAL.Kt, "N·m/A", 60.0), ("B", MANUAL.B, "N·m·s/rad", 220.0),
+                                 ("J", MANUAL.J, "kg·m²", 390.0)):
+        d.add(Block(name, "Constant", {"value": value, "unit": unit}, (_col(0), y), label=name))
+    d.add(Block("i", "Control", {"value": 0.0, "unit": "A"}, (_col(0), 140.0), label="i"))
+    d.add(Block("T_load", "Control", {"value": 0.0, "unit": "N·m"}, (_col(0), 300.0), label="T_load"))
+    d.add(Block("Kt_i", "Multiplication", {"operations": "**"}, (_col(1), 90.0), label="Kt·i"))
+    d.add(Block("B_w", "Multiplication", {"operations": "**"}, (_col(1), 230.0), label="B·ω"))
+    d.add(Block("sum", "Summation", {"signs": "+--"}, (_col(2), 150.0), label="Kt·i − B·ω − T_load"))
+    d.add(Block("over_J", "Multiplication", {"operations": "*/"}, (_col(3), 170.0), label="÷ J"))
+    d.add(Block("integrator", "Integrator", {"initial_condition": 0.0}, (_col(4), 170.0), label="∫ dω/dt"))
+    d.add(Block("Theta_dot", "Indicator", {"unit": "rad/s"}, (_col(5), 170.0), label="Theta dot"))
+    d.loop_bounds = SUBSYSTEM_LOOP
     for src, dst in (("Kt.out", "Kt_i.in1"), ("i.value", "Kt_i.in2"), ("B.out", "B_w.in1"),
                      ("integrator.out", "B_w.in2"), ("Kt_i.out", "sum.in1"), ("B_w.out", "sum.in2"),
                      ("T_load.value", "sum.in3"), ("sum.out", "over_J.in1"), ("J.out", "over_J.in2"),
@@ -76,10 +88,11 @@ def mechanical_subsystem() -> VI:
 
 def _motor_diagram() -> Diagram:
     d = Diagram()
-    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem.lpvi"}, (120.0, 120.0), label="Electrical"))
-    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (340.0, 120.0), label="Mechanical"))
-    d.add(_chart("i_chart", "i(t)", [0.0, 5.0], "A", (560.0, 60.0)))
-    d.add(_chart("omega_chart", "omega", [0.0, 150.0], "rad/s", (560.0, 220.0)))
+    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem.lpvi"}, (100.0, 160.0), label="Electrical"))
+    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (380.0, 160.0), label="Mechanical"))
+    d.add(_chart("i_chart", "i(t)", [0.0, 5.0], "A", (680.0, 60.0)))
+    d.add(_chart("omega_chart", "omega", [0.0, 150.0], "rad/s", (680.0, 260.0)))
+    d.loop_bounds = (20.0, 20.0, 840.0, 440.0)
     d.connect("electrical.i", "mechanical.i")
     d.connect("mechanical.Theta dot", "electrical.Theta dot")
     d.connect("electrical.i", "i_chart.i(t)")
@@ -103,7 +116,7 @@ def dc_motor() -> VI:
 def dc_motor_load_step() -> VI:
     d = _motor_diagram()
     d.add(Block("load", "Step", {"step_time": LOAD_TIME, "initial_value": 0.0, "final_value": LOAD_TORQUE},
-                (120.0, 320.0), label="Load torque"))
+                (100.0, 330.0), label="Load torque"))
     d.connect("load.out", "mechanical.T_load")
     drop = MANUAL.steady_speed(VAPP) - MANUAL.steady_speed(VAPP, LOAD_TORQUE)
     return VI("DC motor with a load-torque step", (
@@ -152,20 +165,26 @@ def electrical_subsystem_driven() -> VI:
     return vi
 
 
-def _speed_loop(d: Diagram) -> None:
-    """The motor, its setpoint, the load step and the three charts; the controller drives 'Vapp'."""
+def _speed_loop(d: Diagram, motor_x: float = 440.0) -> None:
+    """The motor, its setpoint, the load step and the three charts; the controller drives 'Vapp'.
+
+    The controller's blocks sit between the setpoint (x = 40) and the motor (from `motor_x`); the
+    charts to the motor's right, and the Simulation Loop round them all."""
     d.add(Block("setpoint", "Control", {"value": SETPOINT, "unit": "rad/s", "minimum": 0.0, "maximum": 250.0},
-                (40.0, 120.0), label="Setpoint"))
-    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem_driven.lpvi"}, (420.0, 120.0),
+                (40.0, 160.0), label="Setpoint"))
+    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem_driven.lpvi"}, (motor_x, 160.0),
                 label="Electrical"))
-    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (600.0, 120.0), label="Mechanical"))
+    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (motor_x + 270.0, 160.0),
+                label="Mechanical"))
     d.add(Block("load", "Step", {"step_time": LOAD_TIME, "initial_value": 0.0, "final_value": LOAD_TORQUE},
-                (420.0, 300.0), label="Load torque"))
-    omega = _chart("omega_chart", "omega", [0.0, 150.0], "rad/s", (800.0, 60.0))
+                (motor_x, 330.0), label="Load torque"))
+    charts_x = motor_x + 520.0
+    omega = _chart("omega_chart", "omega", [0.0, 150.0], "rad/s", (charts_x, 60.0))
     omega.params["traces"] = ["omega", "Setpoint"]
     d.add(omega)
-    d.add(_chart("i_chart", "i(t)", [-2.0, 8.0], "A", (800.0, 220.0)))
-    d.add(_chart("v_chart", "Vapp", [-SUPPLY - 1.0, SUPPLY + 1.0], "V", (800.0, 380.0)))
+    d.add(_chart("i_chart", "i(t)", [-2.0, 8.0], "A", (charts_x, 220.0)))
+    d.add(_chart("v_chart", "Vapp", [-SUPPLY - 1.0, SUPPLY + 1.0], "V", (charts_x, 380.0)))
+    d.loop_bounds = (20.0, 20.0, charts_x + 170.0, 500.0)
     d.connect("electrical.i", "mechanical.i")
     d.connect("mechanical.Theta dot", "electrical.Theta dot")
     d.connect("load.out", "mechanical.T_load")
@@ -182,7 +201,7 @@ def dc_motor_pid() -> VI:
     d = Diagram()
     _speed_loop(d)
     d.add(Block("pid", "PID", {"Kp": PID_KP, "Ki": PID_KI, "Kd": PID_KD, "anti_windup": "clamping", **_limits()},
-                (230.0, 120.0), label="PID"))
+                (240.0, 160.0), label="PID"))
     d.connect("setpoint.value", "pid.setpoint")
     d.connect("mechanical.Theta dot", "pid.process variable")
     d.connect("pid.output", "electrical.Vapp")
@@ -204,15 +223,15 @@ def dc_motor_pid() -> VI:
 
 def dc_motor_fuzzy() -> VI:
     d = Diagram()
-    _speed_loop(d)
-    d.add(Block("error", "Summation", {"signs": "+-"}, (150.0, 120.0), label="e = setpoint − ω"))
-    d.add(Block("de", "Derivative", {}, (150.0, 220.0), label="de/dt"))
-    d.add(Block("mux", "Mux", {"inputs": 2}, (230.0, 160.0), label="[e, de]"))
+    _speed_loop(d, motor_x=1000.0)
+    d.add(Block("error", "Summation", {"signs": "+-"}, (190.0, 160.0), label="e = setpoint − ω"))
+    d.add(Block("de", "Derivative", {}, (350.0, 260.0), label="de/dt"))
+    d.add(Block("mux", "Mux", {"inputs": 2}, (510.0, 175.0), label="[e, de]"))
     d.add(Block("flc", "Fuzzy Logic Controller", {
         "fis_file": "speed_controller.fis", "input_gains": [FUZZY_GE, FUZZY_GDE],
-        "output_gains": [FUZZY_GU]}, (300.0, 160.0), label="Fuzzy Logic Controller"))
+        "output_gains": [FUZZY_GU]}, (670.0, 175.0), label="Fuzzy Logic Controller"))
     d.add(Block("integrate", "Integrator", {"limited": True, "lower_limit": -SUPPLY, "upper_limit": SUPPLY},
-                (360.0, 160.0), label="∫ du"))
+                (860.0, 175.0), label="∫ du"))
     d.connect("setpoint.value", "error.in1")
     d.connect("mechanical.Theta dot", "error.in2")
     d.connect("error.out", "de.in")
@@ -242,7 +261,7 @@ def dc_motor_fuzzy_pid() -> VI:
     d.add(Block("fpid", "Fuzzy PID", {
         "fis_file": "fuzzy_pid.fis", "input_gains": [FPID_GE, FPID_GDE],
         "Kp": PID_KP, "Ki": PID_KI, "Kd": PID_KD, "dKp": FPID_DKP, "dKi": FPID_DKI, "dKd": FPID_DKD,
-        "anti_windup": "clamping", **_limits()}, (230.0, 120.0), label="Fuzzy PID"))
+        "anti_windup": "clamping", **_limits()}, (240.0, 160.0), label="Fuzzy PID"))
     d.connect("setpoint.value", "fpid.setpoint")
     d.connect("mechanical.Theta dot", "fpid.process variable")
     d.connect("fpid.output", "electrical.Vapp")

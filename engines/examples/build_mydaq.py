@@ -33,15 +33,16 @@ def dc_motor_mydaq() -> VI:
     d = Diagram()
     d.add(Block("daq", "DAQ Assistant", {
         "value": 0.0, "signal": "Analog Input", "channel": "myDAQ1/ai0", "mode": "1 Sample (On Demand)",
-        "min_val": -RANGE, "max_val": RANGE, "terminal": "Differential", "unit": "V"}, (60.0, 120.0),
+        "min_val": -RANGE, "max_val": RANGE, "terminal": "Differential", "unit": "V"}, (60.0, 160.0),
         label="DAQ Assistant"))
-    d.add(Block("voltage", "Indicator", {"unit": "V"}, (240.0, 260.0), label="AI0 voltage"))
-    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem_driven.lpvi"}, (260.0, 120.0),
+    d.add(Block("voltage", "Indicator", {"unit": "V"}, (290.0, 330.0), label="AI0 voltage"))
+    d.add(Block("electrical", "Subsystem", {"path": "electrical_subsystem_driven.lpvi"}, (290.0, 160.0),
                 label="Electrical"))
-    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (440.0, 120.0), label="Mechanical"))
+    d.add(Block("mechanical", "Subsystem", {"path": "mechanical_subsystem.lpvi"}, (560.0, 160.0), label="Mechanical"))
     w_max = MANUAL.steady_speed(RANGE)
-    d.add(_chart("omega_chart", "omega", [0.0, math.ceil(w_max / 50.0) * 50.0], "rad/s", (640.0, 60.0)))
-    d.add(_chart("v_chart", "Vapp", [-1.0, RANGE + 1.0], "V", (640.0, 240.0)))
+    d.add(_chart("omega_chart", "omega", [0.0, math.ceil(w_max / 50.0) * 50.0], "rad/s", (820.0, 60.0)))
+    d.add(_chart("v_chart", "Vapp", [-1.0, RANGE + 1.0], "V", (820.0, 300.0)))
+    d.loop_bounds = (20.0, 20.0, 980.0, 460.0)  # layout only: every block inside the loop
     for src, dst in (("daq.data", "electrical.Vapp"), ("daq.data", "voltage.in"), ("daq.data", "v_chart.Vapp"),
                      ("electrical.i", "mechanical.i"), ("mechanical.Theta dot", "electrical.Theta dot"),
                      ("mechanical.Theta dot", "omega_chart.omega")):

@@ -25,7 +25,7 @@ from engines.blocks import get_block_type
 from engines.diagram import VI, Endpoint, save
 from engines.diagram import edit
 from widgets.diagram.commands import EditCommand
-from widgets.diagram.items import BlockItem, DiagramScene, WireItem, WIRE_COLOUR
+from widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
 from widgets.diagram.palette import SELECT_VI, Palette
 from widgets.diagram.view import DiagramView
 from widgets.dialogs.block_params import BlockParamsDialog
@@ -59,6 +59,7 @@ class EditorView(DiagramView):
         return None
 
     def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
+        self.auto_fit = False  # the student is working here: resizing no longer rescales the diagram
         pos = self.mapToScene(event.position().toPoint())
         if event.button() == Qt.MouseButton.MiddleButton:
             self._pan_from = event.position()
@@ -189,7 +190,7 @@ class DiagramEditor(QWidget):
         splitter.setSizes([230, 900])
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
-        layout.addWidget(splitter)
+        layout.addWidget(splitter, 1)  # the diagram takes the height; the status line only its own
         layout.addWidget(self.status)
         self._make_actions()
 
@@ -286,7 +287,7 @@ class DiagramEditor(QWidget):
         elif kind in ("Control", "Indicator", "Chart"):
             label = edit._unique_label(self.vi, kind)
         placed: list[str] = []
-        pos = (position[0] - 55.0, position[1] - 23.0)
+        pos = (position[0] - BLOCK_WIDTH / 2, position[1] - BLOCK_HEIGHT / 2)
         self.apply(f"Place {kind}", lambda vi: placed.append(edit.add_block(vi, kind, pos, params, label).id))
         return placed[0] if placed else None
 

@@ -1,20 +1,29 @@
 """QGraphicsItems for one VI's block diagram, drawn in LabVIEW's manner.
 
-`DiagramScene(vi)` builds a `LoopFrameItem` (the Simulation Loop, with its parameter node in the
-top-left corner), one `BlockItem` per block (its label above, `BlockType.icon_text(params)` inside,
-ports on the left and right edges) and one `WireItem` per wire, routed with right angles.
+`DiagramScene(vi)` builds a `LoopFrameItem` (the Simulation Loop, with its parameter node on the
+top-left corner of its frame), one `BlockItem` per block (its label above, in full, wrapped if
+long; `BlockType.icon_text(params)` inside, the block widened to show it; ports on the left and
+right edges) and one `WireItem` per wire. Wires are routed together (`widgets.diagram.routing`):
+right angles, round the blocks, each in its own track, with a junction dot only where one output
+fans out to several inputs.
 """
 from __future__ import annotations
 
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPen
-from PySide6.QtWidgets import (QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QMenu, QStyleOptionGraphicsItem, QWidget)
+from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QMenu,
+                               QStyleOptionGraphicsItem, QWidget)
 
 from engines.blocks import get_block_type
 from engines.diagram import VI, Block, Wire
 from engines.diagram.flatten import resolve_subsystem, subsystem_ports
+from widgets.diagram import routing
 
-BLOCK_WIDTH = 110.0
+BLOCK_WIDTH = 110.0  # the narrowest block; a block is widened to show its icon text in full
+MAX_BLOCK_WIDTH = 260.0
+LABEL_LINE = 14.0
+LOOP_NODE_HEIGHT = 34.0
+ROUTE_LIMIT = 150  # wires; a larger diagram draws its wires plainly (the router would be slow)
 BLOCK_HEIGHT = 46.0
 PORT_SPACING = 16.0
 LOOP_BORDER = 12.0  # the thick frame of the Simulation Loop, as LabVIEW draws it
@@ -70,27 +79,53 @@ class BlockItem(QGraphicsItem):
             self.icon_text = self.icon_text.rsplit("/", 1)[-1].removesuffix(".lpvi")
         ports = max(len(inputs), len(outputs), 1)
         self.height = max(BLOCK_HEIGHT, PORT_SPACING * (ports + 1))
+        metrics = QFontMetricsF(self.icon_font())
+        self.width = max(BLOCK_WIDTH, min(MAX_BLOCK_WIDTH, metrics.horizontalAdvance(self.icon_text) + 18))
+        # The label in full above the block: one line (overhanging a little), else wrapped.
+        label_metrics = QFontMetricsF(self.label_font())
+        room = self.width + 30
+        wrapped = label_metrics.boundingRect(QRectF(0, 0, room, 200), int(Qt.TextFlag.TextWordWrap), block.name)
+        lines = max(1, round(wrapped.height() / label_metrics.lineSpacing()))
+        width = min(room, max(self.width, wrapped.width() + 4))
+        self.label_rect = QRectF((self.width - width) / 2, -3 - LABEL_LINE * lines, width, LABEL_LINE * lines)
         self.setPos(QPointF(*block.position))
         self.setToolTip(f"{block.name} ({block.type})\n{kind.description if kind else 'unknown block type'}")
         self.setData(0, block.id)
 
+    @staticmethod
+    def icon_font() -> QFont:
+        font = QFont()
+        font.setPointSizeF(8.5)
+        return font
+
+    @staticmethod
+    def label_font() -> QFont:
+        font = BlockItem.icon_font()
+        font.setBold(True)
+        return font
+
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt override)
-        return QRectF(-4, -18, BLOCK_WIDTH + 8, self.height + 22)
+        return QRectF(-4, -4, self.width + 8, self.height + 8).united(self.label_rect.adjusted(-1, -1, 1, 1))
 
     def body_rect(self) -> QRectF:
-        return QRectF(0, 0, BLOCK_WIDTH, self.height)
+        return QRectF(0, 0, self.width, self.height)
+
+    def obstacle(self) -> tuple[float, float, float, float]:
+        """The block and its label in scene coordinates: where no wire may run."""
+        r = self.mapRectToScene(self.body_rect().united(self.label_rect))
+        return r.left(), r.top(), r.right(), r.bottom()
 
     def input_point(self, port: str) -> QPointF:
         """Where a wire enters the named input port, in scene coordinates."""
         return self.mapToScene(QPointF(0, self._port_y(self.inputs, port)))
 
     def output_point(self, port: str) -> QPointF:
-        return self.mapToScene(QPointF(BLOCK_WIDTH, self._port_y(self.outputs, port)))
+        return self.mapToScene(QPointF(self.width, self._port_y(self.outputs, port)))
 
     def port_at(self, scene_point: QPointF, reach: float = 7.0) -> tuple[str, str] | None:
         """('in' | 'out', port name) of the terminal under a scene point, or None."""
         p = self.mapFromScene(scene_point)
-        for names, x, side in ((self.inputs, 0.0, "in"), (self.outputs, BLOCK_WIDTH, "out")):
+        for names, x, side in ((self.inputs, 0.0, "in"), (self.outputs, self.width, "out")):
             for name in names:
                 if abs(p.x() - x) <= reach and abs(p.y() - self._port_y(names, name)) <= reach:
                     return side, name
@@ -119,20 +154,16 @@ class BlockItem(QGraphicsItem):
             painter.setPen(QPen(QColor("#2050c0"), 2, Qt.PenStyle.DashLine))
             painter.drawRect(body.adjusted(-4, -4, 4, 4))
         painter.setPen(QColor("#000000"))
-        font = QFont(painter.font())
-        font.setPointSizeF(8.5)
+        font = self.icon_font()
         painter.setFont(font)
-        text = QFontMetricsF(font).elidedText(self.icon_text, Qt.TextElideMode.ElideRight, BLOCK_WIDTH - 12)
+        text = QFontMetricsF(font).elidedText(self.icon_text, Qt.TextElideMode.ElideRight, self.width - 12)
         painter.drawText(body.adjusted(6, 2, -6, -2), Qt.AlignmentFlag.AlignCenter, text)
-        label_font = QFont(font)
-        label_font.setBold(True)
-        painter.setFont(label_font)
-        painter.drawText(QRectF(-4, -17, BLOCK_WIDTH + 8, 15), Qt.AlignmentFlag.AlignCenter,
-                         QFontMetricsF(label_font).elidedText(self.block.name, Qt.TextElideMode.ElideRight,
-                                                              BLOCK_WIDTH + 8))
+        painter.setFont(self.label_font())
+        painter.drawText(self.label_rect, int(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignBottom
+                                              | Qt.TextFlag.TextWordWrap), self.block.name)
         painter.setPen(QPen(QColor("#404040"), 1))
         painter.setBrush(WIRE_COLOUR)
-        for names, x in ((self.inputs, 0.0), (self.outputs, BLOCK_WIDTH)):
+        for names, x in ((self.inputs, 0.0), (self.outputs, self.width)):
             for name in names:
                 y = self._port_y(names, name)
                 painter.drawRect(QRectF(x - 3, y - 3, 6, 6))
@@ -141,18 +172,26 @@ class BlockItem(QGraphicsItem):
 class WireItem(QGraphicsPathItem):
     """A wire from an output port to an input port, drawn with right-angle bends."""
 
-    def __init__(self, wire: Wire, start: QPointF, end: QPointF, broken: bool = False, index: int = -1):
+    def __init__(self, wire: Wire, start: QPointF, end: QPointF, broken: bool = False, index: int = -1,
+                 routed: list[tuple[float, float]] | None = None):
         super().__init__()
         self.wire = wire
         self.broken = broken
         self.index = index  # the wire's place in the diagram's list
-        self.setPath(self.route(start, end, wire.points))
+        self.setPath(self.polyline(routed) if routed else self.route(start, end, wire.points))
         pen = QPen(BROKEN_COLOUR if broken else WIRE_COLOUR, 2.0)
         if broken:
             pen.setStyle(Qt.PenStyle.DashLine)
         self.setPen(pen)
         self.setZValue(-1)
         self.setToolTip(f"{wire.source} → {wire.target}")
+
+    @staticmethod
+    def polyline(points: list[tuple[float, float]]) -> QPainterPath:
+        path = QPainterPath(QPointF(*points[0]))
+        for p in points[1:]:
+            path.lineTo(QPointF(*p))
+        return path
 
     @staticmethod
     def route(start: QPointF, end: QPointF, bends: list[tuple[float, float]]) -> QPainterPath:
@@ -192,8 +231,17 @@ class LoopFrameItem(QGraphicsItem):
         self.setZValue(-2)
         self.setToolTip("Simulation Loop: right-click the border to configure the simulation parameters")
 
+    def node_rect(self) -> QRectF:
+        """The parameter node: on the frame's top-left corner, above the inside, so it covers no block."""
+        font = QFont()
+        font.setPointSizeF(7.5)
+        metrics = QFontMetricsF(font)
+        width = max(metrics.horizontalAdvance("Simulation Loop"), metrics.horizontalAdvance(self.solver_text)) + 12
+        top = self.rect.top() + LOOP_BORDER - LOOP_NODE_HEIGHT
+        return QRectF(self.rect.left() + 2, top, max(150.0, width), LOOP_NODE_HEIGHT)
+
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt override)
-        return self.rect.adjusted(-2, -2, 2, 2)
+        return self.rect.adjusted(-2, -2, 2, 2).united(self.node_rect().adjusted(-1, -1, 1, 1))
 
     def shape(self) -> QPainterPath:
         # Only the border is the loop; clicks inside belong to the diagram.
@@ -209,7 +257,7 @@ class LoopFrameItem(QGraphicsItem):
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(LOOP_COLOUR)
         painter.drawPath(self.shape())
-        node = QRectF(self.rect.left() + 2, self.rect.top() + 2, 150, 34)
+        node = self.node_rect()
         painter.setBrush(LOOP_NODE)
         painter.setPen(QPen(QColor("#404040"), 1))
         painter.drawRect(node)
@@ -247,6 +295,7 @@ class DiagramScene(QGraphicsScene):
         self.loop = LoopFrameItem(vi.diagram.loop_bounds, f"{prm.solver}, {prm.step_size:g} s")
         self.addItem(self.loop)
         self.blocks = {}
+        self.junctions: list[QGraphicsEllipseItem] = []
         for block in vi.diagram.blocks:
             inputs, outputs = block_ports(block, vi)
             item = BlockItem(block, inputs, outputs, broken=block.id in broken_blocks)
@@ -257,17 +306,77 @@ class DiagramScene(QGraphicsScene):
                 item.setSelected(block.id in selected)
             self.blocks[block.id] = item
             self.addItem(item)
+        self._fit_loop()
         self.wires = []
+        routed = self._route()
         for index, wire in enumerate(vi.diagram.wires):
             ends = self._wire_ends(wire)
             if ends is None:
                 continue  # a wire to a missing block, with nowhere to draw it: the Error List names it
-            item = WireItem(wire, ends[0], ends[1], index in broken_indices, index)
+            item = WireItem(wire, ends[0], ends[1], index in broken_indices, index, routed.get(index))
             if self.editable:
                 item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable, True)
             self.wires.append(item)
             self.addItem(item)
         self.setSceneRect(self.itemsBoundingRect().adjusted(-20, -20, 20, 20))
+
+    def _fit_loop(self) -> None:
+        """The loop frame grows (as a LabVIEW structure does) to hold every block inside it."""
+        if self.loop is None or not self.blocks:
+            return
+        inner = QRectF()
+        for item in self.blocks.values():
+            x0, y0, x1, y1 = item.obstacle()
+            inner = inner.united(QRectF(x0, y0, x1 - x0, y1 - y0))
+        inner = inner.adjusted(-LOOP_BORDER - 8, -LOOP_BORDER - 8, LOOP_BORDER + 8, LOOP_BORDER + 8)
+        grown = self.loop.rect.united(inner)
+        if grown != self.loop.rect:
+            self.loop.prepareGeometryChange()
+            self.loop.rect = grown
+
+    def _route(self) -> dict[int, list[tuple[float, float]]]:
+        """Route every wire between two blocks without bends of its own; junction dots where a net forks."""
+        for dot in self.junctions:
+            if dot.scene() is self:
+                self.removeItem(dot)
+        self.junctions = []
+        wires = self.vi.diagram.wires
+        if len(wires) > ROUTE_LIMIT:
+            return {}
+        nets: dict[tuple[str, str], routing.Net] = {}
+        members: dict[tuple[str, str], list[int]] = {}
+        for index, wire in enumerate(wires):
+            source, target = self.blocks.get(wire.source.block), self.blocks.get(wire.target.block)
+            if source is None or target is None or wire.points:
+                continue
+            if wire.source.port not in source.outputs or wire.target.port not in target.inputs:
+                continue
+            key = (wire.source.block, wire.source.port)
+            start, end = source.output_point(wire.source.port), target.input_point(wire.target.port)
+            net = nets.setdefault(key, routing.Net(key, (start.x(), start.y()), []))
+            net.targets.append((end.x(), end.y()))
+            members.setdefault(key, []).append(index)
+        if not nets:
+            return {}
+        obstacles = [item.obstacle() for item in self.blocks.values()]
+        try:
+            result = routing.route_nets(obstacles, list(nets.values()))
+        except Exception:  # never let a drawing aid keep a diagram from opening: plain wires instead
+            return {}
+        routed = {}
+        for key, indices in members.items():
+            for k, index in enumerate(indices):
+                path = result.paths.get((key, k))
+                if path:
+                    routed[index] = path
+        for x, y in result.junctions:
+            dot = QGraphicsEllipseItem(x - 3.5, y - 3.5, 7, 7)
+            dot.setBrush(WIRE_COLOUR)
+            dot.setPen(QPen(Qt.PenStyle.NoPen))
+            dot.setZValue(-0.5)
+            self.addItem(dot)
+            self.junctions.append(dot)
+        return routed
 
     def _wire_ends(self, wire: Wire) -> tuple[QPointF, QPointF] | None:
         """Where a wire starts and ends; a dangling end (no such block) sits at its last routing point."""
@@ -282,8 +391,12 @@ class DiagramScene(QGraphicsScene):
         return start, end
 
     def block_moved(self, item: BlockItem) -> None:
-        """Wires follow a block while it is dragged."""
+        """Wires follow a block while it is dragged (routed afresh, round the blocks where they now are)."""
+        routed = self._route()
         for wire_item in self.wires:
+            if wire_item.index in routed:
+                wire_item.setPath(WireItem.polyline(routed[wire_item.index]))
+                continue
             w = wire_item.wire
             if item.block.id in (w.source.block, w.target.block):
                 ends = self._wire_ends(w)
