@@ -102,6 +102,11 @@ class VIController(QObject):
         self.tile_action = a("Tile Left and Right", "Ctrl+T", lambda _=False: self.tile(), "Tile")
         self.help_action = a("Show Context Help", "Ctrl+H", lambda _=False: self.show_context_help(), "Context Help")
         self.compare_action = a("Compare...", None, lambda _=False: self.show_compare(), "Compare")
+        self.daq_action = a("DAQ Assistant...", None, lambda _=False: self.open_daq_assistant(), "DAQ Assistant")
+        self.explorer_action = a("Configuration Explorer...", None, lambda _=False: self.open_explorer(),
+                                 "Configuration Explorer")
+        self.fuzzy_action = a("Fuzzy Logic Designer...", None, lambda _=False: self.open_fuzzy_designer(),
+                              "Fuzzy Logic Designer")
         self._set_running(False)
 
     def fill_window(self, window: QMainWindow) -> None:
@@ -116,6 +121,9 @@ class VIController(QObject):
         operate.addSeparator()
         operate.addAction(self.configure_action)
         operate.addAction(self.compare_action)
+        tools = bar.addMenu("&Tools")
+        for action in (self.daq_action, self.explorer_action, self.fuzzy_action):
+            tools.addAction(action)
         view = bar.addMenu("&View")
         view.addAction(self.error_list_action)
         windows = bar.addMenu("&Window")
@@ -351,6 +359,67 @@ class VIController(QObject):
         return helper
 
     # -- windows -------------------------------------------------------------------------------------
+    # -- tools ----------------------------------------------------------------------------------
+    def open_daq_assistant(self):
+        """Express > Input > DAQ Assistant: its block and panel terminal arrive as one undoable edit."""
+        from widgets.daq import DAQAssistant
+
+        dialog = DAQAssistant(self.vi, self.diagram_window)
+        self.daq_assistant = dialog
+        self.diagram_window.editor.apply("DAQ Assistant", lambda vi: dialog.exec())
+        return dialog
+
+    def open_explorer(self):
+        """The configuration explorer; each point added to the VI is an undoable edit."""
+        from widgets.daq import add_fieldpoint_block
+        from widgets.explorer import ConfigurationExplorer
+
+        explorer = ConfigurationExplorer(copy.deepcopy(self.vi))  # it places points on a copy; we replay them
+
+        def added(placed) -> None:
+            p = placed.block.params
+            self.diagram_window.editor.apply("Add FieldPoint point", lambda vi: add_fieldpoint_block(
+                vi, p["host"], p["port"], p["point"], is_input=placed.block.type == "FieldPoint Input",
+                unit=p.get("unit", "")))
+
+        explorer.pointAdded.connect(added)
+        explorer.setWindowTitle(f"Configuration Explorer - {self.vi.name}")
+        explorer.show()
+        self.explorer = explorer
+        return explorer
+
+    def open_fuzzy_designer(self):
+        """The designer on this VI's first fuzzy block's system, exporting back to this VI."""
+        from engines.blocks.fuzzy_controller import load_block_fis
+        from engines.diagram import flatten
+        from widgets.fuzzy import FuzzyDesigner
+
+        source = None
+        for block in flatten(self.vi).blocks:  # flattened: a .fis path is resolved beside its VI
+            kind = get_block_type(block.type)
+            if block.type in ("Fuzzy Logic Controller", "Fuzzy PID") and "/" not in block.id and kind:
+                try:
+                    source = load_block_fis(kind.resolved(block.params))
+                except Exception as exc:  # a broken .fis: open the designer empty and say why
+                    self.diagram_window.statusBar().showMessage(f"Cannot read the block's FIS: {exc}", 10000)
+                break
+
+        def targets():
+            running = self.thread.simulation if self.thread is not None else None
+            return [(self.vi.name, self.vi, running)]
+
+        designer = FuzzyDesigner(source, export_targets=targets)
+        designer.exported.connect(lambda _result: self._model_changed_elsewhere())
+        designer.show()
+        self.fuzzy_designer = designer
+        return designer
+
+    def _model_changed_elsewhere(self) -> None:
+        self.diagram_window.editor.refresh()
+        self.set_modified(True)
+        self.recheck()
+        self.panel_window.sync_terminals()
+
     def active_window(self) -> QMainWindow:
         return self.diagram_window if self.diagram_window.isActiveWindow() else self.panel_window
 
