@@ -24,9 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import pyqtgraph as pg
 from PySide6.QtCore import QThread, Qt, Signal
-from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (QDockWidget, QGroupBox, QHeaderView, QLabel, QTableWidget, QTableWidgetItem,
                                QVBoxLayout, QWidget)
 
@@ -34,7 +32,6 @@ from engines.analysis import metrics_table
 from engines.blocks import get_block_type
 from engines.diagram import VI, Block
 from widgets.panel import SliderControl
-from widgets.style import plot_colour
 
 GAINS = ("Kp", "Ki", "Kd")
 # Slide ranges for a gain that is zero in the VI (for a non-zero gain: 0 to a round number >= 3x it).
@@ -263,7 +260,7 @@ class Tuning:
                               QDockWidget.DockWidgetFeature.DockWidgetMovable)
         window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
         self.worker: TuneWorker | None = None
-        self.ghosts: dict[str, list[pg.PlotDataItem]] = {}
+        self.ghosts: dict[str, Any] = {}  # block id -> the chart showing a faded response
         self.last: TuneRun | None = None
         self.drawn_seq = 0
         self.requested_seq = 0
@@ -343,34 +340,18 @@ class Tuning:
                                    "the response before.")
 
     def _set_ghost(self, block_id: str, chart, t: np.ndarray, ys: np.ndarray) -> None:
-        ghosts = self.ghosts.get(block_id)
-        if ghosts is None:
-            ghosts = []
-            for index, _ in enumerate(chart.traces):
-                colour = QColor(plot_colour(index))
-                colour.setAlpha(GHOST_ALPHA)
-                item = pg.PlotDataItem(pen=pg.mkPen(colour, width=2), connect="finite")
-                item.setClipToView(True)
-                item.setDownsampling(auto=True, method="peak")
-                item.setZValue(-5)
-                chart.plot_item.addItem(item)
-                ghosts.append(item)
-            self.ghosts[block_id] = ghosts
-        for k, item in enumerate(ghosts):
-            item.setData(t, ys[:, k] if ys.size else np.empty(0))
+        # The chart draws it as it draws its traces: what is in view, min/max per pixel column.
+        chart.set_ghost(t, ys, alpha=GHOST_ALPHA, width=2)
+        self.ghosts[block_id] = chart
 
     def ghost_data(self, block_id: str) -> list[tuple[np.ndarray, np.ndarray]]:
         """The faded previous response on a chart: (t, y) per trace."""
-        out = []
-        for item in self.ghosts.get(block_id, []):
-            x, y = item.xData, item.yData
-            out.append((np.empty(0) if x is None else x, np.empty(0) if y is None else y))
-        return out
+        chart = self.ghosts.get(block_id)
+        return [] if chart is None else chart.ghost_data()
 
     def clear_ghosts(self) -> None:
-        for ghosts in self.ghosts.values():
-            for item in ghosts:
-                item.setData([], [])
+        for chart in self.ghosts.values():
+            chart.clear_ghost()
         self.active = False
 
     def close(self) -> None:

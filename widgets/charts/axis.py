@@ -8,10 +8,12 @@ the chart opens over the number that was double-clicked.
 from __future__ import annotations
 
 from collections.abc import Callable
+from math import ceil
 
+import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QRect, Qt, Signal
-from PySide6.QtGui import QFocusEvent, QKeyEvent
+from PySide6.QtCore import QPointF, QRect, QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QFocusEvent, QKeyEvent, QPen
 from PySide6.QtWidgets import QLineEdit, QWidget
 
 from widgets.panel.numeric import format_number, parse_number
@@ -19,13 +21,29 @@ from widgets.panel.numeric import format_number, parse_number
 END_LABEL_ROOM_PX = {"bottom": 56, "left": 22}  # keep inner tick labels this far from the ends
 
 
+_TEXT_FLAGS = {
+    "left": Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter | Qt.TextFlag.TextDontClip,
+    "right": Qt.AlignmentFlag.AlignLeft | Qt.AlignmentFlag.AlignVCenter | Qt.TextFlag.TextDontClip,
+    "top": Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignBottom | Qt.TextFlag.TextDontClip,
+    "bottom": Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignTop | Qt.TextFlag.TextDontClip,
+}
+_TEXT_CACHE_SIZE = 512
+
+
 class ScaleAxis(pg.AxisItem):
     """An axis whose tick labels always include both ends of the visible range.
 
     Labels use LabVIEW's plain number format (6 significant digits, no SI prefixes).
+
+    A scrolling strip chart changes its x range every frame, so this axis lays out its ticks,
+    grid lines and labels every frame. pyqtgraph's own layout (``generateDrawSpecs``) spends
+    most of a frame there in Python (a Point per tick end, a text measurement per label, the
+    bounding rect recomputed per label); this one lays out the same picture with the pens made
+    once per level, the bounding rect taken once and each label's size measured once and kept.
     """
 
     def __init__(self, orientation: str, **kwargs) -> None:
+        self._text_sizes: dict[tuple[str, str], tuple[float, float]] = {}
         super().__init__(orientation, **kwargs)
         self.enableAutoSIPrefix(False)
         # End labels stick out past the axis ends by half their width; they must still be drawn.
@@ -41,7 +59,7 @@ class ScaleAxis(pg.AxisItem):
         return rect.adjusted(0, -12, 0, 12)
 
     def tickValues(self, minVal: float, maxVal: float, size: float):  # noqa: N802, N803 (pyqtgraph API)
-        levels = super().tickValues(minVal, maxVal, size)
+        levels = self._base_tick_values(minVal, maxVal, size)
         if not size or maxVal <= minVal:
             return levels
         room = (maxVal - minVal) * END_LABEL_ROOM_PX["bottom" if self.orientation in ("bottom", "top") else "left"] / size
@@ -58,6 +76,173 @@ class ScaleAxis(pg.AxisItem):
     def tickStrings(self, values, scale, spacing):  # noqa: N802 (pyqtgraph API)
         # Snap the nudged end of a range that starts at zero back to a printed "0".
         return [format_number(0.0 if abs(v) < spacing * 1e-6 else v * scale) for v in values]
+
+    def _base_tick_values(self, minVal: float, maxVal: float, size: float):  # noqa: N803
+        """pyqtgraph's AxisItem.tickValues (linear axes), without np.isclose's per-call overhead."""
+        if self.logMode:
+            return super().tickValues(minVal, maxVal, size)
+        minVal, maxVal = sorted((minVal, maxVal))
+        scale = self.scale
+        minVal *= scale
+        maxVal *= scale
+        ticks = []
+        seen = np.empty(0)
+        for spacing, offset in self.tickSpacing(minVal, maxVal, size):
+            start = (ceil((minVal - offset) / spacing) * spacing) + offset
+            num = int((maxVal - start) / spacing) + 1
+            values = (np.arange(num) * spacing + start) / scale
+            if seen.size and values.size:  # drop ticks already drawn by a longer level
+                close = (np.abs(seen[None, :] - values[:, None]) <= spacing / scale * 0.01).any(axis=1)
+                values = values[~close]
+            seen = np.concatenate([seen, values])
+            ticks.append((spacing / scale, values.tolist()))
+        return ticks
+
+    def generateDrawSpecs(self, p):  # noqa: N802 (pyqtgraph API)
+        """The same axis line, ticks (grid lines) and labels as pyqtgraph's, laid out faster."""
+        if self._tickLevels is not None or self.logMode or self.style["stopAxisAtTick"] != (False, False):
+            return super().generateDrawSpecs(p)
+        style = self.style
+        if style["tickFont"] is not None:
+            p.setFont(style["tickFont"])
+        bounds = self.mapRectFromParent(self.geometry())
+        linked = self.linkedView()
+        tick_bounds = bounds if linked is None or self.grid is False else linked.mapRectToItem(self, linked.boundingRect())
+        orientation = self.orientation
+        if orientation == "left":
+            span = (bounds.topRight() + QPointF(-1, -1), bounds.bottomRight() + QPointF(-1, 1))
+            tick_start, tick_stop, tick_dir, axis = tick_bounds.right(), bounds.right(), -1, 0
+        elif orientation == "right":
+            span = (bounds.topLeft() + QPointF(1, -1), bounds.bottomLeft() + QPointF(1, 1))
+            tick_start, tick_stop, tick_dir, axis = tick_bounds.left(), bounds.left(), 1, 0
+        elif orientation == "top":
+            span = (bounds.bottomLeft() + QPointF(-1, -1), bounds.bottomRight() + QPointF(1, -1))
+            tick_start, tick_stop, tick_dir, axis = tick_bounds.bottom(), bounds.bottom(), -1, 1
+        else:
+            span = (bounds.topLeft() + QPointF(-1, 1), bounds.topRight() + QPointF(1, 1))
+            tick_start, tick_stop, tick_dir, axis = tick_bounds.top(), bounds.top(), 1, 1
+        transform = self.deviceTransform_()
+        if transform is None:
+            return None
+        ends = [transform.map(point) for point in span]
+        length = ((ends[1].x() - ends[0].x()) ** 2 + (ends[1].y() - ends[0].y()) ** 2) ** 0.5
+        if length == 0:
+            return None
+        levels = self.tickValues(self.range[0], self.range[1], length)
+        low, high = self.range
+        dif = high - low
+        if dif == 0:
+            x_scale, offset = 1, 0
+        elif axis == 0:
+            x_scale = -bounds.height() / dif
+            offset = low * x_scale - bounds.height()
+        else:
+            x_scale = bounds.width() / dif
+            offset = low * x_scale
+        x_min, x_max = sorted((low * x_scale - offset, high * x_scale - offset))
+
+        positions: list[list[float | None]] = []
+        tick_specs = []
+        base_pen = self.tickPen()
+        plain = base_pen.brush().style() == Qt.BrushStyle.SolidPattern
+        for i, (_, ticks) in enumerate(levels):
+            tick_length = style["tickLength"] / ((i * 0.5) + 1.0)
+            alpha = style["tickAlpha"]
+            if alpha is None:
+                alpha = 255 / (i + 1)
+                if self.grid is not False:
+                    alpha *= self.grid / 255. * min(max(0.05 * length / (len(ticks) + 1), 0.), 1.)
+            elif isinstance(alpha, float):
+                alpha = min(255, max(0, int(round(alpha * 255))))
+            elif isinstance(alpha, int):
+                if alpha > 255 or alpha < 0:
+                    raise ValueError("lineAlpha should be [0..255]")
+            else:
+                raise TypeError("Line Alpha should be of type None, float or int")
+            pen = base_pen
+            if plain:
+                pen = QPen(base_pen)
+                colour = QColor(pen.color())
+                colour.setAlpha(int(alpha))
+                pen.setColor(colour)
+            far = tick_stop if self.grid is not False else tick_stop + tick_length * tick_dir
+            level_positions: list[float | None] = []
+            for v in ticks:
+                x = v * x_scale - offset
+                if x < x_min or x > x_max:
+                    level_positions.append(None)
+                    continue
+                level_positions.append(x)
+                if axis == 0:
+                    tick_specs.append((pen, QPointF(tick_start, x), QPointF(far, x)))
+                else:
+                    tick_specs.append((pen, QPointF(x, tick_start), QPointF(x, far)))
+            positions.append(level_positions)
+        axis_spec = (self.pen(), span[0], span[1])
+
+        text_specs: list[tuple[QRectF, Qt.AlignmentFlag, str]] = []
+        if not style["showValues"]:
+            return axis_spec, tick_specs, text_specs
+        text_offset = style["tickTextOffset"][axis]
+        text_size2 = last_text_size2 = 0
+        text_rects: list[tuple[float, float]] = []
+        font_key = p.font().key()
+        sizes = self._text_sizes
+        if len(sizes) > _TEXT_CACHE_SIZE:
+            sizes.clear()
+        visible = self.boundingRect()
+        flags = _TEXT_FLAGS[orientation]
+        gap = max(0, style["tickLength"]) + text_offset
+        for i in range(min(len(levels), style["maxTextLevel"] + 1)):
+            spacing, values = levels[i]
+            strings = self.tickStrings(values, self.autoSIPrefixScale * self.scale, spacing)
+            if not strings:
+                continue
+            level_positions = positions[i]
+            rects: list[tuple[float, float] | None] = []
+            for j, text in enumerate(strings):
+                if level_positions[j] is None:
+                    rects.append(None)
+                    continue
+                size = sizes.get((font_key, text))
+                if size is None:
+                    br = p.boundingRect(QRectF(0, 0, 100, 100), Qt.AlignmentFlag.AlignCenter, text)
+                    size = sizes[(font_key, text)] = (br.width(), br.height() * 0.8)
+                rects.append(size)
+                text_rects.append(size)
+            if text_rects:
+                if axis == 0:
+                    text_size = sum(h for _, h in text_rects)
+                    text_size2 = max(w for w, _ in text_rects)
+                else:
+                    text_size = sum(w for w, _ in text_rects)
+                    text_size2 = max(h for _, h in text_rects)
+            else:
+                text_size = text_size2 = 0
+            if i > 0:
+                fill = float(text_size) / length
+                if any(len(text_specs) >= n and fill >= limit for n, limit in style["textFillLimits"]):
+                    break
+            last_text_size2 = text_size2
+            for j, text in enumerate(strings):
+                size = rects[j]
+                if size is None:
+                    continue
+                x = level_positions[j]
+                width, height = size
+                if orientation == "left":
+                    rect = QRectF(tick_stop - gap - width, x - height / 2, width, height)
+                elif orientation == "right":
+                    rect = QRectF(tick_stop + gap, x - height / 2, width, height)
+                elif orientation == "top":
+                    rect = QRectF(x - width / 2., tick_stop - gap - height, width, height)
+                else:
+                    rect = QRectF(x - width / 2., tick_stop + gap, width, height)
+                if visible & rect != rect:
+                    continue
+                text_specs.append((rect, flags, text))
+        self._updateMaxTextSize(last_text_size2)
+        return axis_spec, tick_specs, text_specs
 
 
 class AxisLimitEditor(QLineEdit):

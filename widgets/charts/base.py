@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt, QTimer, Signal
-from PySide6.QtGui import QContextMenuEvent, QMouseEvent
+from PySide6.QtGui import QColor, QContextMenuEvent, QMouseEvent
 from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox, QSizePolicy, QVBoxLayout, QWidget
 
 from engines.datafiles import DataFileError
@@ -24,6 +24,8 @@ from widgets.charts.axis import AxisLimitEditor, ScaleAxis
 from widgets.charts.config import ChartConfigError, normalise_config
 from widgets.style import CHART_AXIS_TEXT, CHART_BACKGROUND, CHART_CURSOR, PANEL_GREY, plot_colour
 
+GHOST_ALPHA = 80  # a faded copy of an earlier response (PID Tuning's previous run), behind the traces
+GHOST_WIDTH = 2
 REFRESH_INTERVAL_MS = 16  # redraw at most ~60 times a second however fast data arrives
 DECIMATE_ABOVE = 4  # samples per pixel beyond which a sorted chart draws min/max per pixel column
 
@@ -143,6 +145,10 @@ class ChartBase(QWidget):
         self._config["units"] = self._units_for(self._config["units"], self._config["traces"])
         self.setObjectName(self._config["label"])
         self._curves: list[pg.PlotDataItem] = []
+        self._ghost_items: list[pg.PlotDataItem] = []
+        self._ghost: tuple[np.ndarray, np.ndarray] | None = None  # x (n,), values (n_traces, n)
+        self._ghost_style = (GHOST_ALPHA, GHOST_WIDTH)
+        self._ghost_drawn: tuple | None = None  # what the ghost items were last given
         self._last_refresh = -math.inf
         self._editor: AxisLimitEditor | None = None
         self._build()
@@ -176,6 +182,10 @@ class ChartBase(QWidget):
             axis = self.plot_item.getAxis(name)
             axis.setPen(pg.mkPen(CHART_AXIS_TEXT))
             axis.setTextPen(pg.mkPen(CHART_AXIS_TEXT))
+        for name in ("top", "right"):
+            # Hidden, but linked to the view: with SI prefixes on, every range change re-set
+            # their (empty) label's HTML and re-sized them, each frame of a scrolling chart.
+            self.plot_item.getAxis(name).enableAutoSIPrefix(False)
         # The label is the plot's title (so exported pictures carry it); the legend sits in the
         # title row at the right, outside the plot area as LabVIEW's plot legend does.
         self.plot_item.setTitle(self._config["label"], justify="left", color=CHART_AXIS_TEXT, size="10pt")
@@ -215,6 +225,71 @@ class ChartBase(QWidget):
             # refresh() itself: pyqtgraph's own clipping re-clips on every range change, during
             # the paint, which asked for a second paint each frame.
             self._curves.append(curve)
+        self._rebuild_ghost_items()
+
+    def _rebuild_ghost_items(self) -> None:
+        for item in self._ghost_items:
+            self.plot_item.removeItem(item)
+        self._ghost_items = []
+        self._ghost_drawn = None
+        alpha, width = self._ghost_style
+        for index, _ in enumerate(self._config["traces"]):
+            colour = QColor(plot_colour(index))
+            colour.setAlpha(alpha)
+            item = pg.PlotDataItem(pen=pg.mkPen(colour, width=width), connect="finite")
+            item.setZValue(-5)
+            self.plot_item.addItem(item)  # not in the legend: it is the same trace, earlier
+            self._ghost_items.append(item)
+
+    # ---------------------------------------------------------------- faded earlier response
+    def set_ghost(self, x: np.ndarray, ys: np.ndarray, alpha: int = GHOST_ALPHA, width: int = GHOST_WIDTH) -> None:
+        """Show ``x`` (n,), ``ys`` (n, n_traces) faded behind the traces (the response before a change).
+
+        It is drawn as the traces are: only what is in view, min/max per pixel column.
+        """
+        x = np.asarray(x, dtype=np.float64).reshape(-1)
+        ys = np.asarray(ys, dtype=np.float64)
+        n_traces = len(self._config["traces"])
+        if ys.ndim == 1 and n_traces == 1:
+            ys = ys[:, None]
+        if ys.size == 0:
+            ys = np.empty((x.shape[0], n_traces))
+        if ys.shape != (x.shape[0], n_traces):
+            raise ValueError(f"{self._config['label']}: expected ys of shape ({x.shape[0]}, {n_traces}), got {ys.shape}.")
+        if (int(alpha), int(width)) != self._ghost_style:
+            self._ghost_style = (int(alpha), int(width))
+            self._rebuild_ghost_items()
+        self._ghost = (x.copy(), ys.T.copy()) if x.size else None
+        self._ghost_drawn = None
+        self.schedule_refresh()
+
+    def clear_ghost(self) -> None:
+        """Remove the faded response."""
+        if self._ghost is not None:
+            self._ghost = None
+            self._ghost_drawn = None
+            self.schedule_refresh()
+
+    def ghost_data(self) -> list[tuple[np.ndarray, np.ndarray]]:
+        """The faded response, exactly as given: (x, y) per trace (empty arrays when there is none)."""
+        if self._ghost is None:
+            return [(np.empty(0), np.empty(0)) for _ in self._config["traces"]]
+        x, values = self._ghost
+        return [(x.copy(), values[k].copy()) for k in range(values.shape[0])]
+
+    def _draw_ghost(self, x_view: tuple[float, float], width: int) -> None:
+        key = (id(self._ghost), x_view, width)
+        if key == self._ghost_drawn:
+            return  # unchanged: re-setting the same data would only cost a repaint
+        self._ghost_drawn = key
+        if self._ghost is None:
+            for item in self._ghost_items:
+                item.setData([], [])
+            return
+        x, values = self._ghost
+        drawn_x, drawn = decimate(x, values, x_view, width) if self.SORTED_X else (x, values)
+        for item, y in zip(self._ghost_items, drawn):
+            item.setData(drawn_x, y, connect="finite")
 
     def _apply_labels(self) -> None:
         units = self._config["units"]
@@ -259,6 +334,7 @@ class ChartBase(QWidget):
             self.setObjectName(changed["label"])
         if "traces" in changed:
             self._traces_changed()
+            self._ghost = None  # it had the old traces
             self._rebuild_traces()
         if changed.keys() & {"label", "x_label", "y_label", "units", "traces"}:
             self._apply_labels()
@@ -343,10 +419,11 @@ class ChartBase(QWidget):
                 x_view = (float(x[0]), float(x[-1]))
             else:
                 x_view = self._config["x_range"]
-        drawn_x, drawn = (decimate(x, values, x_view, int(view_box.width()) or self.width())
-                          if self.SORTED_X and x.size else (x, values))
+        width = int(view_box.width()) or self.width()
+        drawn_x, drawn = (decimate(x, values, x_view, width) if self.SORTED_X and x.size else (x, values))
         for curve, y in zip(self._curves, drawn):
             curve.setData(drawn_x, y, connect="finite")
+        self._draw_ghost(x_view, width)
         if tuple(view_box.viewRange()[0]) != x_view:
             view_box.setXRange(*x_view, padding=0)
         if self._config["autoscale_y"]:
