@@ -43,10 +43,8 @@ def measure(name: str) -> dict[str, float]:
 
     def kernel_only() -> None:
         x, z = model.x0.copy(), model.z0.copy()
-        s = np.zeros(max(1, model.layout.n_signals))
         out_t, out_y = np.empty(n_total + 1), np.empty((n_total + 1, rec.size))
-        loop(prm.initial_time, prm.step_size, 0, n_total + 1, n_total, x, z, model.p, s, bps, 1, rec, out_t, out_y,
-             True)
+        loop(prm.initial_time, prm.step_size, 0, n_total + 1, n_total, x, z, model.p, bps, 1, out_t, out_y, True)
 
     kernel_s = _best(kernel_only)
     return {"run": run_s, "kernel": kernel_s, "steps": n_total, **_fis_share(sim, n_total)}

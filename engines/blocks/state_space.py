@@ -71,7 +71,8 @@ class StateSpace(BlockType):
         c0, d0 = n * n + n * m, n * n + n * m + p * n
         for i in range(p):
             terms = [f"{e.p(c0 + i * n + j)} * {e.x(j)}" for j in range(n)]
-            terms += [f"{e.p(d0 + i * m + j)} * {e.u(0, j)}" for j in range(m)]
+            if self.has_feedthrough(params):  # without D, the outputs never read the input
+                terms += [f"{e.p(d0 + i * m + j)} * {e.u(0, j)}" for j in range(m)]
             e.line(f"{e.y(0, i)} = {' + '.join(terms)}")
 
     def emit_derivatives(self, e, params):

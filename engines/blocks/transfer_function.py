@@ -68,7 +68,9 @@ class TransferFunction(SingleInputBlock):
         n = len(params["denominator"]) - 1
         # q_j = w^(j), y = b0 u + sum_k c_k q_(n-k)
         terms = [f"{e.p(n + k - 1)} * {e.x(n - k)}" for k in range(1, n + 1)]
-        terms.append(f"{e.p(2 * n)} * {e.u(0)}")
+        if self.has_feedthrough(params):  # a strictly proper one never reads its input here
+            terms.append(f"{e.p(2 * n)} * {e.u(0)}")
+        terms = terms or ["0.0"]
         e.line(f"{e.y(0)} = {' + '.join(terms)}")
 
     def emit_derivatives(self, e, params):

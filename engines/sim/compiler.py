@@ -26,7 +26,7 @@ import numpy as np
 from engines.blocks import Emit
 from engines.diagram.validate import Analysis, Node
 
-CODEGEN_VERSION = "4"
+CODEGEN_VERSION = "6"
 
 
 def cache_dir() -> Path:
@@ -133,7 +133,8 @@ def generate(analysis: Analysis, layout: Layout) -> str:
              _function("rates(t, tm, x, z, p, s, dx)", derivs),
              _function("derivatives(t, tm, x, z, p, s, dx)", outputs + derivs),
              _function("update(t, h, x, z, p, s)", update)]
-    parts += [_run_fixed(order, outputs, derivs, update) for order in (1, 2, 3, 4)]
+    record_slots = [slot for node_id in analysis.order for _, slot in _records_of(nodes[node_id], layout)]
+    parts += [_run_fixed(order, outputs, derivs, update, record_slots) for order in (1, 2, 3, 4)]
     return "\n\n".join(parts) + "\n"
 
 
@@ -219,14 +220,39 @@ def _advance(order: int, outputs: list[str], derivs: list[str]) -> list[str]:
     return lines
 
 
-def _run_fixed(order: int, outputs: list[str], derivs: list[str], update: list[str]) -> str:
+_SLOT = re.compile(r"\bs\[(\d+)\]")
+
+
+def _localise(lines: list[str]) -> list[str]:
+    """Signals as local variables (s_12) instead of array slots (s[12]) inside the loop: numba
+    compiles that faster and LLVM keeps them in registers."""
+    return [_SLOT.sub(r"s_\1", line) for line in lines]
+
+
+def _record_lines(record_slots: list[int]) -> str:
+    lines = ["out_t[n_rec] = tk"]
+    for j, slot in enumerate(record_slots):
+        lines.append(f"out_y[n_rec, {j}] = s_{slot}")
+    if record_slots:
+        finite = " and ".join(f"math.isfinite(s_{slot})" for slot in record_slots)
+        lines += [f"if check and not ({finite}):", "    return k, n_rec + 1, 1"]
+    return _indent(lines, 3)
+
+
+def _run_fixed(order: int, outputs: list[str], derivs: list[str], update: list[str], record_slots: list[int]) -> str:
     """The fixed-step loop of one Runge-Kutta order, the model's code pasted in."""
+    outputs, derivs, update = _localise(outputs), _localise(derivs), _localise(update)
     step_outputs = ["t = tk"] + outputs
     body = _indent(step_outputs, 2)
     upd = _indent(["t = tk"] + update, 2) if update else ""
     adv = _indent(_advance(order, outputs, derivs), 3)
     fresh = "False" if update else "True"
-    return _RUN_FIXED_TEMPLATE.format(order=order, outputs=body, update=upd, advance=adv, fresh=fresh)
+    n_signals = max([int(m) + 1 for line in outputs for m in re.findall(r"\bs_(\d+)", line)] or [0])
+    # Every signal defined before the loop: a block that reads a signal computed after it (it has
+    # no direct feedthrough) sees 0.0 on the very first step, as the zeroed array used to give.
+    define = _indent([f"s_{k} = 0.0" for k in range(n_signals)], 1)
+    return _RUN_FIXED_TEMPLATE.format(order=order, outputs=body, update=upd, advance=adv, fresh=fresh,
+                                      record=_record_lines(record_slots), define=define)
 
 
 # numba's "numpy" error model: x/0 gives Inf or NaN, as LabVIEW does, and the NaN/Inf check
@@ -237,7 +263,7 @@ def _run_fixed(order: int, outputs: list[str], derivs: list[str], update: list[s
 # signals read, so they are constant inside every (sub)step. `fresh` says the signals were just
 # computed at the step's start, so the first stage need not compute them again.
 _RUN_FIXED_TEMPLATE = """@njit(cache=True, error_model="numpy")
-def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y, check):
+def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check):
     nx = x.shape[0]
     ka = np.empty(nx)
     kb = np.empty(nx)
@@ -245,8 +271,8 @@ def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, o
     kd = np.empty(nx)
     xt = np.empty(nx)
     nb = bps.shape[0]
-    nr = rec.shape[0]
     eps = 1e-9 * h
+{define}
     jb = 0
     n_rec = 0
     countdown = k0 % every
@@ -262,12 +288,7 @@ def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, s, bps, every, rec, o
 {outputs}
         if countdown == 0:
             countdown = every
-            out_t[n_rec] = tk
-            for j in range(nr):
-                v = s[rec[j]]
-                out_y[n_rec, j] = v
-                if check and not math.isfinite(v):
-                    return k, n_rec + 1, 1
+{record}
             n_rec += 1
         countdown -= 1
         if k == n_total:

@@ -269,8 +269,7 @@ class Simulation:
         order, h, t0, every = FIXED_STEP[prm.solver], prm.step_size, prm.initial_time, prm.every
         n_total = -1 if math.isinf(prm.final_time) else int(math.floor((prm.final_time - t0) / h + 1e-9))
         x, z, p = model.x0.copy(), model.z0.copy(), model.p
-        s = np.zeros(max(1, model.layout.n_signals))
-        rec = model.record_slots
+        n_records = len(model.records)
         run_fixed = getattr(model.kernel, f"run_fixed_{order}")
         steps = 1000
         k = 0
@@ -283,10 +282,10 @@ class Simulation:
                 k_end = min(k_end, k + max(1, int(0.01 * prm.speed_factor / h)))
             n_rows = (k_end - 1) // every - (k - 1) // every
             out_t = np.empty(n_rows)
-            out_y = np.empty((n_rows, len(rec)))
+            out_y = np.empty((n_rows, n_records))
             bps = model.breakpoints(t0 + (k - 1) * h, t0 + k_end * h)
             started = time.perf_counter()
-            k_next, n_rec, status = run_fixed(t0, h, k, k_end, n_total, x, z, p, s, bps, every, rec, out_t, out_y,
+            k_next, n_rec, status = run_fixed(t0, h, k, k_end, n_total, x, z, p, bps, every, out_t, out_y,
                                               prm.nan_inf_check)
             elapsed = time.perf_counter() - started
             if n_rec:
@@ -351,25 +350,30 @@ class Simulation:
 
 
 def fastest_time_constant(model: CompiledModel) -> float | None:
-    """1/max|λ| of the model's rate function linearised at its initial state (None without states)."""
+    """1/max|λ| of the model's rate function linearised at its initial state (None without states).
+
+    It runs the kernel's Python source (`py_func`), so asking costs no machine-code compile.
+    """
     n = model.x0.size
     if n == 0:
         return None
-    kernel = model.kernel
+    rates = getattr(model.kernel.derivatives, "py_func", model.kernel.derivatives)
     s = np.zeros(max(1, model.layout.n_signals))
-    t0 = 0.0
-    f0 = np.empty(n)
     x0 = model.x0.copy()
-    kernel.derivatives(t0, t0, x0, model.z0.copy(), model.p, s, f0)
+    f0 = np.empty(n)
     jac = np.empty((n, n))
-    for j in range(n):
-        xj = x0.copy()
-        dxj = 1e-6 * max(1.0, abs(xj[j]))
-        xj[j] += dxj
-        fj = np.empty(n)
-        kernel.derivatives(t0, t0, xj, model.z0.copy(), model.p, s, fj)
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            jac[:, j] = (fj - f0) / dxj
+    try:
+        with np.errstate(all="ignore"):
+            rates(0.0, 0.0, x0, model.z0.copy(), model.p, s, f0)
+            for j in range(n):
+                xj = x0.copy()
+                dxj = 1e-6 * max(1.0, abs(xj[j]))
+                xj[j] += dxj
+                fj = np.empty(n)
+                rates(0.0, 0.0, xj, model.z0.copy(), model.p, s, fj)
+                jac[:, j] = (fj - f0) / dxj
+    except ArithmeticError:  # a division by zero at the start: the run itself will say so
+        return None
     if not np.all(np.isfinite(jac)):
         return None
     rate = float(np.max(np.abs(np.linalg.eigvals(jac))))
