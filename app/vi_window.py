@@ -584,6 +584,37 @@ class BlockDiagramWindow(QMainWindow):
                                      "terminal to a terminal to wire; middle-drag pans, Ctrl+wheel zooms.")
         rect = self.scene.sceneRect()
         self.resize(int(min(rect.right() + 40, 1400)), int(min(rect.bottom() + 130, 1000)))
+        # A FieldPoint I/O point dragged from the configuration explorer becomes a block here.
+        self.view.setAcceptDrops(True)
+        self.view.viewport().setAcceptDrops(True)
+        self.view.viewport().installEventFilter(self)
+
+    def eventFilter(self, watched, event) -> bool:  # noqa: N802 (Qt override)
+        from PySide6.QtCore import QEvent
+
+        from widgets.explorer import decode_point_mime
+
+        kind = event.type()
+        if kind in (QEvent.Type.DragEnter, QEvent.Type.DragMove) and decode_point_mime(event.mimeData()):
+            event.acceptProposedAction()
+            return True
+        if kind == QEvent.Type.Drop and (point := decode_point_mime(event.mimeData())):
+            event.acceptProposedAction()
+            where = self.view.mapToScene(event.position().toPoint())
+            self.drop_point(point, (where.x(), where.y()))
+            return True
+        return super().eventFilter(watched, event)
+
+    def drop_point(self, point: dict, position: tuple[float, float]) -> None:
+        """Place a FieldPoint block (and its panel object) for a dropped I/O point, as one undoable edit."""
+        from widgets.daq import add_fieldpoint_block
+
+        def change(vi: VI) -> None:
+            placed = add_fieldpoint_block(vi, point["host"], point["port"], point["point"],
+                                          is_input=bool(point.get("input", True)), unit=point.get("unit", ""))
+            placed.block.position = position
+
+        self.editor.apply("Drop FieldPoint point", change)
 
     def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
         super().showEvent(event)

@@ -95,3 +95,42 @@ def test_fuzzy_designer_opens_on_the_blocks_system_and_exports_back(qtbot, open_
     block_id = next(b.id for b in controller.vi.diagram.blocks if b.type == "Fuzzy Logic Controller")
     result = designer.export_to_block(controller.vi, block_id)
     assert result is not None and controller.modified
+
+
+def test_dragging_a_fieldpoint_channel_onto_the_diagram_places_a_block(qtbot, open_vi):
+    import socket
+
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QDragEnterEvent, QDropEvent
+    from PySide6.QtWidgets import QApplication
+
+    from hardware.fieldpoint.server import FieldPointServer
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    server = FieldPointServer(port=port).start()
+    try:
+        controller = open_vi(example_path("dc_motor"))
+        _menu_action(controller.diagram_window, "Tools", "Configuration Explorer...").trigger()
+        window = controller.explorer
+        qtbot.addWidget(window)
+        with qtbot.waitSignal(window.systemReady, timeout=10_000):
+            window.create_fieldpoint("127.0.0.1", port)
+        channel = next(item for item in _walk(window.tree) if item.text(0) == "Channel 0")
+        mime = window.tree.mimeData([channel])
+        viewport = controller.diagram_window.view.viewport()
+        at = QPointF(200, 150)
+        enter = QDragEnterEvent(at.toPoint(), Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
+                                Qt.KeyboardModifier.NoModifier)
+        QApplication.sendEvent(viewport, enter)
+        assert enter.isAccepted()
+        drop = QDropEvent(at, Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier)
+        QApplication.sendEvent(viewport, drop)
+        fp = [b for b in controller.vi.diagram.blocks if b.type.startswith("FieldPoint")]
+        assert len(fp) == 1 and fp[0].params["point"].endswith("ch0")
+        where = controller.diagram_window.view.mapToScene(at.toPoint())
+        assert fp[0].position == (where.x(), where.y())
+        window.close()
+    finally:
+        server.stop()
