@@ -105,12 +105,10 @@ def main() -> None:
         for _ in range(5):
             asked = time.perf_counter()
             controller.abort()
-            while controller.thread is not None:
-                QCoreApplication.processEvents()
+            _wait(lambda: controller.thread is None, "the aborted run to stop")
             latencies.append(time.perf_counter() - asked)
             controller.run()
-            while not controller.panel_window.panel.charts["omega_chart"].data()[0].size:
-                QCoreApplication.processEvents()
+            _wait(lambda: controller.panel_window.panel.charts["omega_chart"].data()[0].size, "the new run's first data")
         controller.abort()
         controller.wait_for_run()
         print(f"abort latency: median {sorted(latencies)[2] * 1000:.1f} ms, worst {max(latencies) * 1000:.1f} ms "
@@ -118,6 +116,17 @@ def main() -> None:
         controller.close()
     slider_to_response()
     del app
+
+
+def _wait(condition, what: str, seconds: float = 30.0) -> None:
+    """Process events until `condition()` holds; a benchmark that hangs says what it waited for."""
+    from PySide6.QtCore import QCoreApplication
+
+    deadline = time.perf_counter() + seconds
+    while not condition():
+        if time.perf_counter() > deadline:
+            raise RuntimeError(f"benchmark stuck: waited {seconds:g} s for {what}")
+        QCoreApplication.processEvents()
 
 
 def slider_to_response(moves: int = 20) -> None:
@@ -136,7 +145,10 @@ def slider_to_response(moves: int = 20) -> None:
     def move(value: float) -> float:
         asked = time.perf_counter()
         kp.setValue(value)
+        deadline = time.perf_counter() + 30.0
         while tuning.drawn_seq < tuning.requested_seq:
+            if time.perf_counter() > deadline:
+                raise RuntimeError("benchmark stuck: a slider move was not redrawn within 30 s")
             QCoreApplication.processEvents()
             time.sleep(0.0002)
         QCoreApplication.processEvents()  # the paint
