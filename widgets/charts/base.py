@@ -30,6 +30,9 @@ REFRESH_INTERVAL_MS = 16  # redraw at most ~60 times a second however fast data 
 DECIMATE_ABOVE = 4  # samples per pixel beyond which a sorted chart draws min/max per pixel column
 
 
+
+CURSOR_HINT = "Cursor: point at the plot to read the time and each trace's value"
+
 class FrameClock(QObject):
     """One frame timer for every chart: charts with new data redraw together, once a frame.
 
@@ -201,8 +204,9 @@ class ChartBase(QWidget):
             line.setVisible(False)
             line.setZValue(20)
             self.plot_item.addItem(line, ignoreBounds=True)
-        self.readout = QLabel(" ", self)
+        self.readout = QLabel(CURSOR_HINT, self)
         self.readout.setObjectName(f"{self._config['label']}.cursor")
+        self.readout.setStyleSheet("color: #555555;")  # a hint, not a value, until the mouse is over the plot
         self.readout.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(4, 2, 4, 2)
@@ -489,6 +493,7 @@ class ChartBase(QWidget):
     def _hide_cursor(self) -> None:
         self._cursor_x.setVisible(False)
         self._cursor_y.setVisible(False)
+        self.readout.setText(CURSOR_HINT)
 
     # ---------------------------------------------------------------- axis end editing
     def axis_end_at(self, pos: QPoint) -> tuple[str, str] | None:
