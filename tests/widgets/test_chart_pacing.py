@@ -4,6 +4,7 @@ import os
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 import numpy as np
+from PySide6.QtWidgets import QApplication
 
 from widgets.charts import WaveformChart
 from widgets.charts.base import DECIMATE_ABOVE, decimate
@@ -36,7 +37,9 @@ def test_two_charts_redraw_in_the_same_frame_with_one_paint_each(qtbot):
         qtbot.waitExposed(chart)
         original = chart.plot_widget.paintEvent
         chart.plot_widget.paintEvent = lambda event, c=chart, o=original: (paints.append(c), o(event))
-    qtbot.wait(50)
+    # Let the first exposures and any paints still queued from earlier tests settle before counting.
+    qtbot.wait(250)
+    QApplication.processEvents()
     t = np.arange(0.2, 0.21, 1e-5)
     refreshed = []
     for chart in charts:
