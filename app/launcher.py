@@ -237,7 +237,7 @@ class Launcher(QMainWindow):
 
         vi = _blank_acquisition_vi("myDAQ acquisition")
         self.daq_assistant = DAQAssistant(vi, self)
-        if self.daq_assistant.exec():
+        if self.daq_assistant.exec():  # codegen-ok: Qt event loop, not Python exec
             self._show_controller(VIController(vi))
         return self.daq_assistant
 
@@ -372,4 +372,4 @@ def main() -> int:
     app = application()
     launcher = Launcher()
     launcher.show()
-    return app.exec()
+    return app.exec()  # codegen-ok: Qt event loop, not Python exec

@@ -366,7 +366,7 @@ class VIController(QObject):
 
         dialog = DAQAssistant(self.vi, self.diagram_window)
         self.daq_assistant = dialog
-        self.diagram_window.editor.apply("DAQ Assistant", lambda vi: dialog.exec())
+        self.diagram_window.editor.apply("DAQ Assistant", lambda vi: dialog.exec())  # codegen-ok: Qt event loop, not Python exec
         return dialog
 
     def open_explorer(self):

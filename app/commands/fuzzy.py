@@ -78,4 +78,4 @@ def fuzzy_command(args: argparse.Namespace) -> int:
         print(f"wrote {args.screenshot}")
         return 0
     designer.show()
-    return app.exec()
+    return app.exec()  # codegen-ok: Qt event loop, not Python exec

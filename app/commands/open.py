@@ -36,4 +36,4 @@ def open_command(args: argparse.Namespace) -> int:
     controller.show()
     if vi.path is not None:
         remember_recent(vi.path)
-    return app.exec()
+    return app.exec()  # codegen-ok: Qt event loop, not Python exec

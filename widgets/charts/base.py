@@ -560,7 +560,7 @@ class ChartBase(QWidget):
                     self.open_axis_limit_editor(*hit)
                     return True
             elif kind == QEvent.Type.ContextMenu and isinstance(event, QContextMenuEvent):
-                self.context_menu().exec(event.globalPos())
+                self.context_menu().exec(event.globalPos())  # codegen-ok: Qt event loop, not Python exec
                 return True
             elif kind == QEvent.Type.Leave:
                 self._hide_cursor()

@@ -92,4 +92,4 @@ class DiagramView(QGraphicsView):
 
     def show_menu(self, menu, global_pos) -> None:
         """Pop up a context menu (its own method so tests can choose an entry without a blocking loop)."""
-        menu.exec(global_pos)
+        menu.exec(global_pos)  # codegen-ok: Qt event loop, not Python exec

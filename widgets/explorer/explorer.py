@@ -292,7 +292,7 @@ class ConfigurationExplorer(QWidget):
         item = self.tree.itemAt(pos)
         menu = self.context_menu_for(item)
         if menu is not None:
-            menu.exec(self.tree.viewport().mapToGlobal(pos))
+            menu.exec(self.tree.viewport().mapToGlobal(pos))  # codegen-ok: Qt event loop, not Python exec
 
     def context_menu_for(self, item: QTreeWidgetItem | None) -> QMenu | None:
         """The right-click menu of a tree item (Remote Systems: Create New > FieldPoint Ethernet...)."""

@@ -223,7 +223,7 @@ class FuzzyDesigner(QMainWindow):
         from widgets.fuzzy.export_dialog import ExportDialog
 
         dialog = ExportDialog(self.export_targets(), self)
-        if dialog.exec() != ExportDialog.DialogCode.Accepted:
+        if dialog.exec() != ExportDialog.DialogCode.Accepted:  # codegen-ok: Qt event loop, not Python exec
             return
         vi, block_id, sim, from_file = dialog.choice()
         result = self.export_to_block(vi, block_id, sim)
