@@ -1,7 +1,7 @@
 """The DAQ Assistant dialog, after LabVIEW's: choose the signal, the physical channel, then its settings.
 
     dialog = DAQAssistant(vi)           # lists the devices on a worker thread
-    if dialog.exec():                   # OK refuses settings the device does not offer (codegen-ok: Qt)
+    if dialog.exec():                   # OK refuses settings the device does not offer  # codegen-ok (Qt)
         dialog.placed                   # the DAQ block and its panel indicator / control, now in vi
 
 Acquire Signals > Analog Input > Voltage, Digital Input > Line Input; Generate Signals > Analog
