@@ -36,6 +36,20 @@ TERMINAL_FILL = {"control": QColor("#f5d98b"), "indicator": QColor("#f5d98b"), "
 BROKEN_COLOUR = QColor("#d02020")
 WIRE_COLOUR = QColor("#ff7a00")  # LabVIEW's orange: double-precision numeric wires
 
+# Pens, brushes and flags for BlockItem.paint, made once (it runs for every visible block each frame).
+_ANTIALIASING = QPainter.RenderHint.Antialiasing
+_BLOCK_BRUSH = QBrush(BLOCK_FILL)
+_TERMINAL_BRUSH = {kind: QBrush(colour) for kind, colour in TERMINAL_FILL.items()}
+_OUTLINE_PEN = QPen(QColor("#404040"), 1.2)
+_BROKEN_PEN = QPen(BROKEN_COLOUR, 2.0)
+_SELECTED_PEN = QPen(QColor("#2050c0"), 2, Qt.PenStyle.DashLine)
+_NO_BRUSH = QBrush(Qt.BrushStyle.NoBrush)
+_TEXT_COLOUR = QColor("#000000")
+_PORT_PEN = QPen(QColor("#404040"), 1)
+_PORT_BRUSH = QBrush(WIRE_COLOUR)
+_ICON_FLAGS = int(Qt.AlignmentFlag.AlignCenter)
+_LABEL_FLAGS = int(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignBottom | Qt.TextFlag.TextWordWrap)
+
 
 def block_ports(block: Block, vi: VI | None = None) -> tuple[list[str], list[str]]:
     """(input names, output names) of a block; a subsystem's come from the VI it names."""
@@ -79,16 +93,28 @@ class BlockItem(QGraphicsItem):
             self.icon_text = self.icon_text.rsplit("/", 1)[-1].removesuffix(".lpvi")
         ports = max(len(inputs), len(outputs), 1)
         self.height = max(BLOCK_HEIGHT, PORT_SPACING * (ports + 1))
-        metrics = QFontMetricsF(self.icon_font())
+        metrics_font, label_font = self.icon_font(), self.label_font()
+        metrics = QFontMetricsF(metrics_font)
         self.width = max(BLOCK_WIDTH, min(MAX_BLOCK_WIDTH, metrics.horizontalAdvance(self.icon_text) + 18))
         # The label in full above the block: one line (overhanging a little), else wrapped.
-        label_metrics = QFontMetricsF(self.label_font())
+        label_metrics = QFontMetricsF(label_font)
         room = self.width + 30
         wrapped = label_metrics.boundingRect(QRectF(0, 0, room, 200), int(Qt.TextFlag.TextWordWrap), block.name)
         lines = max(1, round(wrapped.height() / label_metrics.lineSpacing()))
         width = min(room, max(self.width, wrapped.width() + 4))
         self.label_rect = QRectF((self.width - width) / 2, -3 - LABEL_LINE * lines, width, LABEL_LINE * lines)
+        # Everything paint() needs, worked out once: a pan or zoom frame repaints every visible block.
+        self._fonts = (metrics_font, label_font)
+        self._body = QRectF(0, 0, self.width, self.height)
+        self._bounds = QRectF(-4, -4, self.width + 8, self.height + 8).united(self.label_rect.adjusted(-1, -1, 1, 1))
+        self._icon_rect = self._body.adjusted(6, 2, -6, -2)
+        self._icon_shown = metrics.elidedText(self.icon_text, Qt.TextElideMode.ElideRight, self.width - 12)
+        self._port_rects = [QRectF(x - 3, y - 3, 6, 6) for names, x in ((inputs, 0.0), (outputs, self.width))
+                            for y in (self._port_y(names, name) for name in names)]
         self.setPos(QPointF(*block.position))
+        # Panning then reuses each block's picture instead of laying out its text again; a zoom or a
+        # change (selection, a new scene on rebuild) repaints it. Wires gain nothing from it.
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self.setToolTip(f"{block.name} ({block.type})\n{kind.description if kind else 'unknown block type'}")
         self.setData(0, block.id)
 
@@ -105,10 +131,10 @@ class BlockItem(QGraphicsItem):
         return font
 
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt override)
-        return QRectF(-4, -4, self.width + 8, self.height + 8).united(self.label_rect.adjusted(-1, -1, 1, 1))
+        return self._bounds
 
     def body_rect(self) -> QRectF:
-        return QRectF(0, 0, self.width, self.height)
+        return QRectF(self._body)
 
     def obstacle(self) -> tuple[float, float, float, float]:
         """The block and its label in scene coordinates: where no wire may run."""
@@ -143,30 +169,25 @@ class BlockItem(QGraphicsItem):
         return self.height * (index + 1) / (len(names) + 1) if names else self.height / 2
 
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None) -> None:
-        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        body = self.body_rect()
-        fill = TERMINAL_FILL.get(self.panel_kind, BLOCK_FILL)
-        painter.setBrush(QBrush(fill))
-        painter.setPen(QPen(BROKEN_COLOUR if self.broken else QColor("#404040"), 2.0 if self.broken else 1.2))
+        painter.setRenderHint(_ANTIALIASING)
+        body = self._body
+        painter.setBrush(_TERMINAL_BRUSH.get(self.panel_kind, _BLOCK_BRUSH))
+        painter.setPen(_BROKEN_PEN if self.broken else _OUTLINE_PEN)
         painter.drawRoundedRect(body, 4, 4)
         if self.isSelected():  # the Error List's Show Error selects the block
-            painter.setBrush(Qt.BrushStyle.NoBrush)
-            painter.setPen(QPen(QColor("#2050c0"), 2, Qt.PenStyle.DashLine))
+            painter.setBrush(_NO_BRUSH)
+            painter.setPen(_SELECTED_PEN)
             painter.drawRect(body.adjusted(-4, -4, 4, 4))
-        painter.setPen(QColor("#000000"))
-        font = self.icon_font()
-        painter.setFont(font)
-        text = QFontMetricsF(font).elidedText(self.icon_text, Qt.TextElideMode.ElideRight, self.width - 12)
-        painter.drawText(body.adjusted(6, 2, -6, -2), Qt.AlignmentFlag.AlignCenter, text)
-        painter.setFont(self.label_font())
-        painter.drawText(self.label_rect, int(Qt.AlignmentFlag.AlignHCenter | Qt.AlignmentFlag.AlignBottom
-                                              | Qt.TextFlag.TextWordWrap), self.block.name)
-        painter.setPen(QPen(QColor("#404040"), 1))
-        painter.setBrush(WIRE_COLOUR)
-        for names, x in ((self.inputs, 0.0), (self.outputs, self.width)):
-            for name in names:
-                y = self._port_y(names, name)
-                painter.drawRect(QRectF(x - 3, y - 3, 6, 6))
+        painter.setPen(_TEXT_COLOUR)
+        icon_font, label_font = self._fonts
+        painter.setFont(icon_font)
+        painter.drawText(self._icon_rect, _ICON_FLAGS, self._icon_shown)
+        painter.setFont(label_font)
+        painter.drawText(self.label_rect, _LABEL_FLAGS, self.block.name)
+        if self._port_rects:
+            painter.setPen(_PORT_PEN)
+            painter.setBrush(_PORT_BRUSH)
+            painter.drawRects(self._port_rects)
 
 
 class WireItem(QGraphicsPathItem):
@@ -228,27 +249,37 @@ class LoopFrameItem(QGraphicsItem):
         super().__init__()
         self.rect = QRectF(*bounds)
         self.solver_text = solver_text
+        self._cached: tuple | None = None  # see _geometry
         self.setZValue(-2)
         self.setToolTip("Simulation Loop: right-click the border to configure the simulation parameters")
 
+    def _geometry(self) -> tuple[QRectF, QRectF, QPainterPath]:
+        """(node rect, bounding rect, border shape), kept until the frame's rect or text changes."""
+        key = (self.rect.getRect(), self.solver_text)
+        if self._cached is None or self._cached[0] != key:
+            font = QFont()
+            font.setPointSizeF(7.5)
+            metrics = QFontMetricsF(font)
+            width = max(metrics.horizontalAdvance("Simulation Loop"), metrics.horizontalAdvance(self.solver_text)) + 12
+            top = self.rect.top() + LOOP_BORDER - LOOP_NODE_HEIGHT
+            node = QRectF(self.rect.left() + 2, top, max(150.0, width), LOOP_NODE_HEIGHT)
+            bounds = self.rect.adjusted(-2, -2, 2, 2).united(node.adjusted(-1, -1, 1, 1))
+            outer, inner = QPainterPath(), QPainterPath()
+            outer.addRect(self.rect)
+            inner.addRect(self.rect.adjusted(LOOP_BORDER, LOOP_BORDER, -LOOP_BORDER, -LOOP_BORDER))
+            self._cached = (key, (node, bounds, outer.subtracted(inner)))
+        return self._cached[1]
+
     def node_rect(self) -> QRectF:
         """The parameter node: on the frame's top-left corner, above the inside, so it covers no block."""
-        font = QFont()
-        font.setPointSizeF(7.5)
-        metrics = QFontMetricsF(font)
-        width = max(metrics.horizontalAdvance("Simulation Loop"), metrics.horizontalAdvance(self.solver_text)) + 12
-        top = self.rect.top() + LOOP_BORDER - LOOP_NODE_HEIGHT
-        return QRectF(self.rect.left() + 2, top, max(150.0, width), LOOP_NODE_HEIGHT)
+        return QRectF(self._geometry()[0])
 
     def boundingRect(self) -> QRectF:  # noqa: N802 (Qt override)
-        return self.rect.adjusted(-2, -2, 2, 2).united(self.node_rect().adjusted(-1, -1, 1, 1))
+        return self._geometry()[1]
 
     def shape(self) -> QPainterPath:
         # Only the border is the loop; clicks inside belong to the diagram.
-        outer, inner = QPainterPath(), QPainterPath()
-        outer.addRect(self.rect)
-        inner.addRect(self.rect.adjusted(LOOP_BORDER, LOOP_BORDER, -LOOP_BORDER, -LOOP_BORDER))
-        return outer.subtracted(inner)
+        return QPainterPath(self._geometry()[2])
 
     def on_border(self, scene_point: QPointF) -> bool:
         return self.shape().contains(self.mapFromScene(scene_point))
@@ -256,8 +287,8 @@ class LoopFrameItem(QGraphicsItem):
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None) -> None:
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(LOOP_COLOUR)
-        painter.drawPath(self.shape())
-        node = self.node_rect()
+        node, _bounds, border = self._geometry()
+        painter.drawPath(border)
         painter.setBrush(LOOP_NODE)
         painter.setPen(QPen(QColor("#404040"), 1))
         painter.drawRect(node)
