@@ -570,6 +570,8 @@ class BlockDiagramWindow(QMainWindow):
         self.scene, self.view = self.editor.scene, self.editor.view
         self.scene.configureRequested.connect(controller.configure_simulation)
         self.editor.changed.connect(controller.diagram_edited)
+        # The undo stack moves after a pushed command's first redo, so the dirty marker follows the stack.
+        self.editor.undo_stack.indexChanged.connect(lambda _index: controller.diagram_edited())
         self.editor.openSubsystemRequested.connect(controller.open_subsystem)
         self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 8000))
         controller.modifiedChanged.connect(lambda modified: None if modified else self.editor.undo_stack.setClean())
