@@ -571,7 +571,7 @@ class BlockDiagramWindow(QMainWindow):
         self.scene.configureRequested.connect(controller.configure_simulation)
         self.editor.changed.connect(controller.diagram_edited)
         # The undo stack moves after a pushed command's first redo, so the dirty marker follows the stack.
-        self.editor.undo_stack.indexChanged.connect(lambda _index: controller.diagram_edited())
+        self.editor.undo_stack.indexChanged.connect(self._undo_moved)
         self.editor.openSubsystemRequested.connect(controller.open_subsystem)
         self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 8000))
         controller.modifiedChanged.connect(lambda modified: None if modified else self.editor.undo_stack.setClean())
@@ -617,6 +617,13 @@ class BlockDiagramWindow(QMainWindow):
             placed.block.position = position
 
         self.editor.apply("Drop FieldPoint point", change)
+
+    def _undo_moved(self, _index: int) -> None:
+        import shiboken6
+
+        # The stack also signals while Qt tears the window down; only a live one marks the VI.
+        if shiboken6.isValid(self) and shiboken6.isValid(self.editor.undo_stack):
+            self.controller.diagram_edited()
 
     def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
         super().showEvent(event)
