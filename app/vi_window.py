@@ -237,6 +237,7 @@ class VIController(QObject):
         thread = RunThread(copy.deepcopy(self.vi), values=panel.values(), parent=self)
         thread.vi.path = self.vi.path
         thread.chunkReady.connect(lambda chunk: panel.show_chunk(chunk.t, chunk.values, chunk.names))
+        thread.chunkReady.connect(self._show_progress)
         thread.finishedRun.connect(self._run_finished)
         thread.valueRefused.connect(lambda text: self.panel_window.statusBar().showMessage(text, 8000))
         # Device problems and an unstable step: said in the status bar, the run goes on.
@@ -301,7 +302,21 @@ class VIController(QObject):
         QCoreApplication.processEvents()
         return self.last_outcome
 
+    def _show_progress(self, chunk) -> None:
+        """Simulated time against the final time, in the panel's status bar (a long run shows it moving)."""
+        bar = self.panel_window.progress
+        sim = self.vi.simulation
+        if not len(chunk.t) or math.isinf(sim.final_time):
+            bar.setVisible(False)
+            return
+        done = (chunk.t[-1] - sim.initial_time) / (sim.final_time - sim.initial_time)
+        bar.setValue(int(round(1000 * min(max(done, 0.0), 1.0))))
+        bar.setFormat(f"t = {chunk.t[-1]:.4g} of {sim.final_time:g} s")
+        bar.setVisible(True)
+
     def _set_running(self, running: bool) -> None:
+        if not running and hasattr(self, "panel_window"):
+            self.panel_window.progress.setVisible(False)
         self.abort_action.setEnabled(running)
         self.pause_action.setEnabled(running)
         if not running:
@@ -530,6 +545,15 @@ class FrontPanelWindow(QMainWindow):
         self.setCentralWidget(scroll)
         self._terminals = self._terminal_keys()
         controller.fill_window(self)
+        from PySide6.QtWidgets import QProgressBar
+
+        self.progress = QProgressBar(self)
+        self.progress.setObjectName("Run progress")
+        self.progress.setRange(0, 1000)
+        self.progress.setMaximumWidth(260)
+        self.progress.setToolTip("How far the run has got: simulated time against the final time")
+        self.progress.setVisible(False)
+        self.statusBar().addPermanentWidget(self.progress)
         self.statusBar()
         w, h = controller.vi.panel.size
         self.resize(int(min(max(w, self.panel.minimumWidth()) + 30, 1400)), int(min(max(h, 400) + 90, 1000)))

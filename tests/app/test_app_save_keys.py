@@ -21,3 +21,18 @@ def test_ctrl_s_in_the_block_diagram_window_saves(qtbot, open_vi, tmp_path):
     qtbot.keyClick(window.view.viewport(), Qt.Key.Key_S, Qt.KeyboardModifier.ControlModifier)
     qtbot.waitUntil(lambda: not controller.modified, timeout=2000)
     assert load(tmp_path / "dc_motor.lpvi").diagram.blocks[0].position == (44.0, 66.0)
+
+
+def test_a_long_run_shows_its_progress(qtbot, open_vi):
+    from engines.examples import example_path
+
+    controller = open_vi(example_path("dc_motor"))
+    controller.vi.simulation = controller.vi.simulation.with_changes(final_time=2.0, synchronize_to_timing_source=True,
+                                                                    speed_factor=2.0)
+    bar = controller.panel_window.progress
+    assert controller.run()
+    qtbot.waitUntil(lambda: bar.isVisible() and 100 < bar.value() < 1000, timeout=10_000)
+    assert "of 2 s" in bar.format()
+    with qtbot.waitSignal(controller.runFinished, timeout=5_000):
+        controller.abort()
+    assert not bar.isVisible()
