@@ -3,3 +3,9 @@ import os
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
+
+from hypothesis import settings  # noqa: E402
+
+# The same examples on every run, so CI is reproducible; `--hypothesis-seed` still explores others.
+settings.register_profile("labpanel", derandomize=True)
+settings.load_profile("labpanel")

@@ -40,11 +40,26 @@ def test_every_mf_type_equals_skfuzzy(mf_type, data):
     with np.errstate(all="ignore"):
         ours = getattr(fuzzy, mf_type)(X, p)
         theirs = skfuzzy_mf(mf_type, X, p)
-    np.testing.assert_allclose(ours, theirs, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(ours, _bounded(theirs), rtol=0, atol=1e-12)
     # Also at the parameters themselves, where the piecewise definitions switch.
     at = np.array(sorted(set(p)))
     with np.errstate(all="ignore"):
-        np.testing.assert_allclose(getattr(fuzzy, mf_type)(at, p), skfuzzy_mf(mf_type, at, p), rtol=0, atol=1e-12)
+        mine = getattr(fuzzy, mf_type)(at, p)
+        np.testing.assert_allclose(mine, _bounded(skfuzzy_mf(mf_type, at, p)), rtol=0, atol=1e-12)
+    assert np.all((0.0 <= ours) & (ours <= 1.0)) and np.all((0.0 <= mine) & (mine <= 1.0))
+
+
+def _bounded(theirs: np.ndarray) -> np.ndarray:
+    """scikit-fuzzy's smf/zmf/pimf return 2 where (a+b)/2 rounds onto b (a and b an ulp apart); a
+    membership grade is at most 1, as MATLAB's and ours are, so that rounding artefact is clipped."""
+    return np.minimum(theirs, 1.0)
+
+
+def test_skfuzzy_pimf_rounding_artefact_is_pinned():
+    p = (-15.999999999999995, -15.999999999999993, -3.999999999999993, 8.000000000000007)
+    at = np.array(sorted(set(p)))
+    assert skfuzzy_mf("pimf", at, p).max() == 2.0  # theirs: a rounding artefact
+    assert fuzzy.pimf(at, p).max() == 1.0  # ours: a grade
 
 
 def test_parameter_mapping_to_skfuzzy_is_pinned():
