@@ -22,6 +22,7 @@ from PySide6.QtWidgets import (QFileDialog, QHBoxLayout, QHeaderView, QLabel, QL
 from engines.diagram import VI, VIFormatError, load
 from engines.examples import FOLDER
 from widgets.charts import WaveformChart
+from widgets.tables import fill_table
 
 SPEED_CONTROL = ("dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid")
 ROLE_VI = Qt.ItemDataRole.UserRole
@@ -328,15 +329,7 @@ class CompareWindow(QMainWindow):
         except (ValueError, UserError) as exc:
             self.message.setText(f"Could not compare: {exc}")
             return
-        self.table.setColumnCount(len(rows[0]))
-        self.table.setHorizontalHeaderLabels(rows[0])
-        self.table.setRowCount(len(rows) - 1)
-        for r, row in enumerate(rows[1:]):
-            for c, text in enumerate(row):
-                item = QTableWidgetItem(text)
-                if c:
-                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-                self.table.setItem(r, c, item)
+        fill_table(self.table, rows)
         setpoint = np.interp(t, runs[0].result.t, runs[0].result.signals[SETPOINT])
         unit = runs[0].result.units.get(runs[0].trace, "")
         ys = np.column_stack(list(columns.values()) + [setpoint])

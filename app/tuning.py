@@ -25,13 +25,14 @@ from typing import Any
 
 import numpy as np
 from PySide6.QtCore import QThread, Qt, Signal
-from PySide6.QtWidgets import (QDockWidget, QGroupBox, QHeaderView, QLabel, QTableWidget, QTableWidgetItem,
+from PySide6.QtWidgets import (QDockWidget, QGroupBox, QHeaderView, QLabel, QTableWidget,
                                QVBoxLayout, QWidget)
 
 from engines.analysis import metrics_table
 from engines.blocks import get_block_type
 from engines.diagram import VI, Block
 from widgets.panel import SliderControl
+from widgets.tables import fill_table
 
 GAINS = ("Kp", "Ki", "Kd")
 # Slide ranges for a gain that is zero in the VI (for a non-zero gain: 0 to a round number >= 3x it).
@@ -227,15 +228,7 @@ class TuningPanel(QWidget):
             if trace in now and now[trace].as_dict().keys() == m.as_dict().keys():
                 columns[f"{trace} before" if len(now) > 1 else "Before"] = m
         rows = shown_metrics(columns) if columns else [["Metric"]]
-        self.table.setColumnCount(len(rows[0]))
-        self.table.setHorizontalHeaderLabels(rows[0])
-        self.table.setRowCount(len(rows) - 1)
-        for r, row in enumerate(rows[1:]):
-            for c, text in enumerate(row):
-                item = QTableWidgetItem(text)
-                if c:
-                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-                self.table.setItem(r, c, item)
+        fill_table(self.table, rows)
         return rows
 
     def table_rows(self) -> list[list[str]]:

@@ -213,19 +213,20 @@ def create_terminal(vi: VI, end: Endpoint, kind: str) -> Block:
         if kind not in ("Constant", "Control"):
             raise EditError("an input terminal takes a constant or a control; an indicator shows an output")
         params = {"value": 0.0} if kind == "Control" else {}
-        new = add_block(vi, kind, (x - 170.0, y), params, label=_unique_label(vi, end.port))
+        new = add_block(vi, kind, (x - 170.0, y), params, label=unique_label(vi, end.port))
         vi.diagram.wires.append(Wire(Endpoint(new.id, ports(vi, new)[1][0]), end))
     elif end.port in outputs:
         if kind != "Indicator":
             raise EditError("an output terminal shows on an indicator; constants and controls feed inputs")
-        new = add_block(vi, kind, (x + 170.0, y), {}, label=_unique_label(vi, end.port))
+        new = add_block(vi, kind, (x + 170.0, y), {}, label=unique_label(vi, end.port))
         vi.diagram.wires.append(Wire(end, Endpoint(new.id, "in")))
     else:
         raise EditError(f"{block.name} has no terminal {end.port!r}")
     return new
 
 
-def _unique_label(vi: VI, name: str) -> str:
+def unique_label(vi: VI, name: str) -> str:
+    """`name`, or `name 2`, `name 3`... whichever no block of the VI is labelled yet."""
     taken = {b.name for b in vi.diagram.blocks}
     if name not in taken:
         return name

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from engines.diagram import VI, Block, PanelItem
+from engines.diagram.edit import unique_label
 from hardware.errors import HardwareError
 from hardware.task import Task
 
@@ -95,16 +96,6 @@ class Placed:
     wires: list[Any] = field(default_factory=list)
 
 
-def _unique_label(vi: VI, wanted: str) -> str:
-    taken = {b.name for b in vi.diagram.blocks}
-    if wanted not in taken:
-        return wanted
-    n = 2
-    while f"{wanted} {n}" in taken:
-        n += 1
-    return f"{wanted} {n}"
-
-
 def _free_spot(vi: VI) -> tuple[float, float]:
     """Left of the loop, below whatever is there already."""
     x0, y0, _, _ = vi.diagram.loop_bounds
@@ -122,7 +113,7 @@ def _place(vi: VI, block: Block, out_port: str | None, in_port: str | None, term
     d = vi.diagram
     x, y = block.position
     d.add(block)
-    terminal_label = _unique_label(vi, terminal_label)
+    terminal_label = unique_label(vi, terminal_label)
     if out_port is not None:  # an input: block -> indicator
         terminal = Block(d.new_id("indicator"), "Indicator", {"unit": unit}, (x + 180.0, y), label=terminal_label)
         d.add(terminal)
@@ -143,7 +134,7 @@ def add_daq_block(vi: VI, config: DaqConfig, label: str | None = None) -> Placed
     config = replace(config)
     kind = "DAQ Assistant" if config.is_input else "DAQ Assistant Output"
     short = config.channel.split("/", 1)[-1].upper()
-    name = _unique_label(vi, label or ("DAQ Assistant" if config.is_input else f"DAQ Assistant {short}"))
+    name = unique_label(vi, label or ("DAQ Assistant" if config.is_input else f"DAQ Assistant {short}"))
     block = Block(d.new_id("daq"), kind, config.block_params(), _free_spot(vi), label=name)
     unit = "V" if config.analog else ""
     if config.is_input:
@@ -158,7 +149,7 @@ def add_fieldpoint_block(vi: VI, host: str, port: int, point: str, *, is_input: 
     kind = "FieldPoint Input" if is_input else "FieldPoint Output"
     if is_input:
         params["value"] = 0.0
-    name = _unique_label(vi, point)
+    name = unique_label(vi, point)
     block = Block(d.new_id("fieldpoint"), kind, params, _free_spot(vi), label=name)
     if is_input:
         return _place(vi, block, "value", None, f"{point} value", unit)

@@ -285,7 +285,7 @@ class DiagramEditor(QWidget):
         if kind == "Subsystem":
             label = Path(params["path"]).stem
         elif kind in ("Control", "Indicator", "Chart"):
-            label = edit._unique_label(self.vi, kind)
+            label = edit.unique_label(self.vi, kind)
         placed: list[str] = []
         pos = (position[0] - BLOCK_WIDTH / 2, position[1] - BLOCK_HEIGHT / 2)
         self.apply(f"Place {kind}", lambda vi: placed.append(edit.add_block(vi, kind, pos, params, label).id))
