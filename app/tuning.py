@@ -205,6 +205,8 @@ class TuningPanel(QWidget):
         self.table.setToolTip("Step-response metrics of the trace that follows the Setpoint: the response "
                               "drawn now and the faded one before it.")
         self.table.verticalHeader().hide()
+        # Headed from the start, so an untouched dock reads as a table waiting for a run.
+        self.table.setHorizontalHeaderLabels(["Metric", "Now", "Before"])
         self.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
         self.table.horizontalHeader().setStretchLastSection(True)
         self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
