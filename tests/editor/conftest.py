@@ -45,6 +45,36 @@ class Student:
         assert len(new) == 1, f"placing {entry} made {new}"
         return new[0]
 
+    def drag_from_palette(self, editor: DiagramEditor, entry: str, at: tuple[float, float]) -> None:
+        """Press on a palette entry, drag it out of the palette and drop it on the diagram at `at`.
+
+        Qt's drag loop blocks (and offscreen it drops nothing), so the drag the palette starts is
+        caught at `run_drag` and its drop is delivered to the diagram as the window system would."""
+        from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
+
+        item = editor.palette.entry(entry)
+        assert item is not None, entry
+        tree = editor.palette.tree
+        tree.scrollToItem(item)
+        drags = []
+        tree.run_drag = drags.append
+        start = tree.visualItemRect(item).center()
+        QTest.mousePress(tree.viewport(), Qt.MouseButton.LeftButton, pos=start)
+        for k in range(1, 4):
+            QTest.mouseMove(tree.viewport(), start + QPoint(15 * k, 4 * k))
+        QTest.mouseRelease(tree.viewport(), Qt.MouseButton.LeftButton, pos=start + QPoint(45, 12))
+        del tree.run_drag
+        assert drags, f"dragging {entry} started no drag"
+        mime = drags[0].mimeData()
+        vp = editor.view.viewport()
+        target = QPointF(self.viewport_point(editor, QPointF(*at)))
+        copy, left = Qt.DropAction.CopyAction, Qt.MouseButton.LeftButton
+        for event in (QDragEnterEvent(target, copy, mime, left, Qt.KeyboardModifier.NoModifier),
+                      QDragMoveEvent(target, copy, mime, left, Qt.KeyboardModifier.NoModifier)):
+            QApplication.sendEvent(vp, event)
+            assert event.isAccepted(), "the diagram refused the palette entry"
+        QApplication.sendEvent(vp, QDropEvent(target, copy, mime, left, Qt.KeyboardModifier.NoModifier))
+
     def drag(self, editor: DiagramEditor, start: QPoint, end: QPoint) -> None:
         vp = editor.view.viewport()
         QTest.mousePress(vp, Qt.MouseButton.LeftButton, pos=start)

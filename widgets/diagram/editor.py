@@ -5,7 +5,8 @@ Every edit goes through `DiagramEditor.apply(text, change)`: `change` is a pure 
 undo stack, and the scene is rebuilt from the model. So the scene only mirrors the model, and undo
 and redo give back exactly each earlier state.
 
-Gestures, as in LabVIEW: click a palette entry then click the diagram to place it; drag blocks to
+Gestures, as in LabVIEW: click a palette entry then click the diagram to place it, or drag the entry
+onto the diagram and drop it where the block should go; drag blocks to
 move them; drag a box to select; drag from a terminal to a terminal to wire (either direction; the
 wire runs from the output); Delete removes; double-click opens a block's parameters (or a
 subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator.
@@ -26,7 +27,7 @@ from engines.diagram import VI, Endpoint, save
 from engines.diagram import edit
 from widgets.diagram.commands import EditCommand
 from widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
-from widgets.diagram.palette import SELECT_VI, Palette
+from widgets.diagram.palette import SELECT_VI, Palette, palette_entry
 from widgets.diagram.view import DiagramView
 from widgets.dialogs.block_params import BlockParamsDialog
 
@@ -43,6 +44,8 @@ class EditorView(DiagramView):
         self._rubber_wire: QGraphicsPathItem | None = None
         self._press_positions: dict[str, tuple[float, float]] = {}
         self._pan_from: QPointF | None = None
+        self.setAcceptDrops(True)  # palette entries dragged onto the diagram
+        self.viewport().setAcceptDrops(True)
 
     def terminal_at(self, scene_point: QPointF) -> tuple[BlockItem, str, str] | None:
         for item in self.editor.scene.blocks.values():
@@ -145,6 +148,29 @@ class EditorView(DiagramView):
             event.accept()
             return
         super().contextMenuEvent(event)
+
+    # -- a palette entry dragged onto the diagram ------------------------------------------------------
+    def dragEnterEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        if palette_entry(event.mimeData()) is not None:
+            event.acceptProposedAction()
+            return
+        super().dragEnterEvent(event)
+
+    def dragMoveEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        # Our own handling first: the scene would refuse a drag that none of its items takes.
+        if palette_entry(event.mimeData()) is not None:
+            event.acceptProposedAction()
+            return
+        super().dragMoveEvent(event)
+
+    def dropEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        name = palette_entry(event.mimeData())
+        if name is None:
+            super().dropEvent(event)
+            return
+        event.acceptProposedAction()
+        pos = self.mapToScene(event.position().toPoint())
+        self.editor.drop_entry(name, (pos.x(), pos.y()))
 
     def keyPressEvent(self, event) -> None:  # noqa: N802 (Qt override)
         if event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) and not event.modifiers():
@@ -258,17 +284,14 @@ class DiagramEditor(QWidget):
     # -- placing -------------------------------------------------------------------------------------------
     def arm(self, name: str) -> None:
         """A palette entry was chosen: the next click on the diagram places it."""
-        if name == SELECT_VI:
-            chosen = self.choose_file()
-            if not chosen:
-                return
-            target = Path(chosen).resolve()
-            rel = os.path.relpath(target, self.vi.folder.resolve()).replace(os.sep, "/")
-            self.armed, self.armed_params = "Subsystem", {"path": rel}
-            self.say(f"Click on the diagram to place the subsystem {target.name}.")
-        elif get_block_type(name) is not None:
-            self.armed, self.armed_params = name, {}
-            self.say(f"Click on the diagram to place a {name}.")
+        chosen = self._entry_to_place(name)
+        if chosen is None:
+            return
+        self.armed, self.armed_params = chosen
+        if self.armed == "Subsystem":
+            self.say(f"Click on the diagram to place the subsystem {Path(self.armed_params['path']).name}.")
+        else:
+            self.say(f"Click on the diagram to place a {self.armed}.")
         self.view.viewport().setCursor(Qt.CursorShape.CrossCursor)
 
     def disarm(self) -> None:
@@ -281,6 +304,33 @@ class DiagramEditor(QWidget):
         self.disarm()
         if kind is None:
             return None
+        return self._place(kind, params, position)
+
+    def drop_entry(self, name: str, position: tuple[float, float]) -> str | None:
+        """A palette entry dropped on the diagram: its block, centred where it was dropped."""
+        self.disarm()  # a drop replaces any click-to-place still waiting
+        chosen = self._entry_to_place(name)
+        if chosen is None:
+            return None
+        return self._place(chosen[0], chosen[1], position)
+
+    def _entry_to_place(self, name: str) -> tuple[str, dict] | None:
+        """(block type, parameters) for a palette entry; 'Select a VI...' asks for the subsystem file.
+        None when the student cancels the file dialog or the entry names no block."""
+        if name == SELECT_VI:
+            chosen = self.choose_file()
+            if not chosen:
+                return None
+            target = Path(chosen).resolve()
+            rel = os.path.relpath(target, self.vi.folder.resolve()).replace(os.sep, "/")
+            return "Subsystem", {"path": rel}
+        if get_block_type(name) is None:
+            self.say(f"There is no block {name!r}; pick one from the Functions palette.")
+            return None
+        return name, {}
+
+    def _place(self, kind: str, params: dict, position: tuple[float, float]) -> str | None:
+        """Add one block centred on `position` as one undoable edit; its id."""
         label = ""
         if kind == "Subsystem":
             label = Path(params["path"]).stem

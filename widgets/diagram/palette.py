@@ -2,12 +2,14 @@
 Simulation palette, with a quick-drop search box (Ctrl+Space in the editor).
 
 Clicking an entry arms it: the next click on the diagram places the block there, as in LabVIEW.
-`Subsystems > Select a VI...` asks for a subsystem file instead. `blockChosen(type name)` fires;
-the editor does the placing.
+Dragging an entry onto the diagram places it where it is dropped (the drag carries the entry's
+name as PALETTE_MIME). `Subsystems > Select a VI...` asks for a subsystem file instead.
+`blockChosen(type name)` fires; the editor does the placing.
 """
 from __future__ import annotations
 
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QMimeData, QPoint, QRect, Qt, Signal
+from PySide6.QtGui import QColor, QDrag, QFontMetrics, QPainter, QPixmap
 from PySide6.QtWidgets import QLabel, QLineEdit, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
 from engines.blocks import block_types
@@ -15,6 +17,61 @@ from engines.blocks import block_types
 CATEGORIES = ("Continuous Linear Systems", "Signal Arithmetic", "Signal Generation", "Nonlinear", "Controllers",
               "Graph Utilities", "Utilities", "Subsystems", "Measurement I/O")
 SELECT_VI = "Select a VI..."
+PALETTE_MIME = "application/x-labpanel-palette-entry"  # a palette entry being dragged: its name, UTF-8
+
+
+def palette_entry(mime: QMimeData | None) -> str | None:
+    """The palette entry a drag carries, or None when it carries something else."""
+    if mime is None or not mime.hasFormat(PALETTE_MIME):
+        return None
+    return bytes(mime.data(PALETTE_MIME)).decode("utf-8", errors="replace") or None
+
+
+class PaletteTree(QTreeWidget):
+    """The palette's entries; an entry (not a category) can be dragged onto the diagram."""
+
+    def __init__(self, parent: QWidget | None = None):
+        super().__init__(parent)
+        self.setDragEnabled(True)
+        self.setDragDropMode(QTreeWidget.DragDropMode.DragOnly)
+
+    def startDrag(self, _supported_actions) -> None:  # noqa: N802 (Qt override)
+        item = self.currentItem()
+        name = item.data(0, Qt.ItemDataRole.UserRole) if item is not None else None
+        if not name:
+            return  # a category heading: nothing to place
+        mime = QMimeData()
+        mime.setData(PALETTE_MIME, name.encode("utf-8"))
+        mime.setText(name)
+        drag = QDrag(self)
+        drag.setMimeData(mime)
+        drag.setPixmap(self._drag_picture(name))
+        drag.setHotSpot(QPoint(8, 8))
+        self.run_drag(drag)
+
+    def _drag_picture(self, name: str) -> QPixmap:
+        """A small block-coloured tag with the entry's name, carried under the cursor while dragging."""
+        metrics = QFontMetrics(self.font())
+        picture = QPixmap(metrics.horizontalAdvance(name) + 16, metrics.height() + 10)
+        picture.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(picture)
+        painter.setBrush(QColor("#fdfae8"))
+        painter.setPen(QColor("#404040"))
+        painter.drawRoundedRect(QRect(0, 0, picture.width() - 1, picture.height() - 1), 4, 4)
+        painter.drawText(picture.rect(), Qt.AlignmentFlag.AlignCenter, name)
+        painter.end()
+        return picture
+
+    def run_drag(self, drag: QDrag) -> None:
+        """Run the drag (its own method so tests can deliver the drop without Qt's blocking drag loop)."""
+        drag.exec(Qt.DropAction.CopyAction)  # codegen-ok: Qt event loop, not Python exec
+
+
+def _category(tree: QTreeWidget, name: str) -> QTreeWidgetItem:
+    """A category heading: it opens and closes, but it is not a block, so it cannot be dragged."""
+    group = QTreeWidgetItem(tree, [name])
+    group.setFlags(group.flags() & ~Qt.ItemFlag.ItemIsDragEnabled)
+    return group
 
 
 class Palette(QWidget):
@@ -30,16 +87,16 @@ class Palette(QWidget):
         self.search.setPlaceholderText("Quick Drop: type a block name, Enter places it (Ctrl+Space)")
         self.search.textChanged.connect(self.filter)
         self.search.returnPressed.connect(self.choose_first)
-        self.tree = QTreeWidget()
+        self.tree = PaletteTree()
         self.tree.setObjectName("palette tree")
         self.tree.setHeaderHidden(True)
         groups: dict[str, QTreeWidgetItem] = {}
         for name in CATEGORIES:
-            groups[name] = QTreeWidgetItem(self.tree, [name])
+            groups[name] = _category(self.tree, name)
         for kind in block_types():
             group = groups.get(kind.category)
             if group is None:
-                group = groups[kind.category] = QTreeWidgetItem(self.tree, [kind.category])
+                group = groups[kind.category] = _category(self.tree, kind.category)
             entry = SELECT_VI if kind.name == "Subsystem" else kind.name
             item = QTreeWidgetItem(group, [entry])
             item.setData(0, Qt.ItemDataRole.UserRole, entry)
