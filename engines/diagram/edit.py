@@ -130,6 +130,93 @@ def set_params(vi: VI, block_id: str, params: dict[str, Any], label: str | None 
         block.label = label
 
 
+# -- align and distribute (LabVIEW's Align Objects / Distribute Objects) ------------------------------------
+# A block's size comes from how it is drawn (its icon text widens it), so the editor passes it in:
+# here a rect is (x, y, width, height) with (x, y) the block's position, its top-left corner.
+Rect = tuple[float, float, float, float]
+
+ALIGNMENTS = ("Left Edges", "Top Edges", "Vertical Centers", "Horizontal Centers")
+DISTRIBUTIONS = ("Horizontally", "Vertically")
+
+
+def aligned_positions(rects: dict[str, Rect], how: str) -> dict[str, tuple[float, float]]:
+    """Each block's new position when the blocks are aligned `how` to their common bounding box:
+    Left Edges / Top Edges to its left / top side; Vertical Centers puts every block's centre on
+    the box's middle height (a row), Horizontal Centers on its middle width (a column)."""
+    if how not in ALIGNMENTS:
+        raise EditError(f"there is no alignment {how!r}; choose one of {', '.join(ALIGNMENTS)}")
+    left = min(x for x, _y, _w, _h in rects.values())
+    top = min(y for _x, y, _w, _h in rects.values())
+    right = max(x + w for x, _y, w, _h in rects.values())
+    bottom = max(y + h for _x, y, _w, h in rects.values())
+    out = {}
+    for block_id, (x, y, w, h) in rects.items():
+        if how == "Left Edges":
+            x = left
+        elif how == "Top Edges":
+            y = top
+        elif how == "Vertical Centers":
+            y = (top + bottom) / 2 - h / 2
+        else:  # Horizontal Centers
+            x = (left + right) / 2 - w / 2
+        out[block_id] = (x, y)
+    return out
+
+
+def distributed_positions(rects: dict[str, Rect], how: str) -> dict[str, tuple[float, float]]:
+    """Each block's new position when the blocks are spread `how` (Horizontally or Vertically) with
+    equal gaps between neighbours; the first and the last block stay where they are. Blocks that
+    overlap too much for any gap get equally spaced centres instead."""
+    if how not in DISTRIBUTIONS:
+        raise EditError(f"there is no distribution {how!r}; choose Horizontally or Vertically")
+    along = 0 if how == "Horizontally" else 1  # which coordinate moves: x or y
+
+    def start(block_id: str) -> float:
+        return rects[block_id][along]
+
+    def size(block_id: str) -> float:
+        return rects[block_id][2 + along]
+
+    order = sorted(rects, key=lambda b: (start(b), rects[b][1 - along], b))
+    first, last = order[0], order[-1]
+    span = start(last) + size(last) - start(first)
+    gap = (span - sum(size(b) for b in order)) / (len(order) - 1)
+    out = {}
+    if gap >= 0:
+        edge = start(first)
+        for block_id in order:
+            out[block_id] = edge
+            edge += size(block_id) + gap
+    else:
+        c0, c1 = start(first) + size(first) / 2, start(last) + size(last) / 2
+        for k, block_id in enumerate(order):
+            out[block_id] = c0 + (c1 - c0) * k / (len(order) - 1) - size(block_id) / 2
+    # Rounded, so distributing blocks that are already spread evenly changes nothing (no empty undo step).
+    out = {b: round(v, 3) for b, v in out.items()}
+    return {b: ((v, rects[b][1]) if along == 0 else (rects[b][0], v)) for b, v in out.items()}
+
+
+def _block_rects(vi: VI, sizes: dict[str, tuple[float, float]]) -> dict[str, Rect]:
+    blocks = (vi.diagram.block(block_id) for block_id in sizes)
+    return {b.id: (b.position[0], b.position[1], *sizes[b.id]) for b in blocks if b is not None}
+
+
+def align_blocks(vi: VI, sizes: dict[str, tuple[float, float]], how: str) -> None:
+    """Align the blocks named in `sizes` (block id -> drawn width, height) as `aligned_positions`."""
+    rects = _block_rects(vi, sizes)
+    if len(rects) < 2:
+        raise EditError("select two or more blocks to align (drag a box round them, or Ctrl-click each)")
+    move_blocks(vi, aligned_positions(rects, how))
+
+
+def distribute_blocks(vi: VI, sizes: dict[str, tuple[float, float]], how: str) -> None:
+    """Spread the blocks named in `sizes` (block id -> drawn width, height) as `distributed_positions`."""
+    rects = _block_rects(vi, sizes)
+    if len(rects) < 3:
+        raise EditError("select three or more blocks to distribute: the outer two stay, the ones between move")
+    move_blocks(vi, distributed_positions(rects, how))
+
+
 # -- wires --------------------------------------------------------------------------------------------
 def connect(vi: VI, a: Endpoint, b: Endpoint, points: list[tuple[float, float]] | None = None) -> Wire:
     """Wire two terminals, as a drag from one to the other: from an output to an input whichever end
@@ -423,6 +510,7 @@ def subsystem_path_for(vi: VI, stem: str = "subsystem") -> Path:
         n += 1
 
 
-__all__ = ["EditError", "MIME_TYPE", "SubsystemResult", "add_block", "broken_wires", "connect", "connect_dangling",
-           "copy_fragment", "create_subsystem", "create_terminal", "disconnect", "move_blocks", "paste_fragment",
+__all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "EditError", "MIME_TYPE", "SubsystemResult", "add_block", "align_blocks",
+           "aligned_positions", "broken_wires", "connect", "connect_dangling", "copy_fragment", "create_subsystem",
+           "create_terminal", "disconnect", "distribute_blocks", "distributed_positions", "move_blocks", "paste_fragment",
            "ports", "remove_blocks", "remove_broken_wires", "restore", "set_params", "snapshot", "subsystem_path_for"]

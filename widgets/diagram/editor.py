@@ -250,11 +250,27 @@ class DiagramEditor(QWidget):
         self.subsystem_action = act("Create Simulation Subsystem", None, self.create_subsystem,
                                     "Create Simulation Subsystem")
         self.quick_drop_action = act("Quick Drop", "Ctrl+Space", self.quick_drop, "Quick Drop")
+        # LabVIEW's Align Objects and Distribute Objects pull-downs, as two submenus of Edit.
+        self.align_menu = QMenu("Align Objects", self)
+        self.align_menu.setObjectName("Align Objects")
+        self.align_actions = {}
+        for how in edit.ALIGNMENTS:
+            action = act(f"Align {how}", None, lambda h=how: self.align(h), f"Align {how}")
+            self.align_actions[how] = action
+            self.align_menu.addAction(action)
+        self.distribute_menu = QMenu("Distribute Objects", self)
+        self.distribute_menu.setObjectName("Distribute Objects")
+        self.distribute_actions = {}
+        for how in edit.DISTRIBUTIONS:
+            action = act(f"Distribute {how}", None, lambda h=how: self.distribute(h), f"Distribute {how}")
+            self.distribute_actions[how] = action
+            self.distribute_menu.addAction(action)
 
     def edit_actions(self) -> list[QAction | None]:
         """The Edit menu, in LabVIEW's order (None: a separator)."""
         return [self.undo_action, self.redo_action, None, self.cut_action, self.copy_action, self.paste_action,
-                self.delete_action, self.select_all_action, None, self.remove_broken_action, None,
+                self.delete_action, self.select_all_action, None, self.align_menu.menuAction(),
+                self.distribute_menu.menuAction(), None, self.remove_broken_action, None,
                 self.subsystem_action, self.quick_drop_action]
 
     # -- the one way to change the model ---------------------------------------------------------------
@@ -383,6 +399,32 @@ class DiagramEditor(QWidget):
             edit.remove_blocks(vi, blocks)
 
         self.apply("Delete", change)
+
+    # -- align and distribute ---------------------------------------------------------------------------------
+    def selected_sizes(self) -> dict[str, tuple[float, float]]:
+        """The selected blocks' drawn sizes (the engine's geometry needs them; the icon text widens a block)."""
+        return {block_id: (self.scene.blocks[block_id].width, self.scene.blocks[block_id].height)
+                for block_id in self.selected_blocks()}
+
+    def align(self, how: str) -> bool:
+        """Edit > Align Objects > Align `how` (one of edit.ALIGNMENTS) for the selected blocks."""
+        sizes = self.selected_sizes()
+        changed = self.apply(f"Align {how}", lambda vi: edit.align_blocks(vi, sizes, how))
+        if changed:
+            self.say(f"Aligned the {how.lower()} of {len(sizes)} blocks; Ctrl+Z undoes it.")
+        elif len(sizes) >= 2:
+            self.say(f"The {how.lower()} of the selected blocks are aligned already.")
+        return changed
+
+    def distribute(self, how: str) -> bool:
+        """Edit > Distribute Objects > Distribute `how` (Horizontally or Vertically) for the selected blocks."""
+        sizes = self.selected_sizes()
+        changed = self.apply(f"Distribute {how}", lambda vi: edit.distribute_blocks(vi, sizes, how))
+        if changed:
+            self.say(f"Spread {len(sizes)} blocks {how.lower()} with equal gaps; Ctrl+Z undoes it.")
+        elif len(sizes) >= 3:
+            self.say(f"The selected blocks are evenly spread {how.lower()} already.")
+        return changed
 
     # -- clipboard -----------------------------------------------------------------------------------------------
     def copy(self) -> bool:
