@@ -288,6 +288,80 @@ def remove_broken_wires(vi: VI) -> int:
     return len(broken)
 
 
+# -- adjusting a wire's route -----------------------------------------------------------------------------------
+# A wire's `points` are its bends, between the output port and the input port; a wire without any is
+# routed automatically. Dragging one segment of a drawn wire (the full polyline, ports included)
+# moves it sideways, as LabVIEW does, and the result becomes the wire's own bends.
+Point = tuple[float, float]
+WIRE_STUB = 12.0  # px: a wire still leaves (and enters) its port straight for this long after a drag
+
+
+def moved_segment(polyline: list[Point], segment: int, delta: Point) -> list[Point]:
+    """The bends of `polyline` (port to port) after its segment number `segment` (from point
+    `segment` to the next) is dragged by `delta`: a horizontal segment moves only up or down, a
+    vertical one only left or right. A segment at a port gets a short stub so the port end stays."""
+    pts = [(float(x), float(y)) for x, y in polyline]
+    if len(pts) < 2 or not 0 <= segment < len(pts) - 1:
+        raise EditError("there is no such wire segment; drag the wire itself")
+    (x0, y0), (x1, y1) = pts[segment], pts[segment + 1]
+    horizontal = abs(x1 - x0) >= abs(y1 - y0)
+    if segment == 0:  # keep the start at its port: a stub, then a step to the moved segment
+        stub = _toward(pts[0], pts[1])
+        pts[1:1] = [stub, stub]
+        segment = 2
+    if segment + 1 == len(pts) - 1:  # the same at the input's end
+        stub = _toward(pts[-1], pts[-2])
+        pts[-1:-1] = [stub, stub]
+    for k in (segment, segment + 1):
+        x, y = pts[k]
+        pts[k] = (x, round(y + delta[1], 1)) if horizontal else (round(x + delta[0], 1), y)
+    return _tidy(pts)[1:-1]
+
+
+def _toward(port: Point, other: Point) -> Point:
+    """The point a stub's length from `port` along the segment towards `other` (at most a third of it)."""
+    dx, dy = other[0] - port[0], other[1] - port[1]
+    length = abs(dx) + abs(dy)  # segments are horizontal or vertical
+    if length == 0:
+        return port
+    step = min(WIRE_STUB, length / 3) / length
+    return (round(port[0] + dx * step, 1), round(port[1] + dy * step, 1))
+
+
+def _tidy(points: list[Point]) -> list[Point]:
+    """Drop repeated points and the middle one of three on a line (the ends stay)."""
+    out: list[Point] = []
+    for p in points:
+        if out and p == out[-1]:
+            continue
+        if len(out) >= 2 and (out[-2][0] == out[-1][0] == p[0] or out[-2][1] == out[-1][1] == p[1]):
+            out[-1] = p
+        else:
+            out.append(p)
+    return out
+
+
+def _routable_wire(vi: VI, index: int) -> Wire:
+    """The wire at `index`, if it joins two blocks (a dangling wire's points hold its loose end)."""
+    if not 0 <= index < len(vi.diagram.wires):
+        raise EditError("that wire is gone; click a wire on the diagram")
+    wire = vi.diagram.wires[index]
+    if vi.diagram.block(wire.source.block) is None or vi.diagram.block(wire.target.block) is None:
+        raise EditError("this wire ends nowhere, so it has no route to adjust: wire its loose end to a terminal, "
+                        "or press Ctrl+B to remove it")
+    return wire
+
+
+def set_wire_points(vi: VI, index: int, points: list[Point]) -> None:
+    """Give the wire at `index` its own bends (the router then leaves it alone)."""
+    _routable_wire(vi, index).points = [(float(x), float(y)) for x, y in points]
+
+
+def clean_up_wire(vi: VI, index: int) -> None:
+    """Right-click > Clean Up Wire: forget the wire's own bends, so it is routed automatically again."""
+    _routable_wire(vi, index).points = []
+
+
 # -- terminals created from a port (right-click > Create) ---------------------------------------------------
 def create_terminal(vi: VI, end: Endpoint, kind: str) -> Block:
     """Create > Constant / Control / Indicator on a terminal: a new block wired to it, named after it."""
@@ -511,6 +585,7 @@ def subsystem_path_for(vi: VI, stem: str = "subsystem") -> Path:
 
 
 __all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "EditError", "MIME_TYPE", "SubsystemResult", "add_block", "align_blocks",
-           "aligned_positions", "broken_wires", "connect", "connect_dangling", "copy_fragment", "create_subsystem",
-           "create_terminal", "disconnect", "distribute_blocks", "distributed_positions", "move_blocks", "paste_fragment",
-           "ports", "remove_blocks", "remove_broken_wires", "restore", "set_params", "snapshot", "subsystem_path_for"]
+           "aligned_positions", "broken_wires", "clean_up_wire", "connect", "connect_dangling", "copy_fragment",
+           "create_subsystem", "create_terminal", "disconnect", "distribute_blocks", "distributed_positions",
+           "move_blocks", "moved_segment", "paste_fragment", "ports", "remove_blocks", "remove_broken_wires",
+           "restore", "set_params", "set_wire_points", "snapshot", "subsystem_path_for"]

@@ -32,7 +32,7 @@ def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_pa
     ed.show()
     before = simulate(ed.vi)
     # the products, the sum and the division: wires cross the selection's boundary both ways
-    student.box_select(ed, (225, 80), (770, 380))
+    student.box_select(ed, (225, 76), (770, 380))  # starts clear of the Vapp wire (y 83): a press on it would drag it
     assert sorted(ed.selected_blocks()) == ["Kemf_w", "R_i", "over_L", "sum"]
     ed.subsystem_action.trigger()
     sub = next(b for b in ed.vi.diagram.blocks if b.type == "Subsystem")

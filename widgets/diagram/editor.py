@@ -8,7 +8,8 @@ and redo give back exactly each earlier state.
 Gestures, as in LabVIEW: click a palette entry then click the diagram to place it, or drag the entry
 onto the diagram and drop it where the block should go; drag blocks to
 move them; drag a box to select; drag from a terminal to a terminal to wire (either direction; the
-wire runs from the output); Delete removes; double-click opens a block's parameters (or a
+wire runs from the output); drag a wire's segment sideways to re-route it (right-click > Clean Up Wire
+routes it automatically again); Delete removes; double-click opens a block's parameters (or a
 subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator.
 """
 from __future__ import annotations
@@ -31,6 +32,8 @@ from widgets.diagram.palette import SELECT_VI, Palette, palette_entry
 from widgets.diagram.view import DiagramView
 from widgets.dialogs.block_params import BlockParamsDialog
 
+WIRE_REACH = 3.0  # screen pixels from a wire's centre line: a press nearer than this takes hold of it
+
 
 class EditorView(DiagramView):
     """The diagram view with editing gestures; the editor does the edits."""
@@ -44,6 +47,8 @@ class EditorView(DiagramView):
         self._rubber_wire: QGraphicsPathItem | None = None
         self._press_positions: dict[str, tuple[float, float]] = {}
         self._pan_from: QPointF | None = None
+        # A wire segment being dragged: (wire item, its polyline at the press, segment number, press point).
+        self._segment_drag: tuple[WireItem, list[tuple[float, float]], int, QPointF] | None = None
         self.setAcceptDrops(True)  # palette entries dragged onto the diagram
         self.viewport().setAcceptDrops(True)
 
@@ -60,6 +65,16 @@ class EditorView(DiagramView):
             if isinstance(item, BlockItem):
                 return item
         return None
+
+    def wire_segment_at(self, scene_point: QPointF) -> tuple[WireItem, int] | None:
+        """The wire and segment under a scene point: within a few screen pixels, as wires are thin."""
+        reach = WIRE_REACH / max(self.zoom(), 1e-6)
+        best: tuple[WireItem, int] | None = None
+        for item in self.editor.scene.wires:
+            near = item.segment_near(scene_point, reach)
+            if near is not None:
+                best, reach = (item, near[0]), near[1]  # a nearer wire after this one wins
+        return best
 
     def mousePressEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
         self.auto_fit = False  # the student is working here: resizing no longer rescales the diagram
@@ -81,6 +96,11 @@ class EditorView(DiagramView):
                 self.scene().addItem(self._rubber_wire)
                 event.accept()
                 return
+            segment = self.wire_segment_at(pos) if self.block_at(pos) is None else None
+            if segment is not None:
+                self._start_segment_drag(segment[0], segment[1], pos, event.modifiers())
+                event.accept()
+                return
             self._press_positions = {b.id: b.position for b in self.editor.vi.diagram.blocks}
         super().mousePressEvent(event)
 
@@ -97,6 +117,9 @@ class EditorView(DiagramView):
             end = self.mapToScene(event.position().toPoint())
             path = WireItem.route(start, end, []) if side == "out" else WireItem.route(end, start, [])
             self._rubber_wire.setPath(path)
+            return
+        if self._segment_drag is not None:
+            self._preview_segment(self.mapToScene(event.position().toPoint()))
             return
         super().mouseMoveEvent(event)
 
@@ -120,6 +143,9 @@ class EditorView(DiagramView):
                 if (pos - origin).manhattanLength() > 12:
                     self.editor.apply("Wire", lambda vi: edit.connect_dangling(vi, start, (pos.x(), pos.y())))
             return
+        if self._segment_drag is not None and event.button() == Qt.MouseButton.LeftButton:
+            self._finish_segment_drag(self.mapToScene(event.position().toPoint()))
+            return
         super().mouseReleaseEvent(event)
         if event.button() == Qt.MouseButton.LeftButton and self._press_positions:
             moved = {}
@@ -130,6 +156,39 @@ class EditorView(DiagramView):
             self._press_positions = {}
             if moved:
                 self.editor.apply("Move", lambda vi: edit.move_blocks(vi, moved))
+
+    # -- dragging a wire segment sideways ------------------------------------------------------------------
+    def _start_segment_drag(self, item: WireItem, segment: int, pos: QPointF, modifiers) -> None:
+        """A press on a wire selects it (Ctrl adds it to the selection) and may start moving a segment."""
+        if not modifiers & Qt.KeyboardModifier.ControlModifier:
+            self.scene().clearSelection()
+        item.setSelected(True)
+        self._segment_drag = (item, item.vertices(), segment, pos)
+
+    def _dragged_bends(self, pos: QPointF) -> list[tuple[float, float]] | None:
+        """The wire's bends with the segment moved to follow the mouse; None until it has moved."""
+        item, polyline, segment, press = self._segment_drag
+        delta = pos - press
+        if delta.manhattanLength() < 2:  # a click selects; it does not nudge the wire
+            return None
+        return edit.moved_segment(polyline, segment, (delta.x(), delta.y()))
+
+    def _preview_segment(self, pos: QPointF) -> None:
+        item, polyline, _segment, _press = self._segment_drag
+        if item.wire.source.block not in self.editor.scene.blocks or \
+                item.wire.target.block not in self.editor.scene.blocks:
+            return  # a dangling wire has no route to adjust; the release says so
+        bends = self._dragged_bends(pos)
+        points = polyline if bends is None else [polyline[0], *bends, polyline[-1]]
+        item.setPath(WireItem.polyline(points))
+
+    def _finish_segment_drag(self, pos: QPointF) -> None:
+        item, polyline, _segment, _press = self._segment_drag
+        bends = self._dragged_bends(pos)
+        self._segment_drag = None
+        item.setPath(WireItem.polyline(polyline))  # the model decides what is drawn
+        if bends is not None:
+            self.editor.set_wire_route(item.index, bends)
 
     def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
         item = self.block_at(self.mapToScene(event.position().toPoint()))
@@ -145,6 +204,11 @@ class EditorView(DiagramView):
         if terminal is not None:
             self.show_menu(self.editor.terminal_menu(Endpoint(terminal[0].block.id, terminal[2]), terminal[1]),
                            event.globalPos())
+            event.accept()
+            return
+        segment = self.wire_segment_at(pos) if self.block_at(pos) is None else None
+        if segment is not None:
+            self.show_menu(self.editor.wire_menu(segment[0].index), event.globalPos())
             event.accept()
             return
         super().contextMenuEvent(event)
@@ -364,6 +428,38 @@ class DiagramEditor(QWidget):
     # -- wiring ----------------------------------------------------------------------------------------------
     def wire(self, a: Endpoint, b: Endpoint) -> None:
         self.apply("Wire", lambda vi: edit.connect(vi, a, b))
+
+    def set_wire_route(self, index: int, bends: list[tuple[float, float]]) -> bool:
+        """A wire segment was dragged: the wire keeps these bends (saved with the VI) and stays selected."""
+        if not self.apply("Move Wire Segment", lambda vi: edit.set_wire_points(vi, index, bends)):
+            return False
+        self.select_wire(index)
+        self.say("Moved the wire segment; right-click the wire > Clean Up Wire to route it automatically again.")
+        return True
+
+    def clean_up_wire(self, index: int) -> bool:
+        """Right-click > Clean Up Wire: the wire forgets its own bends and is routed automatically."""
+        wires = self.vi.diagram.wires
+        if 0 <= index < len(wires) and not wires[index].points:
+            self.say("This wire is routed automatically already; drag one of its segments to route it yourself.")
+            return False
+        if not self.apply("Clean Up Wire", lambda vi: edit.clean_up_wire(vi, index)):
+            return False
+        self.select_wire(index)
+        self.say("Cleaned up the wire: it is routed automatically again.")
+        return True
+
+    def wire_menu(self, index: int) -> QMenu:
+        menu = QMenu(self)
+        menu.setObjectName("wire menu")
+        menu.addAction("Clean Up Wire").triggered.connect(lambda _=False: self.clean_up_wire(index))
+        return menu
+
+    def select_wire(self, index: int) -> None:
+        self.scene.clearSelection()
+        for item in self.scene.wires:
+            if item.index == index:
+                item.setSelected(True)
 
     def remove_broken_wires(self) -> int:
         count = len(edit.broken_wires(self.vi))

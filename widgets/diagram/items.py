@@ -11,11 +11,12 @@ from __future__ import annotations
 
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPainterPath, QPen
-from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QMenu,
+from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QMenu, QStyle,
                                QStyleOptionGraphicsItem, QWidget)
 
 from engines.blocks import get_block_type
 from engines.diagram import VI, Block, Wire
+from engines.diagram.edit import WIRE_STUB
 from engines.diagram.flatten import resolve_subsystem, subsystem_ports
 from widgets.diagram import routing
 
@@ -43,6 +44,7 @@ _TERMINAL_BRUSH = {kind: QBrush(colour) for kind, colour in TERMINAL_FILL.items(
 _OUTLINE_PEN = QPen(QColor("#404040"), 1.2)
 _BROKEN_PEN = QPen(BROKEN_COLOUR, 2.0)
 _SELECTED_PEN = QPen(QColor("#2050c0"), 2, Qt.PenStyle.DashLine)
+_SELECTED_WIRE_PEN = QPen(QColor("#2050c0"), 1.5, Qt.PenStyle.DashLine)
 _NO_BRUSH = QBrush(Qt.BrushStyle.NoBrush)
 _TEXT_COLOUR = QColor("#000000")
 _PORT_PEN = QPen(QColor("#404040"), 1)
@@ -207,6 +209,40 @@ class WireItem(QGraphicsPathItem):
         self.setZValue(-1)
         self.setToolTip(f"{wire.source} → {wire.target}")
 
+    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None) -> None:
+        # Qt marks a selected path with a dashed box round it, which reads as more wires; LabVIEW
+        # marks the wire itself, so the selection is drawn along the wire instead.
+        selected = bool(option.state & QStyle.StateFlag.State_Selected)
+        option.state &= ~QStyle.StateFlag.State_Selected
+        super().paint(painter, option, widget)
+        if selected:
+            painter.setPen(_SELECTED_WIRE_PEN)
+            painter.setBrush(_NO_BRUSH)
+            painter.drawPath(self.path())
+
+    def vertices(self) -> list[tuple[float, float]]:
+        """The drawn wire as a polyline, port to port (its path is made of straight lines only)."""
+        path = self.path()
+        points = [(path.elementAt(k).x, path.elementAt(k).y) for k in range(path.elementCount())]
+        return [p for k, p in enumerate(points) if k == 0 or p != points[k - 1]]
+
+    def segment_near(self, scene_point: QPointF, reach: float) -> tuple[int, float] | None:
+        """(number, distance) of the segment (from vertex k to k + 1) nearest a scene point, if within `reach`."""
+        x, y = scene_point.x(), scene_point.y()
+        best, found = reach, None
+        points = self.vertices()
+        for k, ((x0, y0), (x1, y1)) in enumerate(zip(points, points[1:])):
+            # distance to an axis-parallel (or, for plain wires, any) segment, by clamping to its box
+            cx, cy = min(max(x, min(x0, x1)), max(x0, x1)), min(max(y, min(y0, y1)), max(y0, y1))
+            if x0 != x1 and y0 != y1:  # a slanted plain wire: project onto it
+                t = ((x - x0) * (x1 - x0) + (y - y0) * (y1 - y0)) / ((x1 - x0) ** 2 + (y1 - y0) ** 2)
+                t = min(1.0, max(0.0, t))
+                cx, cy = x0 + t * (x1 - x0), y0 + t * (y1 - y0)
+            distance = ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5
+            if distance <= best:
+                best, found = distance, (k, distance)
+        return found
+
     @staticmethod
     def polyline(points: list[tuple[float, float]]) -> QPainterPath:
         path = QPainterPath(QPointF(*points[0]))
@@ -219,9 +255,20 @@ class WireItem(QGraphicsPathItem):
         path = QPainterPath(start)
         if bends and QPointF(*bends[-1]) == end:
             bends = bends[:-1]  # a dangling wire's loose end: routed like any other end
-        for x, y in bends:
-            path.lineTo(QPointF(x, y))
         if bends:
+            # Own bends (dragged into place). If a block moved since, the wire still leaves its output
+            # to the right and enters its input from the left, with right-angle steps to the bends.
+            first, last = bends[0], bends[-1]
+            if not (abs(start.y() - first[1]) < 0.01 and first[0] >= start.x()):
+                out_x = start.x() + WIRE_STUB
+                path.lineTo(QPointF(out_x, start.y()))
+                path.lineTo(QPointF(out_x, first[1]))
+            for x, y in bends:
+                path.lineTo(QPointF(x, y))
+            if not (abs(end.y() - last[1]) < 0.01 and last[0] <= end.x()):
+                in_x = end.x() - WIRE_STUB
+                path.lineTo(QPointF(in_x, last[1]))
+                path.lineTo(QPointF(in_x, end.y()))
             path.lineTo(end)
             return path
         if end.x() >= start.x() + 10:
