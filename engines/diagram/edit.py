@@ -217,6 +217,32 @@ def distribute_blocks(vi: VI, sizes: dict[str, tuple[float, float]], how: str) -
     move_blocks(vi, distributed_positions(rects, how))
 
 
+# -- the Simulation Loop's frame ---------------------------------------------------------------------------
+MIN_LOOP_SIZE = (200.0, 120.0)  # px: room for the loop's parameter node and a block or two
+
+
+def clamped_loop_bounds(requested: Rect, must_hold: Rect | None) -> tuple[Rect, bool]:
+    """The loop frame nearest `requested` (x, y, width, height; its top-left corner stays) that still
+    holds `must_hold` (the blocks inside it with their margin, as x, y, width, height) and is no
+    smaller than MIN_LOOP_SIZE; and whether it had to be made larger than asked."""
+    x, y, width, height = requested
+    least_w, least_h = MIN_LOOP_SIZE
+    if must_hold is not None:
+        hx, hy, hw, hh = must_hold
+        least_w, least_h = max(least_w, hx + hw - x), max(least_h, hy + hh - y)
+    clamped = (x, y, max(width, least_w), max(height, least_h))
+    return clamped, clamped != (x, y, width, height)
+
+
+def resize_loop(vi: VI, bounds: Rect) -> None:
+    """Store the Simulation Loop frame's new bounds (x, y, width, height)."""
+    if len(bounds) != 4 or not all(isinstance(v, (int, float)) and v == v and abs(v) != float("inf") for v in bounds):
+        raise EditError("the Simulation Loop needs a position and a size in pixels")
+    if bounds[2] <= 0 or bounds[3] <= 0:
+        raise EditError("the Simulation Loop needs a positive width and height; drag its corner outwards")
+    vi.diagram.loop_bounds = tuple(round(float(v), 1) for v in bounds)
+
+
 # -- wires --------------------------------------------------------------------------------------------
 def connect(vi: VI, a: Endpoint, b: Endpoint, points: list[tuple[float, float]] | None = None) -> Wire:
     """Wire two terminals, as a drag from one to the other: from an output to an input whichever end
@@ -584,8 +610,9 @@ def subsystem_path_for(vi: VI, stem: str = "subsystem") -> Path:
         n += 1
 
 
-__all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "EditError", "MIME_TYPE", "SubsystemResult", "add_block", "align_blocks",
-           "aligned_positions", "broken_wires", "clean_up_wire", "connect", "connect_dangling", "copy_fragment",
-           "create_subsystem", "create_terminal", "disconnect", "distribute_blocks", "distributed_positions",
-           "move_blocks", "moved_segment", "paste_fragment", "ports", "remove_blocks", "remove_broken_wires",
-           "restore", "set_params", "set_wire_points", "snapshot", "subsystem_path_for"]
+__all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "MIME_TYPE", "MIN_LOOP_SIZE", "add_block", "align_blocks",
+           "aligned_positions", "broken_wires", "clamped_loop_bounds", "clean_up_wire", "connect",
+           "connect_dangling", "copy_fragment", "create_subsystem", "create_terminal", "disconnect",
+           "distribute_blocks", "distributed_positions", "EditError", "move_blocks", "moved_segment",
+           "paste_fragment", "ports", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",
+           "set_wire_points", "snapshot", "subsystem_path_for", "SubsystemResult"]

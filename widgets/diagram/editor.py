@@ -9,7 +9,8 @@ Gestures, as in LabVIEW: click a palette entry then click the diagram to place i
 onto the diagram and drop it where the block should go; drag blocks to
 move them; drag a box to select; drag from a terminal to a terminal to wire (either direction; the
 wire runs from the output); drag a wire's segment sideways to re-route it (right-click > Clean Up Wire
-routes it automatically again); Delete removes; double-click opens a block's parameters (or a
+routes it automatically again); drag the Simulation Loop's right or bottom edge or its bottom-right
+corner to resize it; Delete removes; double-click opens a block's parameters (or a
 subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator.
 """
 from __future__ import annotations
@@ -18,7 +19,7 @@ import os
 from pathlib import Path
 from typing import Callable
 
-from PySide6.QtCore import QMimeData, QPointF, Qt, Signal
+from PySide6.QtCore import QMimeData, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QMouseEvent, QPainterPath, QPen, QUndoStack
 from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QLabel, QMenu, QSplitter, QVBoxLayout,
                                QWidget)
@@ -32,6 +33,8 @@ from widgets.diagram.palette import SELECT_VI, Palette, palette_entry
 from widgets.diagram.view import DiagramView
 from widgets.dialogs.block_params import BlockParamsDialog
 
+LOOP_CURSORS = {"corner": Qt.CursorShape.SizeFDiagCursor, "right": Qt.CursorShape.SizeHorCursor,
+                "bottom": Qt.CursorShape.SizeVerCursor}
 WIRE_REACH = 3.0  # screen pixels from a wire's centre line: a press nearer than this takes hold of it
 
 
@@ -49,6 +52,9 @@ class EditorView(DiagramView):
         self._pan_from: QPointF | None = None
         # A wire segment being dragged: (wire item, its polyline at the press, segment number, press point).
         self._segment_drag: tuple[WireItem, list[tuple[float, float]], int, QPointF] | None = None
+        # The loop frame being resized: (which handle, its rect at the press, press point).
+        self._loop_drag: tuple[str, QRectF, QPointF] | None = None
+        self._handle_cursor = False  # the viewport shows a resize cursor over a loop handle
         self.setAcceptDrops(True)  # palette entries dragged onto the diagram
         self.viewport().setAcceptDrops(True)
 
@@ -96,6 +102,11 @@ class EditorView(DiagramView):
                 self.scene().addItem(self._rubber_wire)
                 event.accept()
                 return
+            handle = self.loop_handle_at(pos) if self.block_at(pos) is None else None
+            if handle is not None:
+                self._loop_drag = (handle, QRectF(self.editor.scene.loop.rect), pos)
+                event.accept()
+                return
             segment = self.wire_segment_at(pos) if self.block_at(pos) is None else None
             if segment is not None:
                 self._start_segment_drag(segment[0], segment[1], pos, event.modifiers())
@@ -121,6 +132,11 @@ class EditorView(DiagramView):
         if self._segment_drag is not None:
             self._preview_segment(self.mapToScene(event.position().toPoint()))
             return
+        if self._loop_drag is not None:
+            self.editor.scene.loop.set_rect(QRectF(*self._dragged_loop(self.mapToScene(event.position().toPoint()))[0]))
+            return
+        if event.buttons() == Qt.MouseButton.NoButton:
+            self._show_handle_cursor(self.mapToScene(event.position().toPoint()))
         super().mouseMoveEvent(event)
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
@@ -145,6 +161,9 @@ class EditorView(DiagramView):
             return
         if self._segment_drag is not None and event.button() == Qt.MouseButton.LeftButton:
             self._finish_segment_drag(self.mapToScene(event.position().toPoint()))
+            return
+        if self._loop_drag is not None and event.button() == Qt.MouseButton.LeftButton:
+            self._finish_loop_drag(self.mapToScene(event.position().toPoint()))
             return
         super().mouseReleaseEvent(event)
         if event.button() == Qt.MouseButton.LeftButton and self._press_positions:
@@ -189,6 +208,41 @@ class EditorView(DiagramView):
         item.setPath(WireItem.polyline(polyline))  # the model decides what is drawn
         if bends is not None:
             self.editor.set_wire_route(item.index, bends)
+
+    # -- resizing the Simulation Loop by its right edge, bottom edge or bottom-right corner ----------------
+    def loop_handle_at(self, scene_point: QPointF) -> str | None:
+        loop = self.editor.scene.loop
+        return None if loop is None else loop.resize_handle_at(scene_point, WIRE_REACH / max(self.zoom(), 1e-6))
+
+    def _show_handle_cursor(self, pos: QPointF) -> None:
+        """Over a handle the cursor says the frame can be resized (not while a palette entry waits)."""
+        if self.editor.armed is not None:
+            return
+        handle = self.loop_handle_at(pos) if self.block_at(pos) is None else None
+        if handle is not None:
+            self.viewport().setCursor(LOOP_CURSORS[handle])
+            self._handle_cursor = True
+        elif self._handle_cursor:
+            self.viewport().unsetCursor()
+            self._handle_cursor = False
+
+    def _dragged_loop(self, pos: QPointF) -> tuple[tuple[float, float, float, float], bool]:
+        """The frame's bounds following the mouse, clamped so it still holds its blocks; whether clamped."""
+        handle, start, press = self._loop_drag
+        delta = pos - press
+        width = start.width() + (delta.x() if handle in ("corner", "right") else 0.0)
+        height = start.height() + (delta.y() if handle in ("corner", "bottom") else 0.0)
+        hold = self.editor.scene.loop_must_hold()
+        must_hold = None if hold is None else (hold.x(), hold.y(), hold.width(), hold.height())
+        return edit.clamped_loop_bounds((start.x(), start.y(), width, height), must_hold)
+
+    def _finish_loop_drag(self, pos: QPointF) -> None:
+        _handle, start, press = self._loop_drag
+        bounds, clamped = self._dragged_loop(pos)
+        self._loop_drag = None
+        self.editor.scene.loop.set_rect(start)  # the model decides what is drawn
+        if (pos - press).manhattanLength() >= 2:
+            self.editor.resize_loop(bounds, clamped)
 
     def mouseDoubleClickEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
         item = self.block_at(self.mapToScene(event.position().toPoint()))
@@ -460,6 +514,20 @@ class DiagramEditor(QWidget):
         for item in self.scene.wires:
             if item.index == index:
                 item.setSelected(True)
+
+    # -- the Simulation Loop -------------------------------------------------------------------------------------
+    def resize_loop(self, bounds: tuple[float, float, float, float], clamped: bool = False) -> bool:
+        """The loop frame was dragged to `bounds` (already clamped to hold its blocks if `clamped`)."""
+        changed = self.apply("Resize Simulation Loop", lambda vi: edit.resize_loop(vi, bounds))
+        if clamped and self.vi.diagram.blocks:
+            self.say("The Simulation Loop cannot be smaller than the blocks inside it; move or delete blocks "
+                     "to make it smaller.")
+        elif clamped:
+            self.say(f"The Simulation Loop is at its smallest ({edit.MIN_LOOP_SIZE[0]:.0f} × "
+                     f"{edit.MIN_LOOP_SIZE[1]:.0f}), room for its parameter node.")
+        elif changed:
+            self.say(f"Simulation Loop resized to {bounds[2]:.0f} × {bounds[3]:.0f}; Ctrl+Z undoes it.")
+        return changed
 
     def remove_broken_wires(self) -> int:
         count = len(edit.broken_wires(self.vi))

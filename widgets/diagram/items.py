@@ -331,6 +331,23 @@ class LoopFrameItem(QGraphicsItem):
     def on_border(self, scene_point: QPointF) -> bool:
         return self.shape().contains(self.mapFromScene(scene_point))
 
+    def resize_handle_at(self, scene_point: QPointF, reach: float) -> str | None:
+        """'corner', 'right' or 'bottom' when a scene point is on the frame's bottom-right corner, right
+        edge or bottom edge (the parts a drag resizes), within `reach` outside it; else None."""
+        r, x, y = self.rect, scene_point.x(), scene_point.y()
+        near_right = (r.right() - LOOP_BORDER <= x <= r.right() + reach
+                      and r.top() + LOOP_BORDER <= y <= r.bottom() + reach)
+        near_bottom = r.bottom() - LOOP_BORDER <= y <= r.bottom() + reach and r.left() <= x <= r.right() + reach
+        corner = abs(x - r.right()) <= LOOP_BORDER + reach and abs(y - r.bottom()) <= LOOP_BORDER + reach
+        if corner:
+            return "corner"
+        return "right" if near_right else "bottom" if near_bottom else None
+
+    def set_rect(self, rect: QRectF) -> None:
+        if rect != self.rect:
+            self.prepareGeometryChange()
+            self.rect = QRectF(rect)
+
     def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem, widget: QWidget | None = None) -> None:
         painter.setPen(Qt.PenStyle.NoPen)
         painter.setBrush(LOOP_COLOUR)
@@ -398,19 +415,21 @@ class DiagramScene(QGraphicsScene):
             self.addItem(item)
         self.setSceneRect(self.itemsBoundingRect().adjusted(-20, -20, 20, 20))
 
-    def _fit_loop(self) -> None:
-        """The loop frame grows (as a LabVIEW structure does) to hold every block inside it."""
-        if self.loop is None or not self.blocks:
-            return
+    def loop_must_hold(self) -> QRectF | None:
+        """The blocks (with their labels) and a margin: the least the loop frame must enclose."""
+        if not self.blocks:
+            return None
         inner = QRectF()
         for item in self.blocks.values():
             x0, y0, x1, y1 = item.obstacle()
             inner = inner.united(QRectF(x0, y0, x1 - x0, y1 - y0))
-        inner = inner.adjusted(-LOOP_BORDER - 8, -LOOP_BORDER - 8, LOOP_BORDER + 8, LOOP_BORDER + 8)
-        grown = self.loop.rect.united(inner)
-        if grown != self.loop.rect:
-            self.loop.prepareGeometryChange()
-            self.loop.rect = grown
+        return inner.adjusted(-LOOP_BORDER - 8, -LOOP_BORDER - 8, LOOP_BORDER + 8, LOOP_BORDER + 8)
+
+    def _fit_loop(self) -> None:
+        """The loop frame grows (as a LabVIEW structure does) to hold every block inside it."""
+        inner = self.loop_must_hold()
+        if self.loop is not None and inner is not None:
+            self.loop.set_rect(self.loop.rect.united(inner))
 
     def _route(self) -> dict[int, list[tuple[float, float]]]:
         """Route every wire between two blocks without bends of its own; junction dots where a net forks."""
