@@ -89,10 +89,11 @@ def main() -> None:
     t0 = time.perf_counter()
     errors = validate(vi)
     analysis = analyse(vi)
-    compile_model(analysis)
+    model = compile_model(analysis)
     vc = time.perf_counter() - t0
-    print(f"validate + compile: {vc:.3f} s (target < 5 s; errors: {len(errors)}; "
-          "numba's on-disk cache may make a repeat faster)")
+    how = "interpreted from its tape" if model.interpreted else "compiled by numba"
+    print(f"validate + compile: {vc:.3f} s (target < 5 s; errors: {len(errors)}; {how}; "
+          "`-m benchmarks interpreter` compares with numba's compile on an empty cache)")
     from engines.sim import simulate
 
     t0 = time.perf_counter()

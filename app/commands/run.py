@@ -23,6 +23,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, metavar="OUT.csv", help="where to write the signals")
     p.add_argument("--plot", metavar="OUT.png", help="also draw the charts, with their axis ranges, to a PNG")
     p.add_argument("--metrics", action="store_true", help="print step-response metrics of each setpoint-tracking chart")
+    p.add_argument("--kernel", choices=("auto", "compiled", "interpreted"), default=None,
+                   help="how the model runs: compiled by numba for this model (fastest per step, a compile "
+                        "the first time), interpreted (starts at once, slower per step), or auto: compiled "
+                        "unless the diagram is large (the default, or $LABPANEL_KERNEL)")
     p.add_argument("--supply", type=_number, metavar="VOLTS",
                    help="set the simulated myDAQ's 0-30 V bench supply (wired to AI0) before the run")
     p.set_defaults(func=run_command)
@@ -92,7 +96,7 @@ def run_command(args: argparse.Namespace) -> int:
     if args.supply is not None:
         _set_bench_supply(args.supply)
     try:
-        sim = Simulation(resolve_vi_path(args.vi), values=values, **overrides)
+        sim = Simulation(resolve_vi_path(args.vi), values=values, kernel=args.kernel, **overrides)
         for warning in sim.warnings:
             print(f"labpanel: warning: {warning}", file=sys.stderr)
         if needs_hardware(sim.analysis):

@@ -27,6 +27,9 @@ from engines.blocks import Emit
 from engines.diagram.validate import Analysis, Node
 
 CODEGEN_VERSION = "6"
+KERNELS = ("auto", "compiled", "interpreted")
+# Lines of block code above which "auto" interprets: about 60 blocks, 2-3 s of numba compile.
+INTERPRET_ABOVE = 250
 
 
 def cache_dir() -> Path:
@@ -59,13 +62,17 @@ class CompiledModel:
     layout: Layout
     source: str
     key: str
-    kernel: ModuleType
+    kernel: Any  # the generated module, or an interpreter.TapeKernel with the same functions
     p: np.ndarray
     x0: np.ndarray
     z0: np.ndarray
     records: list[tuple[str, int]]  # (signal name, slot) of every charted trace and indicator
     state_names: list[str]
     units: dict[str, str]
+
+    @property
+    def interpreted(self) -> bool:
+        return not isinstance(self.kernel, ModuleType)
 
     @property
     def record_slots(self) -> np.ndarray:
@@ -110,23 +117,43 @@ def plan(analysis: Analysis) -> Layout:
     return layout
 
 
-def generate(analysis: Analysis, layout: Layout) -> str:
-    """The kernel module's source for this model's structure."""
+@dataclass
+class BlockCode:
+    """The lines every block emitted, in feedthrough order, and the helpers they call."""
+
+    outputs: list[str]
+    derivatives: list[str]
+    update: list[str]
+    helpers: set[str]
+
+    @property
+    def n_lines(self) -> int:
+        return len(self.outputs) + len(self.derivatives) + len(self.update)
+
+
+def block_code(analysis: Analysis, layout: Layout) -> BlockCode:
     nodes = analysis.nodes
-    outputs, derivs, update = [], [], []
-    helpers: set[str] = set()
+    code = BlockCode([], [], [], set())
     for node_id in analysis.order:
         node = nodes[node_id]
-        helpers.update(node.kind.kernel_helpers)
-        for target, method in ((outputs, node.kind.emit_outputs), (derivs, node.kind.emit_derivatives),
-                               (update, node.kind.emit_update)):
+        code.helpers.update(node.kind.kernel_helpers)
+        for target, method in ((code.outputs, node.kind.emit_outputs), (code.derivatives, node.kind.emit_derivatives),
+                               (code.update, node.kind.emit_update)):
             e = Emit(layout.in_slots[node_id], layout.out_slots[node_id], layout.p_offset[node_id],
                      layout.x_offset[node_id], layout.z_offset[node_id])
             method(e, node.params)
             if e.lines:
                 target.append(f"# {node.kind.name} {node_id!r}")  # repr: never file text as code
                 target.extend(e.lines)
-    imports = _helper_imports(helpers)
+    return code
+
+
+def generate(analysis: Analysis, layout: Layout, code: BlockCode | None = None) -> str:
+    """The kernel module's source for this model's structure."""
+    nodes = analysis.nodes
+    code = code or block_code(analysis, layout)
+    outputs, derivs, update = code.outputs, code.derivatives, code.update
+    imports = _helper_imports(code.helpers)
     parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
              "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports,
              _function("outputs(t, tm, x, z, p, s)", outputs),
@@ -322,9 +349,13 @@ _loaded: dict[str, ModuleType] = {}
 _lock = threading.Lock()
 
 
+def kernel_key(source: str) -> str:
+    return hashlib.sha256(source.encode()).hexdigest()[:20]
+
+
 def load_kernel(source: str) -> tuple[str, ModuleType]:
     """The compiled kernel module for this source: from this process, from disk, or newly written."""
-    key = hashlib.sha256(source.encode()).hexdigest()[:20]
+    key = kernel_key(source)
     with _lock:
         if key in _loaded:
             return key, _loaded[key]
@@ -345,13 +376,36 @@ def load_kernel(source: str) -> tuple[str, ModuleType]:
         return key, module
 
 
-def compile_model(analysis: Analysis) -> CompiledModel:
-    """Lay out, generate and load the kernel of a valid analysed model."""
+def default_kernel() -> str:
+    """$LABPANEL_KERNEL if set (auto, compiled or interpreted), else "auto"."""
+    return os.environ.get("LABPANEL_KERNEL", "").strip().lower() or "auto"
+
+
+def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledModel:
+    """Lay out, generate and load the kernel of a valid analysed model.
+
+    `kernel` is "compiled" (numba compiles this model's own kernel: fastest per step, about 35 ms
+    of compile time per block the first time a structure runs), "interpreted" (the model's tape on
+    the interpreter compiled once per install: no wait, a few times slower per step) or "auto":
+    compiled up to INTERPRET_ABOVE lines of block code, interpreted above, where the compile would
+    keep a student waiting longer than the run itself. None means `default_kernel()`.
+    """
     if analysis.errors:
         raise ValueError("compile_model needs a valid analysis")
+    kernel = kernel or default_kernel()
+    if kernel not in KERNELS:
+        raise ValueError(f"the kernel {kernel!r} is not one of {', '.join(KERNELS)}; "
+                         "check --kernel or $LABPANEL_KERNEL")
     layout = plan(analysis)
-    source = generate(analysis, layout)
-    key, kernel = load_kernel(source)
+    code = block_code(analysis, layout)
+    source = generate(analysis, layout, code)
+    key = kernel_key(source)
+    records_all = [slot for node_id in analysis.order for _, slot in _records_of(analysis.nodes[node_id], layout)]
+    backend: Any = None
+    if kernel == "interpreted" or (kernel == "auto" and code.n_lines > INTERPRET_ABOVE):
+        backend = _tape_kernel(code, layout, records_all, required=kernel == "interpreted")
+    if backend is None:
+        key, backend = load_kernel(source)
     nodes = analysis.nodes
     p = np.zeros(layout.n_params)
     x0 = np.zeros(layout.n_states)
@@ -373,7 +427,23 @@ def compile_model(analysis: Analysis) -> CompiledModel:
             unit = node.params.get("units") or node.params.get("unit") or ""
             if unit:
                 units[name] = unit
-    return CompiledModel(analysis, layout, source, key, kernel, p, x0, z0, records, state_names, units)
+    return CompiledModel(analysis, layout, source, key, backend, p, x0, z0, records, state_names, units)
+
+
+def _tape_kernel(code: BlockCode, layout: Layout, record_slots: list[int], required: bool):
+    """The model's tape on the interpreter, or None when its code is beyond the tape (numba then)."""
+    from engines.sim.interpreter import TapeKernel
+    from engines.sim.tape import TapeUnsupported, translate
+
+    try:
+        tape = translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,
+                         n_params=layout.n_params, n_states=layout.n_states, n_memory=layout.n_memory)
+    except TapeUnsupported as exc:
+        if required:
+            raise TapeUnsupported(f"this model cannot run interpreted (its block code has {exc}); "
+                                  "run it with the compiled kernel") from None
+        return None
+    return TapeKernel(tape, record_slots)
 
 
 def _records_of(node: Node, layout: Layout) -> list[tuple[str, int]]:

@@ -22,6 +22,7 @@ import numpy as np
 
 from engines.diagram import VI, DiagramError, Node, analyse, load
 from engines.sim.compiler import CompiledModel, compile_model
+from engines.sim.tape import TapeUnsupported
 from engines.sim.params import FIXED_STEP, SOLVERS, SimulationParams, canonical_solver
 
 CHUNK_SECONDS = 0.025
@@ -75,15 +76,17 @@ class Result:
 
 
 def simulate(vi_or_path: VI | str | os.PathLike[str], *, values: dict[str, float] | None = None,
-             memory_budget: int | None = None, **overrides: Any) -> Result:
-    """Run a VI to its final time and collect every chunk. Overrides name Simulation Loop fields."""
-    sim = Simulation(vi_or_path, values=values, memory_budget=memory_budget, **overrides)
+             memory_budget: int | None = None, kernel: str | None = None, **overrides: Any) -> Result:
+    """Run a VI to its final time and collect every chunk. Overrides name Simulation Loop fields;
+    `kernel` is "auto", "compiled" or "interpreted" (engines.sim.compiler.compile_model; None:
+    $LABPANEL_KERNEL, else auto)."""
+    sim = Simulation(vi_or_path, values=values, memory_budget=memory_budget, kernel=kernel, **overrides)
     return sim.run()
 
 
 class Simulation:
     def __init__(self, vi_or_path: VI | str | os.PathLike[str], *, values: dict[str, float] | None = None,
-                 memory_budget: int | None = None, **overrides: Any):
+                 memory_budget: int | None = None, kernel: str | None = None, **overrides: Any):
         vi = vi_or_path if isinstance(vi_or_path, VI) else load(Path(vi_or_path))
         self.vi = vi
         self.params = _with_overrides(vi.simulation, overrides)
@@ -94,7 +97,10 @@ class Simulation:
         self.analysis = analysis
         for name, value in (values or {}).items():
             self._assign(name, value)
-        self.model: CompiledModel = compile_model(analysis)
+        try:
+            self.model: CompiledModel = compile_model(analysis, kernel)
+        except (TapeUnsupported, ValueError) as exc:  # a model beyond the tape, an unknown kernel name
+            raise SimulationError(str(exc)) from None
         #: Things a student should know before trusting the result (an unstable step); the run goes on.
         self.warnings: list[str] = self._step_warnings()
         self._abort = threading.Event()

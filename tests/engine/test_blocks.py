@@ -8,6 +8,9 @@ from engines.blocks import block_types
 from engines.sim import simulate
 from tests.engine.build import probe, vi_of
 
+# Every test here runs under both kernels: numba's compiled one and the interpreter.
+pytestmark = pytest.mark.usefixtures("both_kernels")
+
 
 def run_single(kind, params, sources, **sim):
     """Wire `sources` (list of (id, type, params)) into one block and record its output as y."""

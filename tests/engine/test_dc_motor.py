@@ -8,6 +8,9 @@ from engines.examples.build import LOAD_TIME, LOAD_TORQUE, VAPP
 from engines.plants.dc_motor import MANUAL
 from engines.sim import simulate
 
+# Every test here runs under both kernels: numba's compiled one and the interpreter.
+pytestmark = pytest.mark.usefixtures("both_kernels")
+
 
 def test_speed_settles_at_the_analytic_steady_state():
     result = simulate(example_path("dc_motor"), final_time=0.3)

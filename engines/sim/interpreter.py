@@ -1,0 +1,363 @@
+"""The interpreter kernel: runs any model's tape (engines.sim.tape) with one compiled loop.
+
+It offers what a generated kernel module offers (`outputs`, `rates`, `derivatives`, `update`,
+`run_fixed_1` .. `run_fixed_4`, same arguments, same results), so runs, solvers and hardware
+loops cannot tell the two apart. The interpreter's source below is loaded like a generated
+kernel (engines.sim.compiler.load_kernel) so its on-disk cache is named by the hash of its source
+and of the helpers it calls: a changed helper can never keep running as stale machine code.
+"""
+from __future__ import annotations
+
+from types import ModuleType
+
+import numpy as np
+
+from engines.sim.tape import OP, OPCODES, Tape
+
+HELPERS = ("interp1", "pulse_value", "round_half_away", "engines.fuzzy.compiled:evaluate_packed")
+
+_OPCODE_CONSTANTS = "\n".join(f"{name} = {code}" for name, code in OP.items())
+
+# One instruction per pass of the loop; the most frequent opcodes are tested first.
+_INTERPRETER = '''
+@njit(cache=True, error_model="numpy")
+def execute(code, reg):
+    n = code.shape[0]
+    i = 0
+    while i < n:
+        op = code[i, 0]
+        d = code[i, 1]
+        a = code[i, 2]
+        if op == MOV:
+            reg[d] = reg[a]
+        elif op == ADD:
+            reg[d] = reg[a] + reg[code[i, 3]]
+        elif op == SUB:
+            reg[d] = reg[a] - reg[code[i, 3]]
+        elif op == MUL:
+            reg[d] = reg[a] * reg[code[i, 3]]
+        elif op == DIV:
+            reg[d] = reg[a] / reg[code[i, 3]]
+        elif op == SELECT:
+            reg[d] = reg[code[i, 3]] if reg[a] != 0.0 else reg[code[i, 4]]
+        elif op == NEG:
+            reg[d] = -reg[a]
+        elif op <= NE:
+            b = reg[code[i, 3]]
+            if op == LT:
+                flag = reg[a] < b
+            elif op == LE:
+                flag = reg[a] <= b
+            elif op == GT:
+                flag = reg[a] > b
+            elif op == GE:
+                flag = reg[a] >= b
+            elif op == EQ:
+                flag = reg[a] == b
+            else:
+                flag = reg[a] != b
+            reg[d] = 1.0 if flag else 0.0
+        elif op == MIN:
+            b = reg[code[i, 3]]
+            reg[d] = b if b < reg[a] else reg[a]
+        elif op == MAX:
+            b = reg[code[i, 3]]
+            reg[d] = b if b > reg[a] else reg[a]
+        elif op == AND:
+            reg[d] = 1.0 if (reg[a] != 0.0 and reg[code[i, 3]] != 0.0) else 0.0
+        elif op == OR:
+            reg[d] = 1.0 if (reg[a] != 0.0 or reg[code[i, 3]] != 0.0) else 0.0
+        elif op == NOT:
+            reg[d] = 1.0 if reg[a] == 0.0 else 0.0
+        elif op == JZ:
+            if reg[a] == 0.0:
+                i = d
+                continue
+        elif op == JMP:
+            i = d
+            continue
+        elif op == FIS:
+            zy = code[i, 4]
+            zw = code[i, 5]
+            evaluate_packed(reg[d:a], reg[code[i, 3]:zy], reg[zy:zw], reg[zw:code[i, 6]])
+        else:
+            reg[d] = _rare(op, reg, code, i)
+        i += 1
+
+
+@njit(cache=True, error_model="numpy")
+def _rare(op, reg, code, i):
+    """Math functions and helper calls: one call each, so the common loop above stays small."""
+    u = reg[code[i, 2]]
+    if op == SIN:
+        return math.sin(u)
+    if op == COS:
+        return math.cos(u)
+    if op == TAN:
+        return math.tan(u)
+    if op == EXP:
+        return math.exp(u)
+    if op == LOG:
+        return math.log(u)
+    if op == SQRT:
+        return math.sqrt(u)
+    if op == ABS:
+        return abs(u)
+    if op == FLOOR:
+        return np.floor(u)  # math.floor would give an int64 in numba, which overflows
+    if op == CEIL:
+        return np.ceil(u)
+    if op == ATAN:
+        return math.atan(u)
+    if op == TANH:
+        return math.tanh(u)
+    if op == ASIN:
+        return math.asin(u)
+    if op == ACOS:
+        return math.acos(u)
+    if op == SINH:
+        return math.sinh(u)
+    if op == COSH:
+        return math.cosh(u)
+    if op == LOG10:
+        return math.log10(u)
+    if op == ROUND:
+        return round_half_away(u)
+    v = reg[code[i, 3]]
+    if op == ATAN2:
+        return math.atan2(u, v)
+    if op == COPYSIGN:
+        return math.copysign(u, v)
+    if op == HYPOT:
+        return math.hypot(u, v)
+    if op == POW:
+        return u ** v
+    if op == MOD:
+        return u % v
+    if op == PULSE:
+        return pulse_value(u, v, reg[code[i, 4]], reg[code[i, 5]], reg[code[i, 6]])
+    if op == INTERP1:
+        return interp1(u, reg, code[i, 3], code[i, 4], reg[code[i, 5]])
+    return math.nan
+
+
+@njit(cache=True, error_model="numpy")
+def _stage(out_code, der_code, reg, xs, k, t, compute_outputs, x0, dx0):
+    """One Runge-Kutta stage: the rates at (t, xs) into k."""
+    nx = xs.shape[0]
+    reg[0] = t
+    for i in range(nx):
+        reg[x0 + i] = xs[i]
+    if compute_outputs:
+        execute(out_code, reg)
+    execute(der_code, reg)
+    for i in range(nx):
+        k[i] = reg[dx0 + i]
+
+
+@njit(cache=True, error_model="numpy")
+def _enter(reg, x, z, p, s0, n_signals, p0, x0, z0):
+    for i in range(p.shape[0]):
+        reg[p0 + i] = p[i]
+    for i in range(x.shape[0]):
+        reg[x0 + i] = x[i]
+    for i in range(z.shape[0]):
+        reg[z0 + i] = z[i]
+    for i in range(n_signals):
+        reg[s0 + i] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def _leave(reg, z, z0):
+    for i in range(z.shape[0]):
+        z[i] = reg[z0 + i]
+
+
+@njit(cache=True, error_model="numpy")
+def run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check,
+              out_code, der_code, upd_code, reg, regions, rec):
+    """The generated kernels' run_fixed_<order>, with the model's code run from its tape."""
+    s0, n_signals, p0, x0, dx0, z0 = regions[0], regions[1], regions[2], regions[3], regions[4], regions[5]
+    nx = x.shape[0]
+    ka = np.empty(nx)
+    kb = np.empty(nx)
+    kc = np.empty(nx)
+    kd = np.empty(nx)
+    xt = np.empty(nx)
+    nb = bps.shape[0]
+    n_out = rec.shape[0]
+    has_update = upd_code.shape[0] > 0
+    eps = 1e-9 * h
+    _enter(reg, x, z, p, s0, n_signals, p0, x0, z0)
+    reg[2] = h
+    jb = 0
+    n_rec = 0
+    countdown = k0 % every
+    if countdown:
+        countdown = every - countdown
+    for k in range(k0, k1_end):
+        tk = t0 + k * h
+        tm = tk
+        while jb < nb and bps[jb] <= tk + eps:
+            if bps[jb] > tm:
+                tm = bps[jb]
+            jb += 1
+        reg[0] = tk
+        reg[1] = tm
+        for i in range(nx):
+            reg[x0 + i] = x[i]
+        execute(out_code, reg)
+        if countdown == 0:
+            countdown = every
+            out_t[n_rec] = tk
+            finite = True
+            for j in range(n_out):
+                v = reg[rec[j]]
+                out_y[n_rec, j] = v
+                if not math.isfinite(v):
+                    finite = False
+            if check and not finite:
+                _leave(reg, z, z0)
+                return k, n_rec + 1, 1
+            n_rec += 1
+        countdown -= 1
+        if k == n_total:
+            _leave(reg, z, z0)
+            return k + 1, n_rec, 0
+        if has_update:
+            reg[0] = tk
+            execute(upd_code, reg)
+            for i in range(nx):
+                x[i] = reg[x0 + i]
+        fresh = not has_update
+        t_end = t0 + (k + 1) * h
+        ta = tk
+        while True:
+            split = jb < nb and bps[jb] < t_end - eps
+            tb = bps[jb] if split else t_end
+            hh = tb - ta
+            _stage(out_code, der_code, reg, x, ka, ta, not fresh, x0, dx0)
+            if order == 1:
+                for i in range(nx):
+                    x[i] = x[i] + hh * ka[i]
+            elif order == 2:
+                for i in range(nx):
+                    xt[i] = x[i] + hh * ka[i]
+                _stage(out_code, der_code, reg, xt, kb, ta + hh, True, x0, dx0)
+                for i in range(nx):
+                    x[i] = x[i] + 0.5 * hh * (ka[i] + kb[i])
+            elif order == 3:
+                for i in range(nx):
+                    xt[i] = x[i] + 0.5 * hh * ka[i]
+                _stage(out_code, der_code, reg, xt, kb, ta + 0.5 * hh, True, x0, dx0)
+                for i in range(nx):
+                    xt[i] = x[i] - hh * ka[i] + 2.0 * hh * kb[i]
+                _stage(out_code, der_code, reg, xt, kc, ta + hh, True, x0, dx0)
+                for i in range(nx):
+                    x[i] = x[i] + hh * (ka[i] + 4.0 * kb[i] + kc[i]) / 6.0
+            else:
+                for i in range(nx):
+                    xt[i] = x[i] + 0.5 * hh * ka[i]
+                _stage(out_code, der_code, reg, xt, kb, ta + 0.5 * hh, True, x0, dx0)
+                for i in range(nx):
+                    xt[i] = x[i] + 0.5 * hh * kb[i]
+                _stage(out_code, der_code, reg, xt, kc, ta + 0.5 * hh, True, x0, dx0)
+                for i in range(nx):
+                    xt[i] = x[i] + hh * kc[i]
+                _stage(out_code, der_code, reg, xt, kd, ta + hh, True, x0, dx0)
+                for i in range(nx):
+                    x[i] = x[i] + hh * (ka[i] + 2.0 * kb[i] + 2.0 * kc[i] + kd[i]) / 6.0
+            if not split:
+                break
+            jb += 1
+            ta = tb
+            reg[1] = tb
+            fresh = False
+        if check:
+            for i in range(nx):
+                if not math.isfinite(x[i]):
+                    _leave(reg, z, z0)
+                    return k + 1, n_rec, 1
+                if abs(x[i]) > 1e12:
+                    _leave(reg, z, z0)
+                    return k + 1, n_rec, 2
+    _leave(reg, z, z0)
+    return k1_end, n_rec, 0
+
+
+@njit(cache=True, error_model="numpy")
+def evaluate(codes, t, tm, h, x, z, p, s, dx, reg, regions):
+    """Run the programs in `codes` in turn at (t, x): the signals start from s and end in s; dx
+    receives the rates and x any state an update sets (a held integrator)."""
+    s0, n_signals, p0, x0, dx0, z0 = regions[0], regions[1], regions[2], regions[3], regions[4], regions[5]
+    _enter(reg, x, z, p, s0, 0, p0, x0, z0)
+    for i in range(n_signals):
+        reg[s0 + i] = s[i]
+    reg[0] = t
+    reg[1] = tm
+    reg[2] = h
+    for code in codes:
+        execute(code, reg)
+    for i in range(n_signals):
+        s[i] = reg[s0 + i]
+    for i in range(dx.shape[0]):
+        dx[i] = reg[dx0 + i]
+    for i in range(x.shape[0]):
+        x[i] = reg[x0 + i]
+    _leave(reg, z, z0)
+'''
+
+
+def interpreter_source() -> str:
+    """The interpreter module's source, with the helpers' hashes in its import lines."""
+    from engines.sim.compiler import CODEGEN_VERSION, _helper_imports
+
+    return (f"# LabPanel tape interpreter (codegen {CODEGEN_VERSION}, opcodes {len(OPCODES)}); do not edit.\n"
+            "import math\n\nimport numpy as np\nfrom numba import njit\n\n"
+            + _helper_imports(set(HELPERS)) + "\n" + _OPCODE_CONSTANTS + "\n\n" + _INTERPRETER)
+
+
+def load_interpreter() -> ModuleType:
+    from engines.sim.compiler import load_kernel
+
+    return load_kernel(interpreter_source())[1]
+
+
+class TapeKernel:
+    """A model's tape bound to the interpreter, with a generated kernel module's functions."""
+
+    def __init__(self, tape: Tape, record_slots: list[int]):
+        self.tape = tape
+        self.vm = load_interpreter()
+        regs = tape.registers
+        self.regions = np.array([regs.s0, regs.n_signals, regs.p0, regs.x0, regs.dx0, regs.z0], dtype=np.int64)
+        self.record_registers = np.array([regs.s0 + slot for slot in record_slots], dtype=np.int64)
+        self._reg = regs.initial()
+        self._no_dx = np.zeros(regs.n_states)
+        self._no_code = np.zeros((0, tape.outputs.shape[1]), dtype=np.int64)
+        for order in (1, 2, 3, 4):
+            setattr(self, f"run_fixed_{order}", self._fixed(order))
+
+    def _fixed(self, order: int):
+        def run_fixed(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check):
+            t = self.tape
+            return self.vm.run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check,
+                                     t.outputs, t.derivatives, t.update, self._reg, self.regions,
+                                     self.record_registers)
+        run_fixed.__name__ = f"run_fixed_{order}"
+        return run_fixed
+
+    def _evaluate(self, codes, t, tm, h, x, z, p, s, dx) -> None:
+        self.vm.evaluate(codes, t, tm, h, x, z, p, s, dx, self._reg, self.regions)
+
+    def outputs(self, t, tm, x, z, p, s) -> None:
+        self._evaluate((self.tape.outputs,), t, tm, 0.0, x.copy(), z, p, s, self._no_dx)
+
+    def rates(self, t, tm, x, z, p, s, dx) -> None:
+        self._evaluate((self.tape.derivatives,), t, tm, 0.0, x.copy(), z, p, s, dx)
+
+    def derivatives(self, t, tm, x, z, p, s, dx) -> None:
+        self._evaluate((self.tape.outputs, self.tape.derivatives), t, tm, 0.0, x.copy(), z, p, s, dx)
+
+    def update(self, t, h, x, z, p, s) -> None:
+        self._evaluate((self.tape.update,), t, 0.0, h, x, z, p, s, self._no_dx.copy())
