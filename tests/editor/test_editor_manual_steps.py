@@ -63,10 +63,13 @@ def test_steps_4_to_9(qtbot, student, tmp_path, monkeypatch):
     assert validate(elec.vi) == []
     student.box_select(ed, (40, 40), (1000, 400))  # drag a box around everything in the loop
     assert len(ed.selected_blocks()) == len(elec.vi.diagram.blocks)
-    ed.subsystem_action.trigger()  # Edit > Create Simulation Subsystem
+    # Edit > Create Simulation Subsystem; the student names the subsystem VI in the save dialog
+    ed.choose_subsystem_path = lambda proposed: str(proposed.with_name("electrical subsystem"))
+    ed.subsystem_action.trigger()
     [sub_block] = elec.vi.diagram.blocks
     electrical_file = elec.vi.folder / sub_block.params["path"]
     assert electrical_file.is_file() and not Path(sub_block.params["path"]).is_absolute()
+    assert electrical_file.name == "electrical subsystem.lpvi"
 
     # Step 7: the mechanical subsystem, dω/dt = (Kt·i - B·ω)/J
     mech = open_new(qtbot, tmp_path / "mechanical.lpvi")
@@ -79,6 +82,7 @@ def test_steps_4_to_9(qtbot, student, tmp_path, monkeypatch):
         (x, p), (y, q) = a.split(".", 1), b.split(".", 1)
         student.wire(ed, f"{ids[x]}.{p}", f"{ids[y]}.{q}")
     student.box_select(ed, (40, 40), (1000, 400))
+    ed.choose_subsystem_path = lambda proposed: str(proposed.with_name("mechanical subsystem.lpvi"))
     ed.subsystem_action.trigger()
     mechanical_file = mech.vi.folder / mech.vi.diagram.blocks[0].params["path"]
 

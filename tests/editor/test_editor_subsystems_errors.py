@@ -34,6 +34,7 @@ def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_pa
     # the products, the sum and the division: wires cross the selection's boundary both ways
     student.box_select(ed, (225, 76), (770, 380))  # starts clear of the Vapp wire (y 83): a press on it would drag it
     assert sorted(ed.selected_blocks()) == ["Kemf_w", "R_i", "over_L", "sum"]
+    ed.choose_subsystem_path = str  # the save dialog's proposal, accepted
     ed.subsystem_action.trigger()
     sub = next(b for b in ed.vi.diagram.blocks if b.type == "Subsystem")
     assert ed.scene.blocks[sub.id].inputs == ["Kemf", "Theta dot", "R", "∫ di/dt", "Vapp", "L"]
@@ -49,6 +50,7 @@ def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_pa
     inner.resize(1400, 900)
     inner.show()
     inner.select([b.id for b in inner.vi.diagram.blocks if b.type == "Multiplication" and b.id != "over_L"])
+    inner.choose_subsystem_path = str
     inner.subsystem_action.trigger()
     save(inner.vi, inner.vi.path)
     assert np.array_equal(simulate(ed.vi).signals["i"], before.signals["i"])

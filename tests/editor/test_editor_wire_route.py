@@ -146,7 +146,8 @@ def test_a_click_on_a_wire_only_selects_it_and_a_dangling_wire_says_why(editor, 
     student.drag(editor, student.terminal(editor, g, "out"), student.viewport_point(editor, QPointF(700, 420)))
     loose = drawn(editor, 1)
     before = dumps(editor.vi)
-    k = max(range(len(loose) - 1), key=lambda j: abs(loose[j + 1][0] - loose[j][0]) + abs(loose[j + 1][1] - loose[j][1]))
+    lengths = [abs(b[0] - a[0]) + abs(b[1] - a[1]) for a, b in zip(loose, loose[1:])]
+    k = lengths.index(max(lengths))  # take hold of its longest segment
     grab = middle(loose[k], loose[k + 1])
     student.drag(editor, student.viewport_point(editor, grab), student.viewport_point(editor, grab + QPointF(30, 30)))
     assert dumps(editor.vi) == before and drawn(editor, 1) == loose

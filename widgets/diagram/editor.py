@@ -326,6 +326,7 @@ class DiagramEditor(QWidget):
         # Hooks a test (or the app) may replace: they would otherwise open file dialogs.
         self.choose_file: Callable[[], str | None] = self._choose_file
         self.choose_save_path: Callable[[], str | None] = self._choose_save_path
+        self.choose_subsystem_path: Callable[[Path], str | None] = self._choose_subsystem_path
         self.dialog_hook: Callable[[BlockParamsDialog], None] | None = None
         splitter = QSplitter()
         splitter.addWidget(self.palette)
@@ -657,7 +658,8 @@ class DiagramEditor(QWidget):
 
     # -- subsystems ---------------------------------------------------------------------------------------------
     def create_subsystem(self) -> str | None:
-        """Edit > Create Simulation Subsystem: the selection becomes a subsystem saved beside this VI."""
+        """Edit > Create Simulation Subsystem: the selection becomes a subsystem saved as its own VI, under
+        the name the student gives (a free name beside this VI is proposed); an existing VI is never replaced."""
         blocks = self.selected_blocks()
         if not blocks:
             self.say("Select the blocks for the subsystem first: drag a box around them.")
@@ -668,17 +670,19 @@ class DiagramEditor(QWidget):
                 self.say("Save the VI first: the subsystem is saved beside it.")
                 return None
             save(self.vi, Path(chosen).with_suffix(".lpvi"))
-        path = edit.subsystem_path_for(self.vi)
+        path = self._subsystem_file()
+        if path is None:
+            return None
         made: list[str] = []
 
         def change(vi: VI) -> None:
-            result = edit.create_subsystem(vi, blocks, path, name=f"{vi.name} subsystem")
-            made.append(result.block.id)
+            made.append(edit.create_subsystem(vi, blocks, path, name=path.stem).block.id)
 
         try:
             ok = self.apply("Create Simulation Subsystem", change)
         except OSError as exc:
-            self.say(f"Could not save the subsystem at {path}: {exc.strerror or exc}.")
+            self.say(f"Could not save the subsystem at {path}: {exc.strerror or exc}; "
+                     "choose a folder you can write to.")
             return None
         if ok:
             self.select(made)
@@ -686,9 +690,32 @@ class DiagramEditor(QWidget):
             return made[0]
         return None
 
+    def _subsystem_file(self) -> Path | None:
+        """Ask where to save the new subsystem; None (having said why) on Cancel or a name already taken."""
+        proposed = edit.subsystem_path_for(self.vi)
+        chosen = self.choose_subsystem_path(proposed)
+        if not chosen:
+            self.say("Create Simulation Subsystem cancelled; nothing changed.")
+            return None
+        path = Path(chosen)
+        if path.suffix.lower() != ".lpvi":
+            path = path.with_name(path.name + ".lpvi")
+        if path.exists():
+            self.say(f"{path.name} exists already and a subsystem never replaces another VI; choose a new name "
+                     f"such as {proposed.name}.")
+            return None
+        return path
+
     # -- file dialogs (replaceable) --------------------------------------------------------------------------------
     def _choose_file(self) -> str | None:
         path, _ = QFileDialog.getOpenFileName(self, "Select a VI", str(self.vi.folder), "LabPanel VI (*.lpvi)")
+        return path or None
+
+    def _choose_subsystem_path(self, proposed: Path) -> str | None:
+        # No overwrite question from Qt: an existing file is refused (with a message), never replaced.
+        path, _ = QFileDialog.getSaveFileName(self, "Save the Simulation Subsystem as", str(proposed),
+                                              "LabPanel VI (*.lpvi)",
+                                              options=QFileDialog.Option.DontConfirmOverwrite)
         return path or None
 
     def _choose_save_path(self) -> str | None:
