@@ -143,3 +143,15 @@ def test_help_says_no_command_opens_the_launcher(capsys):
         main(["--help"])
     text = " ".join(capsys.readouterr().out.split())
     assert "with no command to open the launcher" in text and "With no COMMAND, labpanel opens the launcher" in text
+
+
+def test_run_interpreted_writes_the_same_samples_and_a_bad_kernel_is_refused(tmp_path, capsys):
+    compiled, interpreted = tmp_path / "c.csv", tmp_path / "i.csv"
+    assert run(["run", "dc_motor_pid", "--kernel", "compiled", "--out", str(compiled)], capsys)[0] == 0
+    assert run(["run", "dc_motor_pid", "--kernel", "interpreted", "--out", str(interpreted)], capsys)[0] == 0
+    assert compiled.read_text() == interpreted.read_text()
+    with pytest.raises(SystemExit) as exit_:
+        main(["run", "dc_motor", "--kernel", "fastest", "--out", str(tmp_path / "x.csv")])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "invalid choice: 'fastest'" in err and "Traceback" not in err
+    assert not (tmp_path / "x.csv").exists()
