@@ -173,7 +173,7 @@ class TuningPanel(QWidget):
     def __init__(self, vi: VI, parent: QWidget | None = None):
         super().__init__(parent)
         self.setObjectName("PID Tuning")
-        self.setMinimumWidth(430)  # the scales' numbers and the metrics table's two columns fit
+        self.setMinimumWidth(320)  # the slides' scales and the metrics table's columns fit
         self.vi = vi
         self.sliders: dict[str, SliderControl] = {}
         layout = QVBoxLayout(self)
@@ -254,6 +254,8 @@ class Tuning:
         self.dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetClosable |
                               QDockWidget.DockWidgetFeature.DockWidgetMovable)
         window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
+        # A third of a 1000-pixel window at most: the charts keep the rest.
+        window.resizeDocks([self.dock], [340], Qt.Orientation.Horizontal)
         self.worker: TuneWorker | None = None
         self.ghosts: dict[str, Any] = {}  # block id -> the chart showing a faded response
         self.last: TuneRun | None = None

@@ -46,9 +46,12 @@ class VIController(QObject):
     closed = Signal()
     modifiedChanged = Signal(bool)
 
-    def __init__(self, vi: VI, parent: QObject | None = None):
+    def __init__(self, vi: VI, parent: QObject | None = None, remember_layout: bool = True):
+        """`remember_layout`: put the windows where they were last closed, and remember them on
+        close (off for the screenshot command, whose pictures must not depend on a student's layout)."""
         super().__init__(parent)
         self.vi = vi
+        self.remember_layout = remember_layout
         self.modified = False
         self.thread: RunThread | None = None
         self.continuous = False
@@ -60,9 +63,10 @@ class VIController(QObject):
         self.panel_window = FrontPanelWindow(self)
         self.diagram_window = BlockDiagramWindow(self)
         self.tuning = attach_tuning(self)  # the PID Tuning dock, for a VI with Kp, Ki, Kd
-        from app.settings import restore_layout
+        if remember_layout:
+            from app.settings import restore_layout
 
-        restore_layout(self)  # where its windows were when it was last closed
+            restore_layout(self)  # where its windows were when it was last closed
         self.recheck()
         self._update_titles()
 
@@ -518,9 +522,10 @@ class VIController(QObject):
             thread.wait(ABORT_WAIT_MS)
         if self.error_list is not None:
             self.error_list.close()
-        from app.settings import save_layout
+        if self.remember_layout:
+            from app.settings import save_layout
 
-        save_layout(self)
+            save_layout(self)
         if getattr(self, "_context_help", None) is not None:
             self._context_help.close()
         if self.tuning is not None:

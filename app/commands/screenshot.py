@@ -71,7 +71,7 @@ def render_vi(vi, view: str = "panel", run: bool = False, size: tuple[int, int] 
     from app.vi_window import VIController
 
     application()
-    controller = VIController(vi)
+    controller = VIController(vi, remember_layout=False)
     try:
         if run:
             if controller.broken:

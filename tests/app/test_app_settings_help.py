@@ -26,6 +26,28 @@ def test_layout_is_remembered_across_close_and_reopen(qtbot, open_vi, private_se
     assert not again.tuning.dock.isVisible()
 
 
+def test_a_screenshot_neither_reads_nor_changes_the_remembered_layout(qtbot, open_vi, private_settings,
+                                                                      monkeypatch):
+    import app.settings
+    from app.commands.screenshot import render_vi
+    from app.settings import settings
+    from engines.diagram import load
+
+    controller = open_vi(PID)
+    controller.tuning.dock.hide()
+    controller.close()
+    remembered = {key: settings().value(key) for key in settings().allKeys()}
+    assert remembered
+
+    def must_not_restore(_controller):
+        raise AssertionError("a screenshot must show the window as it first opens")
+
+    monkeypatch.setattr(app.settings, "restore_layout", must_not_restore)
+    image = render_vi(load(PID), size=(1000, 760))
+    assert image.width() == 1000
+    assert {key: settings().value(key) for key in settings().allKeys()} == remembered
+
+
 def test_ctrl_h_shows_the_hovered_control_and_selected_block(qtbot, open_vi):
     controller = open_vi(PID)
     window = controller.panel_window

@@ -181,6 +181,22 @@ def test_slider_keys_move_and_digital_display_follows(qtbot, orientation: str) -
     assert slider.value() == 10.0
 
 
+@pytest.mark.parametrize("maximum", [0.001, 10.0, 123456.0])
+def test_slide_scale_numbers_never_overprint_and_keep_both_ends(qtbot, maximum: float) -> None:
+    slider = SliderControl("Kd", 0.0, "s", minimum=0.0, maximum=maximum, increment=maximum / 1000,
+                           orientation="horizontal")
+    qtbot.addWidget(slider)
+    slider.resize(230, 90)
+    slider.show()
+    qtbot.waitExposed(slider)
+    scale = next(w for w in slider.findChildren(QWidget) if hasattr(w, "horizontal_labels"))
+    labels = scale.horizontal_labels()
+    texts = [text for _, _, text in labels]
+    assert texts[0] == "0" and float(texts[-1]) == maximum
+    for (x0, w0, _), (x1, _, _) in zip(labels, labels[1:]):
+        assert x0 + w0 + 6 <= x1, texts  # a gap between every two numbers
+
+
 def test_slider_digital_display_typing_moves_the_slide_and_coerces(qtbot) -> None:
     slider = SliderControl("Load", 0.0, "N·m", minimum=0.0, maximum=0.05, increment=0.001)
     qtbot.addWidget(slider)

@@ -144,23 +144,36 @@ class _SliderScale(QWidget):
         origin = slider.mapTo(self.parentWidget(), QPoint(0, 0)) - self.mapTo(self.parentWidget(), QPoint(0, 0))
         return along + (origin.x() if horizontal else origin.y())
 
+    def horizontal_labels(self, gap: int = 6) -> list[tuple[int, int, str]]:
+        """(x, width, text) of the numbers drawn under a horizontal slide: both ends always, and the
+        inner numbers that fit between them without touching a neighbour (never overprinted)."""
+        metrics = self.fontMetrics()
+        placed = []
+        for value in self._owner.scale_values():
+            text = format_number(value)
+            width = metrics.horizontalAdvance(text)
+            centre = self._handle_centre(self._owner._position(value))
+            placed.append((min(max(centre - width // 2, 0), self.width() - width), width, text))
+        if len(placed) < 2:
+            return placed
+        first, last = placed[0], placed[-1]
+        kept = [first]
+        for x, width, text in placed[1:-1]:
+            if x >= kept[-1][0] + kept[-1][1] + gap and x + width + gap <= last[0]:
+                kept.append((x, width, text))
+        return kept + [last]
+
     def paintEvent(self, event: QPaintEvent) -> None:
         painter = QPainter(self)
         metrics = self.fontMetrics()
         horizontal = self._slider.orientation() == Qt.Orientation.Horizontal
-        last_end = -10**6
-        for value in self._owner.scale_values():
-            text = format_number(value)
-            centre = self._handle_centre(self._owner._position(value))
-            width = metrics.horizontalAdvance(text)
-            if horizontal:
-                x = min(max(centre - width // 2, 0), self.width() - width)
-                if x < last_end + 6 and value != self._owner.maximum():
-                    continue  # no room: skip an inner number rather than overprint it
-                last_end = x + width
+        if horizontal:
+            for x, width, text in self.horizontal_labels():
                 painter.drawText(QRect(x, 0, width, self.height()), Qt.AlignmentFlag.AlignCenter, text)
-            else:
-                y = centre - metrics.height() // 2
+        else:
+            for value in self._owner.scale_values():
+                text = format_number(value)
+                y = self._handle_centre(self._owner._position(value)) - metrics.height() // 2
                 painter.drawText(QRect(0, y, self.width() - 2, metrics.height()), Qt.AlignmentFlag.AlignRight, text)
         painter.end()
 
