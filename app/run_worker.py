@@ -8,7 +8,10 @@
     thread.abort()                      # honoured between chunks (and right after compiling)
 
 Compiling (numba, 1-2 s the first time) happens on this thread too, so the window never freezes.
-Signals emitted here are queued to the GUI thread, which owns the charts.
+Signals emitted here are queued to the GUI thread, which owns the charts. A simulation that runs
+faster than the charts can draw (final time Inf, not synchronised to a timing source) never piles
+chunks up in that queue: while the GUI has not taken the last chunk, the next ones are merged
+into it, keeping only as many samples as the longest chart history can show.
 """
 from __future__ import annotations
 
@@ -17,7 +20,8 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from PySide6.QtCore import QThread, Signal
+import numpy as np
+from PySide6.QtCore import QThread, Qt, Signal
 
 from engines.diagram import VI, DiagramError
 
@@ -37,6 +41,7 @@ class RunThread(QThread):
     finishedRun = Signal(object)  # RunOutcome
     valueRefused = Signal(str)  # a live value change the model could not take, and why
     hardwareWarning = Signal(str)  # a device problem (overrange, stale link) or an unstable step; the run goes on
+    _posted = Signal()  # a chunk waits in the mailbox (worker -> GUI thread)
 
     def __init__(self, vi: VI, values: dict[str, float] | None = None, parent=None, **overrides: Any):
         super().__init__(parent)
@@ -51,6 +56,11 @@ class RunThread(QThread):
         self._pending: dict[str, float] = {}
         self.abort_requested_at: float | None = None
         self.outcome: RunOutcome | None = None
+        self.keep_samples = chart_history(vi)
+        self._mailbox = None  # the chunk the GUI has not taken yet
+        self._mailbox_lock = threading.Lock()
+        # This QThread object lives in the GUI thread, so the queued slot runs there.
+        self._posted.connect(self._deliver, Qt.ConnectionType.QueuedConnection)
 
     # -- from the GUI thread --------------------------------------------------------------
     def set_value(self, name: str, value: float) -> None:
@@ -117,7 +127,7 @@ class RunThread(QThread):
         try:
             for chunk in (loop.chunks() if loop else sim.chunks()):
                 samples += len(chunk.t)
-                self.chunkReady.emit(chunk)
+                self._post(chunk)
                 self._apply_pending(sim)
                 while not self._running.wait(0.01):  # paused: wait between chunks
                     pass
@@ -137,6 +147,20 @@ class RunThread(QThread):
             return RunOutcome("aborted", "aborted", samples=samples)
         return RunOutcome("done", "", samples=samples)
 
+    def _post(self, chunk) -> None:
+        """Hand a chunk to the GUI thread, merged into the one still waiting there if any."""
+        with self._mailbox_lock:
+            waiting = self._mailbox
+            self._mailbox = chunk if waiting is None else merge_chunks(waiting, chunk, self.keep_samples)
+        if waiting is None:
+            self._posted.emit()
+
+    def _deliver(self) -> None:
+        with self._mailbox_lock:
+            chunk, self._mailbox = self._mailbox, None
+        if chunk is not None:
+            self.chunkReady.emit(chunk)
+
     def _apply_pending(self, sim) -> None:
         from engines.sim.run import SimulationError
 
@@ -147,3 +171,18 @@ class RunThread(QThread):
                 sim.set(name, value)
             except SimulationError as exc:
                 self.valueRefused.emit(str(exc))
+
+
+def chart_history(vi: VI, fallback: int = 100_000) -> int:
+    """The longest chart history of the VI's front panel: more samples than this are never shown."""
+    lengths = [int(b.params.get("history_length", 1024)) for b in vi.diagram.blocks if b.type == "Chart"]
+    return max(lengths) if lengths else fallback
+
+
+def merge_chunks(first, second, keep: int):
+    """One chunk of both, in time order, cut to its last `keep` samples."""
+    from engines.sim.run import Chunk
+
+    t = np.concatenate([first.t, second.t])[-keep:]
+    values = np.concatenate([first.values, second.values])[-keep:]
+    return Chunk(t, values, second.names)

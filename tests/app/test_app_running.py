@@ -111,3 +111,31 @@ def test_a_diverging_run_keeps_its_charts_and_says_why(qtbot, open_vi, vi_copy) 
     assert panel.message_offset() == 0 and not message.isVisible()
     t, ys = controller.panel_window.panel.charts["i_chart"].data()
     assert t.size > 10 and np.all(np.isfinite(ys)), "what ran before the divergence stays charted"
+
+
+def test_a_run_faster_than_the_charts_never_queues_more_than_the_chart_history(qtbot) -> None:
+    # Final time Inf, not synchronised: the simulation outruns any drawing. While the GUI thread is
+    # busy, chunks merge into the one waiting, cut to the longest chart history (50,000 here).
+    from app.run_worker import RunThread
+    from engines.diagram import load
+    from engines.examples import example_path
+
+    vi = load(example_path("dc_motor"))
+    thread = RunThread(vi, final_time=math.inf, synchronize_to_timing_source=False)
+    delivered = []
+    thread.chunkReady.connect(delivered.append)
+    thread.start()
+    try:
+        deadline = time.perf_counter() + 60
+        while thread._mailbox is None and time.perf_counter() < deadline:
+            time.sleep(0.01)  # compiling; the GUI thread takes no events meanwhile
+        time.sleep(0.5)  # about 20 chunks of 25 ms, none taken
+        qtbot.wait(1)  # the GUI thread takes what waits: one merged chunk (and any posted since)
+        assert 1 <= len(delivered) <= 3
+        # Far more than 50,000 samples were simulated; the first delivery holds the last 50,000.
+        assert thread.keep_samples == 50_000 and len(delivered[0].t) == 50_000
+        assert np.all(np.diff(delivered[0].t) > 0)  # in time order, no gap inside
+        assert np.allclose(np.diff(delivered[0].t), 1e-5)
+    finally:
+        thread.abort()
+        thread.wait(5000)
