@@ -602,7 +602,9 @@ class BlockDiagramWindow(QMainWindow):
         # The undo stack moves after a pushed command's first redo, so the dirty marker follows the stack.
         self.editor.undo_stack.indexChanged.connect(self._undo_moved)
         self.editor.openSubsystemRequested.connect(controller.open_subsystem)
-        self.editor.message.connect(lambda text: self.statusBar().showMessage(text, 8000))
+        # The window's status bar says what the editor says (its own label is for a bare editor).
+        self.editor.status.hide()
+        self.editor.message.connect(lambda text: self.statusBar().showMessage(text))
         controller.modifiedChanged.connect(lambda modified: None if modified else self.editor.undo_stack.setClean())
         self.setCentralWidget(self.editor)
         controller.fill_window(self)
@@ -611,8 +613,9 @@ class BlockDiagramWindow(QMainWindow):
         for action in self.editor.edit_actions():
             edit_menu.addSeparator() if action is None else edit_menu.addAction(action)
         self.menuBar().insertMenu(self.menuBar().actions()[1], edit_menu)
-        self.statusBar().showMessage("Click a palette entry, then the diagram, to place a block; drag from a "
-                                     "terminal to a terminal to wire; middle-drag pans, Ctrl+wheel zooms.")
+        self.statusBar().showMessage("Drag a palette entry onto the diagram (or click it, then the diagram) to "
+                                     "place a block; drag from a terminal to a terminal to wire; middle-drag pans, "
+                                     "Ctrl+wheel zooms.")
         rect = self.scene.sceneRect()
         self.resize(int(min(rect.right() + 40, 1400)), int(min(rect.bottom() + 130, 1000)))
         # A FieldPoint I/O point dragged from the configuration explorer becomes a block here.
