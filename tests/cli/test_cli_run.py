@@ -155,3 +155,17 @@ def test_run_interpreted_writes_the_same_samples_and_a_bad_kernel_is_refused(tmp
     err = capsys.readouterr().err
     assert exit_.value.code == 2 and "invalid choice: 'fastest'" in err and "Traceback" not in err
     assert not (tmp_path / "x.csv").exists()
+
+
+def test_precompile_fills_the_kernel_cache_for_every_example(capsys):
+    from engines.diagram import analyse, load
+    from engines.examples import examples
+    from engines.sim.compiler import cache_dir, compile_model
+
+    code, stdout, err = run(["precompile"], capsys)
+    assert code == 0 and err == "" and stdout.rstrip().splitlines()[-1].startswith("done in")
+    assert "the interpreter" in stdout
+    for example in examples():
+        assert f"  {example.name}: " in stdout
+    key = compile_model(analyse(load(example_path("dc_motor"))), "compiled").key
+    assert list((cache_dir() / "__pycache__").glob(f"lpk_{key}.run_fixed_1-*.nbi"))

@@ -1,0 +1,25 @@
+"""`labpanel precompile`: compile the interpreter and the examples' kernels into the disk cache now."""
+from __future__ import annotations
+
+import argparse
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("precompile", help="compile the built-in examples' kernels now, so their first run starts at once",
+                       description="Compile the interpreter and each built-in example's kernel into the kernel "
+                                   "cache (~/.cache/labpanel/kernels or $LABPANEL_CACHE_DIR). `make run` and "
+                                   "`make test` do this once when they set up the environment.")
+    p.set_defaults(func=precompile_command)
+
+
+def precompile_command(args: argparse.Namespace) -> int:
+    from engines.sim.compiler import cache_dir
+    from engines.sim.precompile import precompile
+
+    def report(what: str, seconds: float) -> None:
+        print(f"  {what}: {seconds:.1f} s", flush=True)
+
+    print(f"compiling into {cache_dir()}:", flush=True)
+    total = precompile(report)
+    print(f"done in {total:.1f} s")
+    return 0

@@ -1,0 +1,42 @@
+"""Compile ahead of time what a student will run first: the interpreter and the kernels of the
+built-in examples, into the disk cache, so their first Run starts at once.
+
+`make run` and `make test` do this once when they set up the environment (`labpanel precompile`).
+"""
+from __future__ import annotations
+
+import time
+from typing import Callable, Iterable
+
+from engines.diagram import VI, load
+from engines.examples import examples
+
+
+def _short_run(vi: VI, **settings) -> None:
+    from engines.sim.run import Simulation
+
+    step = vi.simulation.step_size
+    Simulation(vi, final_time=vi.simulation.initial_time + 2 * step, **settings).run()
+
+
+def precompile(report: Callable[[str, float], None] = lambda name, seconds: None,
+               names: Iterable[str] | None = None) -> float:
+    """Compile the interpreter (fixed and variable step) and each example's kernel for its own
+    solver; `report(what, seconds)` after each. Returns the total seconds."""
+    from engines.sim.run import SimulationError
+
+    total = time.perf_counter()
+    chosen = [e for e in examples() if names is None or e.name in names]
+    started = time.perf_counter()
+    motor = load(chosen[0].path if chosen else examples()[0].path)
+    _short_run(motor, kernel="interpreted")
+    _short_run(motor, kernel="interpreted", solver="Runge-Kutta 45")
+    report("the interpreter (any model's tape)", time.perf_counter() - started)
+    for example in chosen:
+        started = time.perf_counter()
+        try:
+            _short_run(load(example.path), kernel="compiled")
+        except SimulationError:
+            continue  # a subsystem VI that only runs inside its parent
+        report(example.name, time.perf_counter() - started)
+    return time.perf_counter() - total
