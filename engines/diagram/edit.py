@@ -35,11 +35,12 @@ class EditError(ValueError):
 
 # -- snapshots (for undo) -----------------------------------------------------------------------------
 def snapshot(vi: VI) -> dict[str, Any]:
-    """The editable state of a VI (diagram and panel) as plain data."""
+    """The editable state of a VI (diagram, panel and Simulation Loop settings) as plain data."""
     from engines.diagram.vifile import to_json
 
     data = to_json(vi)
-    return copy.deepcopy({"diagram": data["diagram"], "panel": data["panel"], "name": vi.name})
+    return copy.deepcopy({"diagram": data["diagram"], "panel": data["panel"], "simulation": data["simulation"],
+                          "name": vi.name})
 
 
 def restore(vi: VI, state: dict[str, Any]) -> None:
@@ -47,12 +48,14 @@ def restore(vi: VI, state: dict[str, Any]) -> None:
     from engines.diagram.vifile import from_json, FORMAT, VERSION
 
     other = from_json({"format": FORMAT, "version": VERSION, "name": state["name"],
-                       "diagram": copy.deepcopy(state["diagram"]), "panel": copy.deepcopy(state["panel"])})
+                       "diagram": copy.deepcopy(state["diagram"]), "panel": copy.deepcopy(state["panel"]),
+                       "simulation": copy.deepcopy(state["simulation"])})
     vi.diagram.blocks[:] = other.diagram.blocks
     vi.diagram.wires[:] = other.diagram.wires
     vi.diagram.loop_bounds = other.diagram.loop_bounds
     vi.panel.items[:] = other.panel.items
     vi.panel.size = other.panel.size
+    vi.simulation = other.simulation
 
 
 # -- ports ---------------------------------------------------------------------------------------------
