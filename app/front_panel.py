@@ -34,7 +34,7 @@ def _finite_range(params: dict) -> tuple[float, float]:
 
 
 def make_control(block: Block) -> QWidget:
-    params = get_block_type("Control").resolved(block.params)
+    params = get_block_type("Control").safe_params(block.params)
     style = params["style"]
     increment = float(params["increment"]) or 1.0
     if style in ("slider", "knob"):
@@ -48,9 +48,35 @@ def make_control(block: Block) -> QWidget:
 
 
 def make_chart(block: Block) -> WaveformChart:
-    params = get_block_type("Chart").resolved(block.params)
+    params = get_block_type("Chart").safe_params(block.params)
     config = {key: value for key, value in params.items() if key in CHART_DEFAULTS}
     return WaveformChart(label=block.name, **config)
+
+
+def parameter_problem(block: Block) -> str | None:
+    """What is wrong with a terminal block's parameters and how to fix it (as the Error List says), or None."""
+    kind = get_block_type(block.type)
+    if kind is None:
+        return f"unknown block type {block.type!r}; replace it with a block from the palette"
+    try:
+        problems = kind.check_params(block.params)
+    except Exception:  # noqa: BLE001 - parameters no check foresaw
+        return "its parameters cannot be read; open the block's parameters on the block diagram and set them again"
+    if not problems:
+        return None
+    name, what = problems[0]
+    return (f"parameter {name!r} {what}; double-click the {kind.name} on the block diagram and correct "
+            f"{name!r} (the Error List, Ctrl+L, lists every problem)")
+
+
+def placeholder(block: Block, problem: str) -> QLabel:
+    """Where a broken control, indicator or chart would sit: its label and what is wrong, in the panel's
+    colours for a message; the Error List names the block too."""
+    widget = QLabel(f"{block.name}: {problem}")
+    widget.setObjectName(block.name)
+    widget.setWordWrap(True)
+    widget.setStyleSheet("background: #fff2c0; color: #800000; border: 1px dashed #c08000; padding: 4px;")
+    return widget
 
 
 class FrontPanel(QWidget):
@@ -87,22 +113,7 @@ class FrontPanel(QWidget):
             kind = get_block_type(block.type)
             if kind is None or not kind.panel_kind:
                 continue
-            if kind.panel_kind == "control":
-                widget = make_control(block)
-                widget.valueChanged.connect(lambda value, bid=block.id: self.controlChanged.emit(bid, float(value)))
-                self.controls[block.id] = widget
-            elif kind.panel_kind == "indicator":
-                widget = NumericIndicator(block.name, unit=block.params.get("unit", ""))
-                self.indicators[block.id] = widget
-            else:
-                try:
-                    widget = make_chart(block)
-                except ValueError as exc:  # a bad chart setting: show it, and let the Error List say why
-                    widget = QLabel(f"{block.name}: {exc}")
-                    widget.setObjectName(block.name)
-                else:
-                    widget.configChanged.connect(lambda config, bid=block.id: self.chartChanged.emit(bid, config))
-                    self.charts[block.id] = widget
+            widget = self._make_object(block, kind.panel_kind)
             widget.setParent(self)
             item = vi.panel.item(block.id)
             if item is not None:
@@ -119,6 +130,29 @@ class FrontPanel(QWidget):
         self._base_size = (int(width), int(height))
         self.setMinimumSize(int(width), int(height))
         self.message.raise_()
+
+    def _make_object(self, block: Block, panel_kind: str) -> QWidget:
+        """The block's panel object; a block with wrong parameters (pasted or loaded so) gets a
+        placeholder saying what is wrong, as building its widget from them could fail."""
+        problem = parameter_problem(block)
+        if problem is None:
+            try:
+                if panel_kind == "control":
+                    widget = make_control(block)
+                    widget.valueChanged.connect(lambda value, bid=block.id: self.controlChanged.emit(bid, float(value)))
+                    self.controls[block.id] = widget
+                elif panel_kind == "indicator":
+                    unit = get_block_type(block.type).safe_params(block.params)["unit"]
+                    widget = NumericIndicator(block.name, unit=unit)
+                    self.indicators[block.id] = widget
+                else:
+                    widget = make_chart(block)
+                    widget.configChanged.connect(lambda config, bid=block.id: self.chartChanged.emit(bid, config))
+                    self.charts[block.id] = widget
+                return widget
+            except Exception as exc:  # noqa: BLE001 - a setting no check foresaw: shown, never raised
+                problem = f"{exc}".rstrip(".") or type(exc).__name__
+        return placeholder(block, problem)
 
     def values(self) -> dict[str, float]:
         """Each control's value by block id, as the run starts with them."""

@@ -207,6 +207,37 @@ class BlockType:
             problems.extend(self.check_consistency(merged))
         return problems
 
+    def safe_params(self, params: dict[str, Any]) -> dict[str, Any]:
+        """The parameters with defaults filled in and every wrong one (a wrong type, out of range, not
+        consistent with the others) replaced by its default; unknown names dropped.
+
+        For whatever shows a block that may be broken (its icon, its front-panel object): those never
+        raise on a student's file or clipboard, while `check_params` (the Error List) says what is wrong.
+        """
+        merged = self.defaults()
+        for p in self.params:
+            if p.name in params:
+                value = params[p.name]
+                try:
+                    ok = p.check(value) is None
+                except Exception:  # noqa: BLE001 - a value no check foresaw is as wrong as any other
+                    ok = False
+                if ok:
+                    merged[p.name] = _copy(value)
+        for _ in range(len(self.params) + 1):  # each round puts back at least one default, or stops
+            try:
+                names = {name for name, _problem in self.check_consistency(merged)}
+            except Exception:  # noqa: BLE001
+                return self.defaults()
+            wrong = {n for n in names if n in merged and merged[n] != self.param(n).default}
+            if not names:
+                return merged
+            if not wrong:
+                return self.defaults()
+            for name in wrong:
+                merged[name] = _copy(self.param(name).default)
+        return self.defaults()
+
     def check_consistency(self, params: dict[str, Any]) -> list[tuple[str, str]]:
         """Problems that involve several parameters together (override where needed)."""
         return []

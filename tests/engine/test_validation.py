@@ -109,3 +109,14 @@ def test_running_an_invalid_vi_is_refused_with_the_list():
     with pytest.raises(InvalidModel) as info:
         simulate(vi)
     assert info.value.errors[0].kind == "unwired input"
+
+
+def test_safe_params_put_back_the_default_of_every_wrong_parameter():
+    from engines.blocks import get_block_type
+
+    control = get_block_type("Control")
+    safe = control.safe_params({"value": "abc", "minimum": 5.0, "maximum": 1.0, "unit": 5, "bogus": 1})
+    assert safe["value"] == 0.0 and safe["unit"] == "" and "bogus" not in safe
+    assert safe["minimum"] <= safe["maximum"]  # the inconsistent pair no longer is
+    assert get_block_type("Chart").safe_params({"traces": 7})["traces"] == ["Plot 0"]
+    assert get_block_type("Gain").safe_params({"gain": 2.5})["gain"] == 2.5

@@ -64,7 +64,7 @@ def _text(value: Any, where: str) -> str:
 
 
 def _traces(value: Any, where: str) -> list[str]:
-    if isinstance(value, str) or not all(isinstance(name, str) and name for name in value):
+    if not isinstance(value, (list, tuple)) or not all(isinstance(name, str) and name for name in value):
         raise ChartConfigError(f"{where} must be a list of non-empty trace names, got {value!r}.")
     names = list(value)
     if not names:

@@ -79,18 +79,7 @@ class BlockItem(QGraphicsItem):
         self.broken = broken
         kind = get_block_type(block.type)
         self.panel_kind = kind.panel_kind if kind else ""
-        if kind is None:
-            self.icon_text = f"? {block.type}"
-        else:
-            try:
-                self.icon_text = kind.icon_text(kind.resolved(block.params))
-            except Exception:
-                self.icon_text = kind.name
-        if self.panel_kind == "control":  # a terminal shows its value, as a numeric constant would
-            value = block.params.get("value", 0.0)
-            self.icon_text = f"{value:g} {block.params.get('unit', '')}".strip()
-        elif self.panel_kind == "indicator":
-            self.icon_text = "DBL"
+        self.icon_text = self._icon_text(block)
         if block.type == "Subsystem":
             self.icon_text = self.icon_text.rsplit("/", 1)[-1].removesuffix(".lpvi")
         ports = max(len(inputs), len(outputs), 1)
@@ -119,6 +108,25 @@ class BlockItem(QGraphicsItem):
         self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self.setToolTip(f"{block.name} ({block.type})\n{kind.description if kind else 'unknown block type'}")
         self.setData(0, block.id)
+
+    @staticmethod
+    def _icon_text(block: Block) -> str:
+        """The key parameter shown on the icon; a block whose parameters are wrong (pasted or loaded
+        so; the Error List says what is wrong) shows its type's name instead, and nothing here raises."""
+        kind = get_block_type(block.type)
+        if kind is None:
+            return f"? {block.type}"
+        try:
+            if kind.check_params(block.params):
+                return kind.name
+            params = kind.resolved(block.params)
+            if kind.panel_kind == "control":  # a terminal shows its value, as a numeric constant would
+                return f"{float(params['value']):g} {params['unit']}".strip()
+            if kind.panel_kind == "indicator":
+                return "DBL"
+            return str(kind.icon_text(params))
+        except Exception:  # noqa: BLE001 - drawing never fails on a broken block
+            return kind.name
 
     @staticmethod
     def icon_font() -> QFont:
