@@ -300,10 +300,10 @@ class Launcher(QMainWindow):
         from engines.diagram import VIFormatError
 
         path = Path(path).resolve()
-        for controller in self.open_vis:
-            if controller.vi.path == path:
-                controller.show()
-                return controller
+        already = VIController.already_open(path)  # from here or as a subsystem from a diagram
+        if already is not None:
+            already.show()
+            return already
         try:
             controller = VIController.open(path)
         except VIFormatError as exc:

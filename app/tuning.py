@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QThread, Qt, Signal
+from PySide6.QtCore import QThread, QTimer, Qt, Signal
 from PySide6.QtWidgets import (QDockWidget, QGroupBox, QHeaderView, QLabel, QTableWidget,
                                QVBoxLayout, QWidget)
 
@@ -41,6 +41,7 @@ SLIDER_POSITIONS = 200
 # The metrics the table shows, by the start of their label in StepMetrics.as_dict().
 SHOWN_METRICS = ("Rise time", "Overshoot", "Settling time", "Steady-state error (", "IAE")
 GHOST_ALPHA = 80  # the previous response, drawn behind the new one
+RECORD_AFTER_MS = 400  # a slide at rest this long: its tuning becomes one undo step
 
 
 def tunable_blocks(vi: VI) -> list[Block]:
@@ -265,6 +266,12 @@ class Tuning:
         self.latency: list[float] = []  # request to redrawn response, seconds (for the benchmark)
         self.active = False  # a tuning response is on the charts: panel changes re-simulate too
         self.widget.gainChanged.connect(self.gain_changed)
+        self._unrecorded: tuple[str, str] | None = None
+        self._record_timer = QTimer(self.widget)
+        self._record_timer.setSingleShot(True)
+        self._record_timer.setInterval(RECORD_AFTER_MS)
+        self._record_timer.timeout.connect(self.record_tuning)
+        controller.diagram_window.editor.changed.connect(self.follow_model)  # undo, redo, a typed gain
         self.panel.controlChanged.connect(self.control_changed)
         controller.runStarted.connect(self.clear_ghosts)
 
@@ -283,10 +290,35 @@ class Tuning:
         if block is not None and block.params.get(gain) != value:
             block.params[gain] = value  # Run and Save use the tuned gain
             self.controller.set_modified()
+            # One undo step per pause in the drag, recorded once the slide rests (a record redraws
+            # the diagram and re-validates: too slow for every step of a drag).
+            self._unrecorded = (f"Tune {block.name} {gain}", key)
+            self._record_timer.start()
         if self.controller.running:
             self.controller.thread.set_value(key, value)  # the running simulation takes it live
             return
         self.request({key: value})
+
+    def follow_model(self) -> None:
+        """The slides show the gains the VI holds (after an undo, or a gain typed in the block's dialog)."""
+        for key, slider in self.widget.sliders.items():
+            block_id, gain = key.rsplit(".", 1)
+            block = self.controller.vi.diagram.block(block_id)
+            kind = get_block_type(block.type) if block is not None else None
+            if kind is None:
+                continue
+            value = float(kind.resolved(block.params)[gain])
+            if slider.value() != value:
+                slider.blockSignals(True)  # showing the model's value is not a new tuning request
+                slider.setValue(value)
+                slider.blockSignals(False)
+
+    def record_tuning(self) -> None:
+        """Put the tuned gains on the Block Diagram's undo stack (Ctrl+Z takes them back)."""
+        if self._unrecorded is not None:
+            text, key = self._unrecorded
+            self._unrecorded = None
+            self.controller.record(text, merge=key)
 
     def control_changed(self, block_id: str, value: float) -> None:
         if self.active and not self.controller.running:

@@ -41,6 +41,7 @@ def vi_errors(vi: VI) -> list[DiagramError]:
 
 
 class VIController(QObject):
+    _open: list["VIController"] = []  # every VI with windows, for "already open" (one window per file)
     runStarted = Signal()
     runFinished = Signal(object)  # RunOutcome
     closed = Signal()
@@ -62,6 +63,7 @@ class VIController(QObject):
         self._make_actions()
         self.panel_window = FrontPanelWindow(self)
         self.diagram_window = BlockDiagramWindow(self)
+        self.panel_window.add_edit_menu(self.diagram_window.editor)
         self.tuning = attach_tuning(self)  # the PID Tuning dock, for a VI with Kp, Ki, Kd
         if remember_layout:
             from app.settings import restore_layout
@@ -69,6 +71,16 @@ class VIController(QObject):
             restore_layout(self)  # where its windows were when it was last closed
         self.recheck()
         self._update_titles()
+        VIController._open.append(self)
+
+    @classmethod
+    def already_open(cls, path: str | os.PathLike[str]) -> "VIController | None":
+        """The open (not closing) VI of this file, if any."""
+        wanted = Path(path).resolve()
+        for controller in cls._open:
+            if not controller._closing and controller.vi.path is not None and controller.vi.path.resolve() == wanted:
+                return controller
+        return None
 
     @classmethod
     def open(cls, path: str | os.PathLike[str]) -> "VIController":
@@ -191,7 +203,12 @@ class VIController(QObject):
                     block.params[key] = value
                     changed = True
         if changed:
-            self.set_modified()
+            self.panel_window.accept_terminals()  # the chart shows the gesture already: keep it, and its data
+            self.record(f"Chart {block.name} Properties", merge=f"chart {block_id}")
+
+    def record(self, text: str, merge: str | None = None) -> bool:
+        """A change made to the VI outside the Block Diagram, as one undoable edit (dirty marker included)."""
+        return self.diagram_window.editor.record(text, merge)
 
     def diagram_edited(self) -> None:
         """An edit, undo or redo on the Block Diagram: dirty marker, Error List, front panel terminals."""
@@ -200,13 +217,19 @@ class VIController(QObject):
         self.panel_window.sync_terminals()
 
     def open_subsystem(self, path: str) -> "VIController | None":
-        """Double-click on a subsystem: open its VI (its own windows; subsystems nest the same way)."""
+        """Double-click on a subsystem: open its VI (its own windows; subsystems nest the same way).
+        A subsystem already open comes to the front: two windows on one file would overwrite each other."""
+        self.subsystems = [c for c in getattr(self, "subsystems", []) if not c._closing]
+        already = VIController.already_open(path)
+        if already is not None:
+            already.diagram_window.show_window()
+            return already
         try:
             sub = VIController.open(path)
         except Exception as exc:  # noqa: BLE001 - a bad file is said in one line, never a traceback
             self.diagram_window.statusBar().showMessage(f"Cannot open the subsystem: {exc}", 8000)
             return None
-        self.subsystems = [c for c in getattr(self, "subsystems", []) if not c._closing] + [sub]
+        self.subsystems.append(sub)
         sub.modifiedChanged.connect(lambda modified: None if modified else self.recheck())
         sub.diagram_window.show_window()
         return sub
@@ -358,7 +381,7 @@ class VIController(QObject):
     def _set_simulation(self, params) -> None:
         if params != self.vi.simulation:
             self.vi.simulation = params
-            self.set_modified()
+            self.record("Configure Simulation Parameters")
         self.recheck()
 
     def show_compare(self):
@@ -434,8 +457,7 @@ class VIController(QObject):
         return designer
 
     def _model_changed_elsewhere(self) -> None:
-        self.diagram_window.editor.refresh()
-        self.set_modified(True)
+        self.record("Export FIS from the Fuzzy Logic Designer")
         self.recheck()
         self.panel_window.sync_terminals()
 
@@ -479,6 +501,7 @@ class VIController(QObject):
         if path.suffix != ".lpvi":
             path = path.with_suffix(".lpvi")
         self._relocate_subsystems(path.parent)
+        self.diagram_window.editor.accept_current_state()  # re-pointed paths are no edit of the student's
         return self._write(path)
 
     def _relocate_subsystems(self, folder: Path) -> None:
@@ -531,6 +554,8 @@ class VIController(QObject):
         if self.tuning is not None:
             self.tuning.close()
         self.diagram_window.hide()
+        if self in VIController._open:
+            VIController._open.remove(self)
         self.closed.emit()
         return True
 
@@ -566,6 +591,18 @@ class FrontPanelWindow(QMainWindow):
     def _terminal_keys(self) -> list:
         return [(b.id, b.type, b.label, repr(sorted(b.params.items()))) for b in self.controller.vi.diagram.blocks
                 if (get_block_type(b.type) is not None and get_block_type(b.type).panel_kind)]
+
+    def add_edit_menu(self, editor) -> None:
+        """Edit > Undo / Redo here too: one history for both views, as LabVIEW's (Ctrl+Z in either)."""
+        menu = QMenu("&Edit", self)
+        menu.setObjectName("Edit menu")
+        menu.addAction(editor.undo_action)
+        menu.addAction(editor.redo_action)
+        self.menuBar().insertMenu(self.menuBar().actions()[1], menu)
+
+    def accept_terminals(self) -> None:
+        """The panel already shows the terminals' current settings (a chart gesture): no rebuild."""
+        self._terminals = self._terminal_keys()
 
     def sync_terminals(self) -> None:
         """A control, indicator or chart placed, removed or changed on the diagram: the panel follows."""
@@ -607,6 +644,9 @@ class BlockDiagramWindow(QMainWindow):
         self.editor.message.connect(lambda text: self.statusBar().showMessage(text))
         controller.modifiedChanged.connect(lambda modified: None if modified else self.editor.undo_stack.setClean())
         self.setCentralWidget(self.editor)
+        # A new subsystem goes beside this VI: a built-in example must be saved as a copy first.
+        self.editor.needs_own_file = lambda: controller.vi.path is None or controller._is_builtin()
+        self.editor.save_first = controller.save_as
         controller.fill_window(self)
         edit_menu = QMenu("&Edit", self)
         edit_menu.setObjectName("Edit menu")

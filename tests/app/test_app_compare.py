@@ -11,7 +11,8 @@ from engines.sim import simulate
 def test_compare_from_the_operate_menu_equals_metrics_table(qtbot, open_vi):
     controller = open_vi(FOLDER / "dc_motor_pid.lpvi")
     controller.tuning.widget.sliders["pid.Kp"].setValue(0.3)  # the tuned VI is compared as it is now
-    assert controller.compare_action in controller.panel_window.menuBar().actions()[1].menu().actions()
+    operate = next(a.menu() for a in controller.panel_window.menuBar().actions() if a.text() == "&Operate")
+    assert controller.compare_action in operate.actions()
     controller.compare_action.trigger()
     window = controller.compare_window
     qtbot.addWidget(window)

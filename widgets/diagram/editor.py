@@ -300,6 +300,9 @@ class EditorView(DiagramView):
         super().keyPressEvent(event)
 
 
+OUTSIDE_CHANGE = "Change on the Front Panel"  # an unnamed change made outside the diagram
+
+
 class DiagramEditor(QWidget):
     """Palette + editable diagram of one VI. `changed` fires after every edit, undo and redo;
     `openSubsystemRequested(path)` when a subsystem block is double-clicked."""
@@ -313,6 +316,7 @@ class DiagramEditor(QWidget):
         self.setObjectName("diagram editor")
         self.vi = vi
         self.undo_stack = QUndoStack(self)
+        self._base_state = edit.snapshot(vi)  # the VI as opened: what undoing everything returns to
         self.scene = DiagramScene(vi, editable=True)
         self.view = EditorView(self.scene, self)
         self.view.setObjectName("diagram view")
@@ -328,6 +332,10 @@ class DiagramEditor(QWidget):
         self.choose_save_path: Callable[[], str | None] = self._choose_save_path
         self.choose_subsystem_path: Callable[[Path], str | None] = self._choose_subsystem_path
         self.dialog_hook: Callable[[BlockParamsDialog], None] | None = None
+        # Where a new subsystem's VI may not go beside this one: no file yet (the app adds the
+        # built-in examples, which stay as shipped), and how to save the VI somewhere of one's own.
+        self.needs_own_file: Callable[[], bool] = lambda: self.vi.path is None
+        self.save_first: Callable[[], bool] = self._save_first
         splitter = QSplitter()
         splitter.addWidget(self.palette)
         splitter.addWidget(self.view)
@@ -351,14 +359,15 @@ class DiagramEditor(QWidget):
             self.addAction(action)
             return action
 
-        self.undo_action = self.undo_stack.createUndoAction(self, "Undo")
-        self.undo_action.setShortcut(QKeySequence("Ctrl+Z"))
-        self.undo_action.setObjectName("Undo")
-        self.redo_action = self.undo_stack.createRedoAction(self, "Redo")
+        # Undo and redo first put any change made outside the editor on the stack (record()), so
+        # they never silently revert it.
+        self.undo_action = act("Undo", "Ctrl+Z", self.undo, "Undo")
+        self.redo_action = act("Redo", None, self.redo, "Redo")
         self.redo_action.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
-        self.redo_action.setObjectName("Redo")
-        self.addAction(self.undo_action)
-        self.addAction(self.redo_action)
+        self.undo_stack.undoTextChanged.connect(self._name_undo_actions)
+        self.undo_stack.redoTextChanged.connect(self._name_undo_actions)
+        self.undo_stack.indexChanged.connect(self._name_undo_actions)
+        self._name_undo_actions()
         self.cut_action = act("Cut", "Ctrl+X", self.cut, "Cut")
         self.copy_action = act("Copy", "Ctrl+C", self.copy, "Copy")
         self.paste_action = act("Paste", "Ctrl+V", self.paste, "Paste")
@@ -395,11 +404,13 @@ class DiagramEditor(QWidget):
     # -- the one way to change the model ---------------------------------------------------------------
     def apply(self, text: str, change: Callable[[VI], object]) -> bool:
         """Do one edit as an undoable command; an edit that is refused changes nothing and says why."""
+        self.record(OUTSIDE_CHANGE)
         before = edit.snapshot(self.vi)
         try:
             change(self.vi)
         except edit.EditError as exc:
             edit.restore(self.vi, before)
+            self.refresh()  # the scene's items must hold the restored model's objects
             self.say(str(exc)[:1].upper() + str(exc)[1:] + ".")
             return False
         after = edit.snapshot(self.vi)
@@ -407,6 +418,41 @@ class DiagramEditor(QWidget):
             return False
         self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh))
         return True
+
+    def expected_state(self) -> dict:
+        """The VI as the undo stack believes it is: after the last command done, or as opened."""
+        index = self.undo_stack.index()
+        if index == 0:
+            return self.undo_stack.command(0).before if self.undo_stack.count() else self._base_state
+        return self.undo_stack.command(index - 1).after
+
+    def record(self, text: str, merge: str | None = None) -> bool:
+        """Put a change already made to the VI outside the diagram (a tuned gain, a chart gesture,
+        the Simulation Loop settings, a FIS exported from the designer) on the undo stack, so the
+        dirty marker shows it and undo can take it back. Consecutive records with one `merge`
+        key are one undo step."""
+        before = self.expected_state()
+        after = edit.snapshot(self.vi)
+        if after == before:
+            return False
+        self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh, merge))
+        return True
+
+    def undo(self) -> None:
+        self.record(OUTSIDE_CHANGE)
+        self.undo_stack.undo()
+
+    def redo(self) -> None:
+        if self.record(OUTSIDE_CHANGE):
+            return  # a new change ends the redo history, as any edit does
+        self.undo_stack.redo()
+
+    def _name_undo_actions(self, *_args) -> None:
+        stack = self.undo_stack
+        self.undo_action.setText(f"Undo {stack.undoText()}".strip())
+        self.redo_action.setText(f"Redo {stack.redoText()}".strip())
+        self.undo_action.setEnabled(stack.canUndo())
+        self.redo_action.setEnabled(stack.canRedo())
 
     def refresh(self) -> None:
         self.scene.rebuild(self.broken_blocks)
@@ -664,12 +710,11 @@ class DiagramEditor(QWidget):
         if not blocks:
             self.say("Select the blocks for the subsystem first: drag a box around them.")
             return None
-        if self.vi.path is None:
-            chosen = self.choose_save_path()
-            if not chosen:
-                self.say("Save the VI first: the subsystem is saved beside it.")
+        if self.needs_own_file():
+            if not self.save_first():
+                self.say("Save the VI first (a built-in example as a copy of your own): the subsystem is "
+                         "saved beside it.")
                 return None
-            save(self.vi, Path(chosen).with_suffix(".lpvi"))
         path = self._subsystem_file()
         if path is None:
             return None
@@ -705,6 +750,24 @@ class DiagramEditor(QWidget):
                      f"such as {proposed.name}.")
             return None
         return path
+
+    def _save_first(self) -> bool:
+        chosen = self.choose_save_path()
+        if not chosen:
+            return False
+        save(self.vi, Path(chosen).with_suffix(".lpvi"))
+        return True
+
+    def accept_current_state(self) -> None:
+        """The VI changed in a way that is no edit (Save As re-pointed its subsystem paths): the undo
+        stack takes the current state as the one its last command left, so it is not taken for a change."""
+        index = self.undo_stack.index()
+        if index == 0:
+            self._base_state = edit.snapshot(self.vi)
+            if self.undo_stack.count():
+                self.undo_stack.command(0).before = self._base_state
+        else:
+            self.undo_stack.command(index - 1).after = edit.snapshot(self.vi)
 
     # -- file dialogs (replaceable) --------------------------------------------------------------------------------
     def _choose_file(self) -> str | None:
