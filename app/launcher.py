@@ -5,6 +5,7 @@ the window open any VI. A VI that cannot be read says why, and the launcher stay
 """
 from __future__ import annotations
 
+import itertools
 import os
 import sys
 from dataclasses import dataclass
@@ -142,6 +143,9 @@ class Launcher(QMainWindow):
         layout.addWidget(heading)
         layout.addLayout(body)
         self.setCentralWidget(central)
+        new_action = QAction("New VI", self)
+        new_action.setShortcut(QKeySequence.StandardKey.New)
+        new_action.triggered.connect(lambda _=False: self.new_vi())
         open_action = QAction("Open...", self)
         open_action.setShortcut(QKeySequence.StandardKey.Open)
         open_action.triggered.connect(lambda _=False: self.open_dialog())
@@ -149,6 +153,7 @@ class Launcher(QMainWindow):
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)
         quit_action.triggered.connect(lambda _=False: self.close())
         file_menu = self.menuBar().addMenu("&File")
+        file_menu.addAction(new_action)
         file_menu.addAction(open_action)
         file_menu.addAction(quit_action)
         self._fill_tree()
@@ -229,6 +234,15 @@ class Launcher(QMainWindow):
             self.open_fuzzy_designer()
         elif path := item.data(0, ROLE_PATH):
             self.open_path(path)
+
+    def new_vi(self):
+        """File > New VI (Ctrl+N): a blank VI, its Block Diagram in front, as the manual's "Open a new VI"."""
+        from app.vi_window import VIController
+
+        controller = VIController(blank_vi())
+        self._show_controller(controller)
+        controller.diagram_window.show_window()
+        return controller
 
     def open_daq_assistant(self):
         """The manual's myDAQ steps 4-9: a blank VI, the DAQ Assistant, its value on an indicator."""
@@ -347,6 +361,16 @@ class Launcher(QMainWindow):
                 event.ignore()
                 return
         event.accept()
+
+
+_untitled = itertools.count(1)
+
+
+def blank_vi():
+    """An empty VI named as LabVIEW names new ones, with the Simulation Loop's default settings."""
+    from engines.diagram import VI
+
+    return VI(f"Untitled {next(_untitled)}", "")
 
 
 def _blank_acquisition_vi(name: str):

@@ -73,6 +73,22 @@ class VIController(QObject):
         self._update_titles()
         VIController._open.append(self)
 
+    def new_vi(self) -> "VIController":
+        """File > New VI: a blank VI with its Block Diagram in front."""
+        from PySide6.QtWidgets import QApplication
+
+        from app.launcher import Launcher, blank_vi
+
+        launcher = next((w for w in QApplication.topLevelWidgets() if isinstance(w, Launcher) and w.isVisible()), None)
+        if launcher is not None:
+            return launcher.new_vi()  # one of the launcher's open VIs (the fuzzy designer exports to those)
+
+        controller = VIController(blank_vi())
+        controller.show()
+        controller.diagram_window.show_window()
+        self.new_vis = getattr(self, "new_vis", []) + [controller]  # kept alive with this window
+        return controller
+
     @classmethod
     def already_open(cls, path: str | os.PathLike[str]) -> "VIController | None":
         """The open (not closing) VI of this file, if any."""
@@ -107,6 +123,7 @@ class VIController(QObject):
         self.abort_action.setIcon(icon("abort"))
         self.pause_action = a("Pause", None, lambda on: self.pause(on), "Pause", checkable=True)
         self.pause_action.setIcon(icon("pause"))
+        self.new_action = a("New VI", QKeySequence.StandardKey.New, lambda _=False: self.new_vi(), "New VI")
         self.save_action = a("Save", QKeySequence.StandardKey.Save, lambda _=False: self.save(), "Save")
         self.save_as_action = a("Save As...", "Ctrl+Shift+S", lambda _=False: self.save_as(), "Save As")
         self.close_action = a("Close", "Ctrl+W", lambda _=False: self.panel_window.close(), "Close")
@@ -129,7 +146,7 @@ class VIController(QObject):
         """Give a window the VI's menus and toolbar (the same actions in both windows)."""
         bar = window.menuBar()
         file_menu = bar.addMenu("&File")
-        for action in (self.save_action, self.save_as_action, self.close_action):
+        for action in (self.new_action, self.save_action, self.save_as_action, self.close_action):
             file_menu.addAction(action)
         operate = bar.addMenu("&Operate")
         for action in (self.run_action, self.run_continuously_action, self.abort_action, self.pause_action):

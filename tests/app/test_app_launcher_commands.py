@@ -108,3 +108,24 @@ def test_open_refuses_a_file_that_is_not_a_vi_in_one_line(tmp_path, capsys) -> N
     assert cli(["open", str(wrong)]) == 1
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "not a LabPanel VI file" in err
+
+
+def test_new_vi_opens_a_blank_vi_with_its_block_diagram_in_front(qtbot) -> None:
+    from PySide6.QtCore import Qt
+
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    launcher.show()
+    qtbot.waitExposed(launcher)
+    launcher.activateWindow()
+    qtbot.waitUntil(launcher.isActiveWindow, timeout=2000)
+    qtbot.keyClick(launcher, Qt.Key.Key_N, Qt.KeyboardModifier.ControlModifier)  # File > New VI
+    assert len(launcher.open_vis) == 1
+    first = launcher.open_vis[0]
+    assert first.vi.name.startswith("Untitled ") and first.vi.diagram.blocks == [] and first.vi.path is None
+    assert first.diagram_window.isVisible() and not first.modified
+    new_action = next(a for a in first.panel_window.menuBar().actions()[0].menu().actions() if a.text() == "New VI")
+    new_action.trigger()  # File > New VI in a VI window: the launcher opens it too
+    assert len(launcher.open_vis) == 2 and launcher.open_vis[1].vi.name != first.vi.name
+    for controller in list(launcher.open_vis):
+        controller.close()
