@@ -65,6 +65,8 @@ def test_pasting_a_bad_terminal_in_a_vi_window_shows_a_placeholder_and_an_error(
     assert new[0] in ed.broken_blocks and ed.scene.blocks[new[0]].broken
     assert any(e.block == new[0] and e.kind == "bad parameter" for e in c.errors)
     assert not c.run()  # refused with the Error List, as for any broken VI
+    c.modified = False
+    c.close()
 
 
 def test_opening_and_screenshotting_a_vi_with_a_bad_control_value_needs_no_traceback(qtbot, tmp_path, capsys):
