@@ -506,6 +506,18 @@ def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[s
         raise EditError("select the blocks to put into the subsystem first (drag a box around them)")
     inside = set(ids)
     d = vi.diagram
+    # A broken wire at the selection (a dangling end, output to output, input to input, two sources)
+    # carries no signal, so it cannot be a port: made one, it invents a control or indicator the
+    # student never asked for, named after nothing ("signal"); moved inside, it hides the error in a
+    # file the student is not looking at. A LabVIEW user expects the edit to leave the diagram as it
+    # was and say what to fix, so it is refused; Ctrl+B removes broken wires in one keystroke.
+    attached = [k for k in broken_wires(vi) if d.wires[k].source.block in inside or d.wires[k].target.block in inside]
+    if attached:
+        many = len(attached) != 1
+        raise EditError(f"the selection has {len(attached)} broken wire{'s' if many else ''} attached (shown "
+                        f"dashed red) and a broken wire cannot become a subsystem terminal: press Ctrl+B to remove "
+                        f"broken wires (or wire {'their' if many else 'its'} loose ends to terminals), then create "
+                        "the subsystem again")
     path = Path(path)
     sub_blocks = [copy.deepcopy(b) for b in d.blocks if b.id in inside]
     xs = [b.position[0] for b in sub_blocks]
@@ -589,6 +601,7 @@ def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[s
     vi.panel.items[:] = [i for i in vi.panel.items if i.id not in inside]
     d.blocks[:] = [b for b in d.blocks if b.id not in inside]
     d.blocks.append(block)
+    # A crossing wire now ends at the new block's port, not where its bends led: it is routed afresh.
     for w in d.wires:
         s_in, t_in = w.source.block in inside, w.target.block in inside
         if t_in and not s_in:

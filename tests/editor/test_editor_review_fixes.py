@@ -1,0 +1,46 @@
+"""Broken wires and the edits around them: Create Simulation Subsystem, drawing, the Error List,
+copy and paste between folders, duplicate wires."""
+from __future__ import annotations
+
+from PySide6.QtCore import QPoint, QPointF
+
+from engines.diagram import VI, Endpoint, save
+from engines.diagram.edit import broken_wires
+
+
+def dangle(student, editor, block_id: str, port: str, to: tuple[float, float]) -> None:
+    """Drag from a terminal and let go on empty diagram: a wire that ends nowhere."""
+    n = len(editor.vi.diagram.wires)
+    start = student.terminal(editor, block_id, port)
+    student.drag(editor, start, student.viewport_point(editor, QPointF(*to)))
+    assert len(editor.vi.diagram.wires) == n + 1
+
+
+def drawn_wires(editor) -> int:
+    return len(editor.scene.wires)
+
+
+def test_create_subsystem_with_broken_wires_attached_is_refused_and_says_ctrl_b(editor, student, tmp_path):
+    editor.vi.path = tmp_path / "broken.lpvi"
+    save(editor.vi, editor.vi.path)
+    k = student.place(editor, "Constant", (120, 150))
+    g1 = student.place(editor, "Gain", (340, 150))
+    g2 = student.place(editor, "Gain", (340, 330))
+    student.wire(editor, f"{k}.out", f"{g1}.in")
+    dangle(student, editor, g1, "out", (560, 120))  # Gain1's output to empty space
+    dangle(student, editor, g2, "in", (200, 380))  # a wire into Gain2 from empty space
+    assert drawn_wires(editor) == 3 and len(broken_wires(editor.vi)) == 2
+    editor.select([g1, g2])
+    editor.choose_subsystem_path = str
+    editor.subsystem_action.trigger()
+    assert not any(b.type == "Subsystem" for b in editor.vi.diagram.blocks)  # refused: nothing changed
+    assert len(editor.vi.diagram.wires) == 3 and drawn_wires(editor) == 3
+    assert "Ctrl+B" in editor.status.text() and "broken wire" in editor.status.text()
+    assert not list(tmp_path.glob("* subsystem *.lpvi"))
+    # Ctrl+B, then the same selection makes the subsystem, its one port the Constant's wire
+    editor.remove_broken_wires()
+    editor.select([g1, g2])
+    editor.subsystem_action.trigger()
+    sub = next(b for b in editor.vi.diagram.blocks if b.type == "Subsystem")
+    assert editor.scene.blocks[sub.id].inputs == ["const1"] and editor.scene.blocks[sub.id].outputs == []
+    assert len(editor.vi.diagram.wires) == 1 == drawn_wires(editor)
