@@ -137,6 +137,51 @@ class Student:
         create = next(a.menu() for a in menus[0].actions() if a.text() == "Create")
         next(a for a in create.actions() if a.text() == choice).trigger()
 
+    # -- hovering and context menus -------------------------------------------------------------------
+    @staticmethod
+    def hover(editor: DiagramEditor, pos: QPoint) -> str:
+        """Move the mouse (no button) to `pos` and wait for the tip strip: its text ('' when none shows)."""
+        from PySide6.QtCore import QEvent
+        from PySide6.QtGui import QHelpEvent
+        from PySide6.QtWidgets import QToolTip
+
+        vp = editor.view.viewport()
+        QToolTip.hideText()
+        QTest.mouseMove(vp, pos)
+        # what Qt sends once the mouse has rested there
+        QApplication.sendEvent(vp, QHelpEvent(QEvent.Type.ToolTip, pos, vp.mapToGlobal(pos)))
+        return QToolTip.text() if QToolTip.isVisible() else ""
+
+    @staticmethod
+    def right_click(editor: DiagramEditor, pos: QPoint):
+        """Right-click the diagram at `pos`: the context menu it pops up (None when there is none)."""
+        from PySide6.QtGui import QContextMenuEvent
+
+        menus = []
+        editor.view.show_menu = lambda menu, _pos: menus.append(menu)
+        vp = editor.view.viewport()
+        QTest.mousePress(vp, Qt.MouseButton.RightButton, pos=pos)
+        QTest.mouseRelease(vp, Qt.MouseButton.RightButton, pos=pos)
+        QApplication.sendEvent(vp, QContextMenuEvent(QContextMenuEvent.Reason.Mouse, pos, vp.mapToGlobal(pos)))
+        del editor.view.show_menu
+        assert len(menus) <= 1, "one right-click popped up several menus"
+        return menus[0] if menus else None
+
+    @staticmethod
+    def menu_texts(menu) -> list[str]:
+        return [a.text() for a in menu.actions() if not a.isSeparator()]
+
+    @staticmethod
+    def choose(menu, path: str) -> None:
+        """Choose an entry such as "Signal Arithmetic > Gain" from a menu (and its submenus)."""
+        *submenus, last = path.split(" > ")
+        for name in submenus:
+            menu = next(a.menu() for a in menu.actions() if a.text() == name and a.menu() is not None)
+        action = next((a for a in menu.actions() if a.text() == last), None)
+        assert action is not None, f"{path!r} not in {[a.text() for a in menu.actions()]}"
+        assert action.isEnabled(), f"{path!r} is disabled"
+        action.trigger()
+
 
 @pytest.fixture
 def student(qtbot):

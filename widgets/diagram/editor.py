@@ -12,17 +12,20 @@ wire runs from the output); drag a wire's segment sideways to re-route it (right
 routes it automatically again); drag the Simulation Loop's right or bottom edge or its bottom-right
 corner to resize it; Delete removes; double-click opens a block's parameters (or a
 subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator.
+Resting the mouse on a terminal shows its name as a tip strip (and in the status line while the
+mouse is over it); on a block, its label, type and terminals.
 """
 from __future__ import annotations
 
 import os
+import textwrap
 from pathlib import Path
 from typing import Callable
 
-from PySide6.QtCore import QMimeData, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QMimeData, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QMouseEvent, QPainterPath, QPen, QUndoStack
-from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QLabel, QMenu, QSplitter, QVBoxLayout,
-                               QWidget)
+from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QLabel, QMenu, QSplitter, QToolTip,
+                               QVBoxLayout, QWidget)
 
 from engines.blocks import get_block_type
 from engines.diagram import VI, Endpoint, save
@@ -35,6 +38,7 @@ from widgets.dialogs.block_params import BlockParamsDialog
 
 LOOP_CURSORS = {"corner": Qt.CursorShape.SizeFDiagCursor, "right": Qt.CursorShape.SizeHorCursor,
                 "bottom": Qt.CursorShape.SizeVerCursor}
+TIP_WIDTH = 72  # characters a line of a block's tip strip
 WIRE_REACH = 3.0  # screen pixels from a wire's centre line: a press nearer than this takes hold of it
 
 
@@ -55,6 +59,10 @@ class EditorView(DiagramView):
         # The loop frame being resized: (which handle, its rect at the press, press point).
         self._loop_drag: tuple[str, QRectF, QPointF] | None = None
         self._handle_cursor = False  # the viewport shows a resize cursor over a loop handle
+        # The terminal under the mouse, (block id, port), and the status line from before it was hovered.
+        self._hovered: tuple[str, str] | None = None
+        self._before_hover = ""
+        self._hint: str | None = None  # the terminal's name as the status line shows it
         self.setAcceptDrops(True)  # palette entries dragged onto the diagram
         self.viewport().setAcceptDrops(True)
 
@@ -137,7 +145,49 @@ class EditorView(DiagramView):
             return
         if event.buttons() == Qt.MouseButton.NoButton:
             self._show_handle_cursor(self.mapToScene(event.position().toPoint()))
+            self._hover(self.mapToScene(event.position().toPoint()))
         super().mouseMoveEvent(event)
+
+    # -- tip strips: what is under the mouse ------------------------------------------------------------------
+    def _hover(self, pos: QPointF | None) -> None:
+        """Over a terminal the status line names it (as LabVIEW's wiring tool does); off it (or out of
+        the view, `pos` None), the line goes back to what it said before. A message said while the mouse
+        was over a terminal (a refused wire) is never covered by the next terminal's name."""
+        terminal = self.terminal_at(pos) if pos is not None and self.editor.armed is None else None
+        hovered = None if terminal is None else (terminal[0].block.id, terminal[2])
+        if hovered == self._hovered:
+            return
+        status = self.editor.status.text()
+        if self._hovered is None:
+            self._before_hover = status
+        elif status != self._hint:  # something was said meanwhile: it stays until the next terminal
+            self._before_hover, self._hovered, self._hint = status, hovered, None
+            return
+        self._hovered = hovered
+        if terminal is None:
+            self._hint = None
+            self.editor.say(self._before_hover)
+        else:
+            self._hint = terminal_hint(terminal[0], terminal[1], terminal[2])
+            self.editor.say(self._hint)
+
+    def tip_at(self, pos: QPointF) -> str | None:
+        """The tip strip for a scene point: a terminal's name, or a block's label and type; None elsewhere."""
+        terminal = self.terminal_at(pos)
+        if terminal is not None:
+            return terminal[2]
+        item = self.block_at(pos)
+        return None if item is None else block_tip(item, self.editor.vi)
+
+    def viewportEvent(self, event) -> bool:  # noqa: N802 (Qt override)
+        if event.type() == QEvent.Type.Leave:
+            self._hover(None)
+        elif event.type() == QEvent.Type.ToolTip:
+            tip = self.tip_at(self.mapToScene(event.pos()))
+            if tip is not None:
+                QToolTip.showText(event.globalPos(), tip, self.viewport())
+                return True
+        return super().viewportEvent(event)  # wires and the loop keep their own tips
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:  # noqa: N802 (Qt override)
         if self._pan_from is not None and event.button() == Qt.MouseButton.MiddleButton:
@@ -298,6 +348,36 @@ class EditorView(DiagramView):
             self.editor.disarm()
             return
         super().keyPressEvent(event)
+
+
+def terminal_hint(item: BlockItem, side: str, port: str) -> str:
+    """The status line while the mouse is over a terminal: its name, and what can be done with it."""
+    if side == "in":
+        return (f"{item.block.name}: input terminal \"{port}\". Drag from it to an output to wire it; "
+                "right-click it for Create > Constant or Control.")
+    return (f"{item.block.name}: output terminal \"{port}\". Drag from it to an input to wire it; "
+            "right-click it for Create > Indicator.")
+
+
+def block_tip(item: BlockItem, vi: VI) -> str:
+    """A block's tip strip: its label and type, then its terminals (a subsystem's from its VI's file)."""
+    block = item.block
+    lines = [f"{block.name} ({block.type})"]
+    if block.type == "Subsystem":
+        path = block.params.get("path")
+        lines.append(f"Subsystem VI: {path}" if path else "Subsystem VI: embedded in this VI")
+    else:
+        kind = get_block_type(block.type)
+        if kind is None:
+            lines.append("Unknown block type: delete it or load the VI in a LabPanel that has it.")
+        else:
+            # its first sentence, wrapped: a tip strip, not the whole description
+            lines.extend(textwrap.wrap(kind.description.split(". ")[0].rstrip(".") + ".", TIP_WIDTH))
+    if item.inputs:
+        lines.append("Inputs: " + ", ".join(item.inputs))
+    if item.outputs:
+        lines.append("Outputs: " + ", ".join(item.outputs))
+    return "\n".join(lines)
 
 
 OUTSIDE_CHANGE = "Change on the Front Panel"  # an unnamed change made outside the diagram
