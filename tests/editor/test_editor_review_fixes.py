@@ -2,7 +2,7 @@
 copy and paste between folders, duplicate wires."""
 from __future__ import annotations
 
-from PySide6.QtCore import QPoint, QPointF
+from PySide6.QtCore import QPointF
 
 from engines.diagram import VI, Endpoint, save
 from engines.diagram.edit import broken_wires
@@ -44,3 +44,33 @@ def test_create_subsystem_with_broken_wires_attached_is_refused_and_says_ctrl_b(
     sub = next(b for b in editor.vi.diagram.blocks if b.type == "Subsystem")
     assert editor.scene.blocks[sub.id].inputs == ["const1"] and editor.scene.blocks[sub.id].outputs == []
     assert len(editor.vi.diagram.wires) == 1 == drawn_wires(editor)
+
+
+def ends_of(editor, index: int) -> tuple[tuple[float, float], tuple[float, float]]:
+    item = next(w for w in editor.scene.wires if w.index == index)
+    points = item.vertices()
+    return points[0], points[-1]
+
+
+def at(point) -> tuple[float, float]:
+    return (point.x(), point.y())
+
+
+def test_broken_wires_are_drawn_to_the_terminals_they_name(editor, student):
+    g1 = student.place(editor, "Gain", (200, 150))
+    g2 = student.place(editor, "Gain", (200, 330))
+    g3 = student.place(editor, "Gain", (520, 150))
+    g4 = student.place(editor, "Gain", (520, 330))
+    student.wire(editor, f"{g1}.in", f"{g2}.in")  # input to input
+    student.wire(editor, f"{g3}.out", f"{g4}.out")  # output to output
+    assert broken_wires(editor.vi) == [0, 1]
+    items = editor.scene.blocks
+    assert ends_of(editor, 0) == (at(items[g1].input_point("in")), at(items[g2].input_point("in")))
+    assert ends_of(editor, 1) == (at(items[g3].output_point("out")), at(items[g4].output_point("out")))
+    for index in (0, 1):  # each leaves and enters its terminal from the side the terminal is on
+        points = next(w for w in editor.scene.wires if w.index == index).vertices()
+        outward = -1 if index == 0 else 1
+        assert (points[1][0] - points[0][0]) * outward > 0 and (points[-2][0] - points[-1][0]) * outward > 0
+    # while a block is dragged the wire follows it, still at its real terminals
+    items[g2].setPos(items[g2].pos() + QPointF(60, 40))
+    assert ends_of(editor, 0) == (at(items[g1].input_point("in")), at(items[g2].input_point("in")))

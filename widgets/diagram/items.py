@@ -204,12 +204,12 @@ class WireItem(QGraphicsPathItem):
     """A wire from an output port to an input port, drawn with right-angle bends."""
 
     def __init__(self, wire: Wire, start: QPointF, end: QPointF, broken: bool = False, index: int = -1,
-                 routed: list[tuple[float, float]] | None = None):
+                 routed: list[tuple[float, float]] | None = None, sides: tuple[int, int] = (1, -1)):
         super().__init__()
         self.wire = wire
         self.broken = broken
         self.index = index  # the wire's place in the diagram's list
-        self.setPath(self.polyline(routed) if routed else self.route(start, end, wire.points))
+        self.setPath(self.polyline(routed) if routed else self.route(start, end, wire.points, sides))
         pen = QPen(BROKEN_COLOUR if broken else WIRE_COLOUR, 2.0)
         if broken:
             pen.setStyle(Qt.PenStyle.DashLine)
@@ -259,24 +259,38 @@ class WireItem(QGraphicsPathItem):
         return path
 
     @staticmethod
-    def route(start: QPointF, end: QPointF, bends: list[tuple[float, float]]) -> QPainterPath:
+    def route(start: QPointF, end: QPointF, bends: list[tuple[float, float]],
+              sides: tuple[int, int] = (1, -1)) -> QPainterPath:
+        """Right-angle path from `start` to `end` through `bends`. `sides` says which way each end's
+        terminal faces: +1 an output (on a block's right edge), -1 an input (on its left edge). A wire
+        runs from an output to an input; a broken one may join two inputs or two outputs, or run
+        backwards, and still leaves and enters each terminal from the side the terminal is on."""
+        out_s, out_e = sides
         path = QPainterPath(start)
         if bends and QPointF(*bends[-1]) == end:
             bends = bends[:-1]  # a dangling wire's loose end: routed like any other end
         if bends:
-            # Own bends (dragged into place). If a block moved since, the wire still leaves its output
-            # to the right and enters its input from the left, with right-angle steps to the bends.
+            # Own bends (dragged into place). If a block moved since, the wire still leaves each
+            # terminal on the side it faces, with right-angle steps to the bends.
             first, last = bends[0], bends[-1]
-            if not (abs(start.y() - first[1]) < 0.01 and first[0] >= start.x()):
-                out_x = start.x() + WIRE_STUB
+            if not (abs(start.y() - first[1]) < 0.01 and (first[0] - start.x()) * out_s >= 0):
+                out_x = start.x() + out_s * WIRE_STUB
                 path.lineTo(QPointF(out_x, start.y()))
                 path.lineTo(QPointF(out_x, first[1]))
             for x, y in bends:
                 path.lineTo(QPointF(x, y))
-            if not (abs(end.y() - last[1]) < 0.01 and last[0] <= end.x()):
-                in_x = end.x() - WIRE_STUB
+            if not (abs(end.y() - last[1]) < 0.01 and (last[0] - end.x()) * out_e >= 0):
+                in_x = end.x() + out_e * WIRE_STUB
                 path.lineTo(QPointF(in_x, last[1]))
                 path.lineTo(QPointF(in_x, end.y()))
+            path.lineTo(end)
+            return path
+        if (out_s, out_e) == (-1, 1):  # from an input back to an output: the usual wire, drawn backwards
+            return WireItem.route(end, start, []).toReversed()
+        if out_s == out_e:  # two inputs or two outputs: a bracket beside both, on the side they face
+            side_x = (max if out_s > 0 else min)(start.x(), end.x()) + out_s * 14
+            path.lineTo(QPointF(side_x, start.y()))
+            path.lineTo(QPointF(side_x, end.y()))
             path.lineTo(end)
             return path
         if end.x() >= start.x() + 10:
@@ -416,7 +430,8 @@ class DiagramScene(QGraphicsScene):
             ends = self._wire_ends(wire)
             if ends is None:
                 continue  # a wire to a missing block, with nowhere to draw it: the Error List names it
-            item = WireItem(wire, ends[0], ends[1], index in broken_indices, index, routed.get(index))
+            item = WireItem(wire, ends[0], ends[1], index in broken_indices, index, routed.get(index),
+                            self._wire_sides(wire))
             if self.editable:
                 item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable, True)
             self.wires.append(item)
@@ -484,16 +499,38 @@ class DiagramScene(QGraphicsScene):
         return routed
 
     def _wire_ends(self, wire: Wire) -> tuple[QPointF, QPointF] | None:
-        """Where a wire starts and ends; a dangling end (no such block) sits at its last routing point."""
+        """Where a wire starts and ends: at the terminals it names, on whichever side each is (a broken
+        wire may start at an input or end at an output); a dangling end (no such block) sits at its
+        last routing point."""
         source, target = self.blocks.get(wire.source.block), self.blocks.get(wire.target.block)
         if source is None and target is None:
             return None
         if (source is None or target is None) and not wire.points:
             return None
         loose = QPointF(*wire.points[-1]) if wire.points else QPointF()
-        start = source.output_point(wire.source.port) if source is not None else loose
-        end = target.input_point(wire.target.port) if target is not None else loose
+        start = loose if source is None else self._terminal_point(source, wire.source.port, 1)
+        end = loose if target is None else self._terminal_point(target, wire.target.port, -1)
         return start, end
+
+    @staticmethod
+    def _terminal_side(item: BlockItem | None, port: str, role: int) -> int:
+        """+1 when the named terminal is an output (right edge), -1 an input (left edge); a loose end or
+        a port the block lacks takes the side its role in the wire implies (`role`: +1 source, -1 target)."""
+        if item is not None:
+            if port in item.outputs:
+                return 1
+            if port in item.inputs:
+                return -1
+        return role
+
+    def _terminal_point(self, item: BlockItem, port: str, role: int) -> QPointF:
+        if self._terminal_side(item, port, role) > 0:
+            return item.output_point(port)
+        return item.input_point(port)
+
+    def _wire_sides(self, wire: Wire) -> tuple[int, int]:
+        return (self._terminal_side(self.blocks.get(wire.source.block), wire.source.port, 1),
+                self._terminal_side(self.blocks.get(wire.target.block), wire.target.port, -1))
 
     def block_moved(self, item: BlockItem) -> None:
         """Wires follow a block while it is dragged (routed afresh, round the blocks where they now are)."""
@@ -507,7 +544,7 @@ class DiagramScene(QGraphicsScene):
                 ends = self._wire_ends(w)
                 if ends is not None:
                     bends = w.points if w.source.block in self.blocks and w.target.block in self.blocks else w.points[:-1]
-                    wire_item.setPath(WireItem.route(ends[0], ends[1], bends))
+                    wire_item.setPath(WireItem.route(ends[0], ends[1], bends, self._wire_sides(w)))
 
     def loop_menu(self) -> QMenu:
         menu = QMenu()
