@@ -11,7 +11,9 @@ move them; drag a box to select; drag from a terminal to a terminal to wire (eit
 wire runs from the output); drag a wire's segment sideways to re-route it (right-click > Clean Up Wire
 routes it automatically again); drag the Simulation Loop's right or bottom edge or its bottom-right
 corner to resize it; Delete removes; double-click opens a block's parameters (or a
-subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator.
+subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator, a block for
+Properties... / Open Subsystem / Create Simulation Subsystem / Delete, empty diagram space for the
+Functions palette as a menu (its entry is placed where the diagram was clicked).
 Resting the mouse on a terminal shows its name as a tip strip (and in the status line while the
 mouse is over it); on a block, its label, type and terminals.
 """
@@ -303,6 +305,9 @@ class EditorView(DiagramView):
         super().mouseDoubleClickEvent(event)
 
     def contextMenuEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        """Right-click, as in LabVIEW: a terminal offers Create >, a wire Clean Up Wire, a block its
+        shortcut menu, the Simulation Loop's border (or its parameter node) Configure Simulation
+        Parameters..., and empty diagram space the Functions palette, placing at the clicked point."""
         pos = self.mapToScene(event.pos())
         terminal = self.terminal_at(pos)
         if terminal is not None:
@@ -310,12 +315,25 @@ class EditorView(DiagramView):
                            event.globalPos())
             event.accept()
             return
-        segment = self.wire_segment_at(pos) if self.block_at(pos) is None else None
+        item = self.block_at(pos)
+        segment = self.wire_segment_at(pos) if item is None else None
         if segment is not None:
             self.show_menu(self.editor.wire_menu(segment[0].index), event.globalPos())
             event.accept()
             return
-        super().contextMenuEvent(event)
+        if item is not None:
+            if not item.isSelected():  # the menu is for the block clicked; a selection it is in, for them all
+                self.editor.select([item.block.id])
+            self.show_menu(self.editor.block_menu(item.block.id), event.globalPos())
+            event.accept()
+            return
+        loop = self.editor.scene.loop
+        if loop is not None and (loop.on_border(pos) or loop.node_rect().contains(pos)):
+            self.show_menu(self.editor.scene.loop_menu(), event.globalPos())
+            event.accept()
+            return
+        self.show_menu(self.editor.functions_menu((pos.x(), pos.y())), event.globalPos())
+        event.accept()
 
     # -- a palette entry dragged onto the diagram ------------------------------------------------------
     def dragEnterEvent(self, event) -> None:  # noqa: N802 (Qt override)
@@ -750,11 +768,27 @@ class DiagramEditor(QWidget):
         if block is None:
             return None
         if block.type == "Subsystem":
-            sub, problem = edit.resolve_subsystem(block, self.vi.folder)
-            if sub is None or sub.path is None:
-                self.say(f"{block.name}: the subsystem {problem or 'cannot be opened'}.")
-                return None
-            self.openSubsystemRequested.emit(str(sub.path))
+            self.open_subsystem(block_id)
+            return None
+        return self.open_properties(block_id)
+
+    def open_subsystem(self, block_id: str) -> bool:
+        """A subsystem block's VI opens in its own window (`openSubsystemRequested`); a missing one says why."""
+        block = self.vi.diagram.block(block_id)
+        if block is None:
+            return False
+        sub, problem = edit.resolve_subsystem(block, self.vi.folder)
+        if sub is None or sub.path is None:
+            self.say(f"{block.name}: the subsystem {problem or 'cannot be opened'}.")
+            return False
+        self.openSubsystemRequested.emit(str(sub.path))
+        return True
+
+    def open_properties(self, block_id: str) -> BlockParamsDialog | None:
+        """Right-click > Properties... (double-click for a block that is not a subsystem): the block's
+        parameters and label in a dialog; OK changes them as one undoable edit."""
+        block = self.vi.diagram.block(block_id)
+        if block is None:
             return None
         kind = get_block_type(block.type)
         if kind is None:
@@ -780,6 +814,38 @@ class DiagramEditor(QWidget):
         for kind in kinds:
             create.addAction(kind).triggered.connect(
                 lambda _=False, k=kind: self.apply(f"Create {k}", lambda vi: edit.create_terminal(vi, end, k)))
+        return menu
+
+    def block_menu(self, block_id: str) -> QMenu:
+        """A block's right-click menu: Properties..., Open Subsystem (a subsystem), Create Simulation
+        Subsystem (of the selection), Delete (the selection, which holds the block)."""
+        block = self.vi.diagram.block(block_id)
+        menu = QMenu(self)
+        menu.setObjectName("block menu")
+        menu.addAction("Properties...").triggered.connect(lambda _=False: self.open_properties(block_id))
+        if block is not None and block.type == "Subsystem":
+            menu.addAction("Open Subsystem").triggered.connect(lambda _=False: self.open_subsystem(block_id))
+        if self.selected_blocks():
+            menu.addSeparator()
+            menu.addAction("Create Simulation Subsystem").triggered.connect(lambda _=False: self.create_subsystem())
+        menu.addSeparator()
+        menu.addAction("Delete").triggered.connect(lambda _=False: self.delete_selection())
+        return menu
+
+    def functions_menu(self, position: tuple[float, float]) -> QMenu:
+        """Right-click on empty diagram space: the Functions palette as a menu, one submenu per category;
+        an entry places its block centred on `position` (the clicked point), as one undoable edit."""
+        menu = QMenu("Functions", self)
+        menu.setObjectName("Functions menu")
+        menu.setToolTipsVisible(True)
+        for category, names in self.palette.categories():
+            sub = menu.addMenu(category)
+            for name in names:
+                action = sub.addAction(name)
+                entry = self.palette.entry(name)
+                if entry is not None:
+                    action.setToolTip(entry.toolTip(0))
+                action.triggered.connect(lambda _=False, n=name: self.drop_entry(n, position))
         return menu
 
     # -- subsystems ---------------------------------------------------------------------------------------------

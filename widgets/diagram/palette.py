@@ -117,6 +117,17 @@ class Palette(QWidget):
             out.extend(group.child(j) for j in range(group.childCount()))
         return out
 
+    def categories(self) -> list[tuple[str, list[str]]]:
+        """(category, its entries' names) in the palette's order, whatever the quick-drop filter shows;
+        the diagram's right-click Functions menu is made from them."""
+        out = []
+        for k in range(self.tree.topLevelItemCount()):
+            group = self.tree.topLevelItem(k)
+            names = [group.child(j).data(0, Qt.ItemDataRole.UserRole) for j in range(group.childCount())]
+            if names:
+                out.append((group.text(0), names))
+        return out
+
     def entry(self, name: str) -> QTreeWidgetItem | None:
         return next((e for e in self.entries() if e.data(0, Qt.ItemDataRole.UserRole) == name), None)
 

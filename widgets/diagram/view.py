@@ -93,3 +93,4 @@ class DiagramView(QGraphicsView):
     def show_menu(self, menu, global_pos) -> None:
         """Pop up a context menu (its own method so tests can choose an entry without a blocking loop)."""
         menu.exec(global_pos)  # codegen-ok: Qt event loop, not Python exec
+        menu.deleteLater()  # its chosen action has run; a menu is made afresh for each right-click
