@@ -12,7 +12,7 @@ from typing import Any
 from engines.blocks import BlockType, WidthError, get_block_type
 from engines.diagram.errors import DiagramError
 from engines.diagram.flatten import FlatDiagram, flatten
-from engines.diagram.model import VI, Block, valid_block_id
+from engines.diagram.model import VI, Block, Endpoint, valid_block_id
 
 
 @dataclass
@@ -96,8 +96,26 @@ def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, N
     return nodes
 
 
+def _missing_end(end: Endpoint, other: Endpoint, role: str, names: dict[str, str]) -> DiagramError:
+    """The Error List entry of a wire end at no block: a dangling end (the block id is empty, as a wire
+    let go on empty diagram leaves it) or a block that is gone. It names, and so selects, the block
+    at the wire's other end when there is one."""
+    dangling = end.block == "" or end.block.endswith("/")  # '' inside a subsystem is 'subsystem/'
+    if other.block in names:
+        where = f"{names[other.block]}.{other.port}"
+        if dangling:
+            return DiagramError(other.block, other.port, f"a wire from {where} ends nowhere: its loose end is on "
+                                "no terminal", "drag its loose end onto a terminal, or press Ctrl+B to remove "
+                                "broken wires", kind="broken wire")
+        return DiagramError(other.block, other.port, f"a wire from {where} {role} at a block {end.block!r} that "
+                            "does not exist", "delete the wire (Ctrl+B removes broken wires)", kind="broken wire")
+    what = "a wire ends nowhere at both ends" if dangling else f"a wire {role} at a block that does not exist"
+    return DiagramError(end.block, end.port, what, "delete the wire (Ctrl+B removes broken wires)", kind="broken wire")
+
+
 def _connect(flat: FlatDiagram, nodes: dict[str, Node], errors: list[DiagramError]) -> None:
     known_ids = {b.id for b in flat.blocks}
+    names = {b.id: b.name for b in flat.blocks}
     skip = known_ids - set(nodes)  # unknown types, bad parameters, broken subsystems: already reported
     fed_by_skipped: set[tuple[str, str]] = set()
     for wire in flat.wires:
@@ -105,10 +123,9 @@ def _connect(flat: FlatDiagram, nodes: dict[str, Node], errors: list[DiagramErro
         if src.block in skip or dst.block in skip:
             fed_by_skipped.add((dst.block, dst.port))
             continue
-        for end, role in ((src, "starts"), (dst, "ends")):
+        for end, other, role in ((src, dst, "starts"), (dst, src, "ends")):
             if end.block not in known_ids:
-                errors.append(DiagramError(end.block, end.port, f"a wire {role} at a block that does not exist",
-                                           "delete the wire (Ctrl+B removes broken wires)", kind="broken wire"))
+                errors.append(_missing_end(end, other, role, names))
         if src.block not in nodes or dst.block not in nodes:
             continue
         s_node, d_node = nodes[src.block], nodes[dst.block]

@@ -74,3 +74,33 @@ def test_broken_wires_are_drawn_to_the_terminals_they_name(editor, student):
     # while a block is dragged the wire follows it, still at its real terminals
     items[g2].setPos(items[g2].pos() + QPointF(60, 40))
     assert ends_of(editor, 0) == (at(items[g1].input_point("in")), at(items[g2].input_point("in")))
+
+
+def test_the_error_list_entry_of_a_dangling_wire_names_and_selects_its_block(qtbot, student, monkeypatch):
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+    from PySide6.QtWidgets import QMessageBox
+
+    from app.vi_window import VIController
+
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Discard)
+    c = VIController(VI("dangling"))
+    qtbot.addWidget(c.panel_window)
+    qtbot.addWidget(c.diagram_window)
+    c.diagram_window.resize(1400, 900)
+    c.diagram_window.show()
+    ed = c.diagram_window.editor
+    k = student.place(ed, "Constant", (150, 150))
+    shown = student.place(ed, "Indicator", (450, 150))
+    student.wire(ed, f"{k}.out", f"{shown}.in")
+    dangle(student, ed, k, "out", (300, 330))
+    [error] = c.errors
+    assert error.block == k and "ends nowhere" in error.message and f"{k}.out" in error.message
+    assert not c.run()
+    entry = c.error_list.entries()[0]
+    assert "ends nowhere" in entry and k in entry
+    ed.scene.clearSelection()
+    QTest.mouseClick(c.error_list.show_button, Qt.MouseButton.LeftButton)
+    assert ed.selected_blocks() == [k]
+    c.modified = False
+    c.close()

@@ -120,3 +120,18 @@ def test_safe_params_put_back_the_default_of_every_wrong_parameter():
     assert safe["minimum"] <= safe["maximum"]  # the inconsistent pair no longer is
     assert get_block_type("Chart").safe_params({"traces": 7})["traces"] == ["Plot 0"]
     assert get_block_type("Gain").safe_params({"gain": 2.5})["gain"] == 2.5
+
+
+def test_a_dangling_wire_is_reported_at_the_block_it_hangs_from():
+    from engines.diagram import VI, Block, Endpoint, Wire, validate
+
+    vi = VI("dangling")
+    vi.diagram.add(Block("g", "Gain", {}, (0.0, 0.0), label="Kp"))
+    vi.diagram.add(Block("k", "Constant", {}, (0.0, 0.0)))
+    vi.diagram.wires += [Wire(Endpoint("k", "out"), Endpoint("g", "in")),
+                         Wire(Endpoint("g", "out"), Endpoint("", ""), [(50.0, 50.0)]),
+                         Wire(Endpoint("k", "out"), Endpoint("gone", "in"))]
+    errors = [e for e in validate(vi) if e.kind == "broken wire"]
+    assert [(e.block, e.port) for e in errors] == [("g", "out"), ("k", "out")]
+    assert "Kp.out ends nowhere" in errors[0].message and "Ctrl+B" in errors[0].fix
+    assert "'gone' that does not exist" in errors[1].message
