@@ -10,10 +10,11 @@ onto the diagram and drop it where the block should go; drag blocks to
 move them; drag a box to select; drag from a terminal to a terminal to wire (either direction; the
 wire runs from the output); drag a wire's segment sideways to re-route it (right-click > Clean Up Wire
 routes it automatically again); drag the Simulation Loop's right or bottom edge or its bottom-right
-corner to resize it; Delete removes; double-click opens a block's parameters (or a
-subsystem's VI); right-click a terminal for Create > Constant / Control / Indicator, a block for
-Properties... / Open Subsystem / Create Simulation Subsystem / Delete, empty diagram space for the
-Functions palette as a menu (its entry is placed where the diagram was clicked).
+corner to resize it; the arrow keys nudge the selected blocks 1 px (Shift: 8 px); Delete removes;
+double-click opens a block's parameters (or a subsystem's VI); right-click a terminal for
+Create > Constant / Control / Indicator, a block for Properties... / Open Subsystem / Create
+Simulation Subsystem / Delete, empty diagram space for the Functions palette as a menu (its entry
+is placed where the diagram was clicked).
 Resting the mouse on a terminal shows its name as a tip strip (and in the status line while the
 mouse is over it); on a block, its label, type and terminals.
 """
@@ -40,6 +41,8 @@ from widgets.dialogs.block_params import BlockParamsDialog
 
 LOOP_CURSORS = {"corner": Qt.CursorShape.SizeFDiagCursor, "right": Qt.CursorShape.SizeHorCursor,
                 "bottom": Qt.CursorShape.SizeVerCursor}
+ARROW_KEYS = {Qt.Key.Key_Left: (-1, 0), Qt.Key.Key_Right: (1, 0), Qt.Key.Key_Up: (0, -1), Qt.Key.Key_Down: (0, 1)}
+NUDGE_FAR = 8.0  # px a Shift+arrow moves the selection (an arrow alone: 1 px), as in LabVIEW
 TIP_WIDTH = 72  # characters a line of a block's tip strip
 WIRE_REACH = 3.0  # screen pixels from a wire's centre line: a press nearer than this takes hold of it
 
@@ -359,6 +362,13 @@ class EditorView(DiagramView):
         self.editor.drop_entry(name, (pos.x(), pos.y()))
 
     def keyPressEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        modifiers = event.modifiers() & ~Qt.KeyboardModifier.KeypadModifier  # arrows are keypad keys on macOS
+        step = {Qt.KeyboardModifier.NoModifier: 1.0, Qt.KeyboardModifier.ShiftModifier: NUDGE_FAR}.get(modifiers)
+        if event.key() in ARROW_KEYS and step is not None and self._wiring is None and self.editor.selected_blocks():
+            dx, dy = ARROW_KEYS[event.key()]
+            self.editor.nudge(dx * step, dy * step)
+            event.accept()
+            return  # with nothing selected an arrow scrolls the diagram, as Qt's view does
         if event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace) and not event.modifiers():
             self.editor.delete_selection()
             return
@@ -500,8 +510,9 @@ class DiagramEditor(QWidget):
                 self.subsystem_action, self.quick_drop_action]
 
     # -- the one way to change the model ---------------------------------------------------------------
-    def apply(self, text: str, change: Callable[[VI], object]) -> bool:
-        """Do one edit as an undoable command; an edit that is refused changes nothing and says why."""
+    def apply(self, text: str, change: Callable[[VI], object], merge: str | None = None) -> bool:
+        """Do one edit as an undoable command; an edit that is refused changes nothing and says why.
+        Consecutive edits with one `merge` key are one undo step."""
         self.record(OUTSIDE_CHANGE)
         before = edit.snapshot(self.vi)
         try:
@@ -514,7 +525,7 @@ class DiagramEditor(QWidget):
         after = edit.snapshot(self.vi)
         if after == before:
             return False
-        self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh))
+        self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh, merge))
         return True
 
     def expected_state(self) -> dict:
@@ -697,6 +708,22 @@ class DiagramEditor(QWidget):
 
     def select_all(self) -> None:
         self.select(list(self.scene.blocks))
+
+    def nudge(self, dx: float, dy: float) -> bool:
+        """An arrow key moves the selected blocks by (dx, dy) px. Consecutive nudges of the same blocks
+        are one undo step ("Nudge"), as one drag is: holding an arrow down to slide a block 40 px is
+        undone by one Ctrl+Z, not forty. Any other edit, or another selection, starts a new step."""
+        blocks = self.selected_blocks()
+        if not blocks:
+            return False
+        chosen = set(blocks)
+        positions = {b.id: (b.position[0] + dx, b.position[1] + dy) for b in self.vi.diagram.blocks if b.id in chosen}
+        key = "Nudge " + " ".join(sorted(chosen))
+        if not self.apply("Nudge", lambda vi: edit.move_blocks(vi, positions), merge=key):
+            return False
+        count = f"{len(positions)} blocks" if len(positions) > 1 else "the block"
+        self.say(f"Moved {count} by {abs(dx or dy):g} px (Shift+arrow: {NUDGE_FAR:g} px); Ctrl+Z undoes the nudges.")
+        return True
 
     def delete_selection(self) -> None:
         blocks, wires = self.selected_blocks(), self.selected_wires()
