@@ -434,7 +434,36 @@ def copy_fragment(vi: VI, block_ids: Iterable[str]) -> str:
     ids = set(block_ids)
     blocks = [_block_json(b) for b in vi.diagram.blocks if b.id in ids]
     wires = [_wire_json(w) for w in vi.diagram.wires if w.source.block in ids and w.target.block in ids]
-    return json.dumps({"format": FRAGMENT_FORMAT, "blocks": blocks, "wires": wires}, ensure_ascii=False)
+    # The folder that relative file paths (a subsystem's VI, a controller's .fis) are relative to,
+    # so a paste into a VI in another folder can rebase them.
+    return json.dumps({"format": FRAGMENT_FORMAT, "folder": str(vi.folder.resolve()), "blocks": blocks,
+                       "wires": wires}, ensure_ascii=False)
+
+
+def _file_param_names(block: Block) -> list[str]:
+    """The parameters of a block holding a file path relative to its VI's folder."""
+    kind = get_block_type(block.type)
+    names = list(kind.file_params) if kind is not None else []
+    if block.type == "Subsystem" and "path" not in names:
+        names.append("path")
+    return names
+
+
+def _rebase_files(vi: VI, block: Block, source_folder: Path) -> None:
+    """Make a pasted block's relative file paths point, from `vi`'s folder, at the files they named from
+    the folder it was copied in (absolute when `vi` has no file yet, or no relative path reaches them)."""
+    for name in _file_param_names(block):
+        value = block.params.get(name)
+        if not isinstance(value, str) or not value or Path(value).is_absolute():
+            continue
+        target = (source_folder / value).resolve()
+        if vi.path is None:
+            block.params[name] = str(target)
+            continue
+        try:
+            block.params[name] = os.path.relpath(target, vi.folder.resolve()).replace(os.sep, "/")
+        except ValueError:  # another drive (Windows): no relative path leads there
+            block.params[name] = str(target)
 
 
 def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)) -> list[str]:
@@ -456,6 +485,10 @@ def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)
         raise EditError(f"the clipboard's blocks cannot be pasted: {exc}") from None
     if any(get_block_type(b.type) is None for b in blocks):
         raise EditError("the clipboard names a block type this LabPanel does not have")
+    folder = data.get("folder")
+    if isinstance(folder, str) and folder and Path(folder).is_absolute():
+        for b in blocks:
+            _rebase_files(vi, b, Path(folder))
     renamed: dict[str, str] = {}
     for b in blocks:
         new = add_block(vi, b.type, (b.position[0] + offset[0], b.position[1] + offset[1]), b.params, b.label)

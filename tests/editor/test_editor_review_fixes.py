@@ -104,3 +104,32 @@ def test_the_error_list_entry_of_a_dangling_wire_names_and_selects_its_block(qtb
     assert ed.selected_blocks() == [k]
     c.modified = False
     c.close()
+
+
+def test_a_subsystem_copied_into_a_vi_in_another_folder_still_finds_its_file(qtbot, editor, tmp_path):
+    from PySide6.QtCore import Qt
+    from PySide6.QtTest import QTest
+
+    from engines.diagram import edit, load, validate
+    from engines.examples.build import electrical_subsystem
+    from widgets.diagram.editor import DiagramEditor
+
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b" / "deeper").mkdir(parents=True)
+    save(electrical_subsystem(), tmp_path / "a" / "electrical.lpvi")
+    parent = VI("parent")
+    edit.add_block(parent, "Subsystem", (200.0, 150.0), {"path": "electrical.lpvi"}, "electrical", "sub")
+    save(parent, tmp_path / "a" / "parent.lpvi")
+    source = DiagramEditor(load(tmp_path / "a" / "parent.lpvi"))
+    qtbot.addWidget(source)
+    ports = (source.scene.blocks["sub"].inputs, source.scene.blocks["sub"].outputs)
+    assert ports[0]
+    source.select(["sub"])
+    assert source.copy()
+    editor.vi.path = tmp_path / "b" / "deeper" / "other.lpvi"
+    save(editor.vi, editor.vi.path)
+    QTest.keyClick(editor.view, Qt.Key.Key_V, Qt.KeyboardModifier.ControlModifier)
+    [pasted] = editor.vi.diagram.blocks
+    assert pasted.params["path"] == "../../a/electrical.lpvi"
+    assert (editor.scene.blocks[pasted.id].inputs, editor.scene.blocks[pasted.id].outputs) == ports
+    assert "missing subsystem file" not in {e.kind for e in validate(editor.vi)}
