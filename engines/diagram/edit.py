@@ -254,9 +254,17 @@ def connect(vi: VI, a: Endpoint, b: Endpoint, points: list[tuple[float, float]] 
     second_is_output = _is_output(vi, b)
     if first_is_input and second_is_output:
         a, b = b, a
+    if any({w.source, w.target} == {a, b} for w in vi.diagram.wires):
+        raise EditError(f"{_end_name(vi, a)} and {_end_name(vi, b)} are wired together already; a second wire "
+                        "between the same two terminals adds nothing (LabVIEW draws none), so wire another terminal")
     wire = Wire(a, b, list(points or []))
     vi.diagram.wires.append(wire)
     return wire
+
+
+def _end_name(vi: VI, end: Endpoint) -> str:
+    block = vi.diagram.block(end.block)
+    return f"{block.name if block is not None else end.block}.{end.port}"
 
 
 def connect_dangling(vi: VI, start: Endpoint, end_point: tuple[float, float]) -> Wire:

@@ -133,3 +133,16 @@ def test_a_subsystem_copied_into_a_vi_in_another_folder_still_finds_its_file(qtb
     assert pasted.params["path"] == "../../a/electrical.lpvi"
     assert (editor.scene.blocks[pasted.id].inputs, editor.scene.blocks[pasted.id].outputs) == ports
     assert "missing subsystem file" not in {e.kind for e in validate(editor.vi)}
+
+
+def test_wiring_the_same_two_terminals_twice_is_refused_with_a_message(editor, student):
+    k = student.place(editor, "Constant", (150, 150))
+    g = student.place(editor, "Gain", (400, 150))
+    student.wire(editor, f"{k}.out", f"{g}.in")
+    depth = editor.undo_stack.count()
+    for start, end in (((k, "out"), (g, "in")), ((g, "in"), (k, "out"))):  # either direction, as a drag goes
+        student.drag(editor, student.terminal(editor, *start), student.terminal(editor, *end))
+        assert len(editor.vi.diagram.wires) == 1 == len(editor.scene.wires)
+        assert "wired together already" in editor.status.text() and f"{k}.out" in editor.status.text().lower()
+    assert editor.undo_stack.count() == depth  # nothing to undo
+    assert broken_wires(editor.vi) == []
