@@ -6,9 +6,10 @@ undo stack, and the scene is rebuilt from the model. So the scene only mirrors t
 and redo give back exactly each earlier state.
 
 Gestures, as in LabVIEW: click a palette entry then click the diagram to place it, or drag the entry
-onto the diagram and drop it where the block should go; drag blocks to
-move them; drag a box to select; drag from a terminal to a terminal to wire (either direction; the
-wire runs from the output); drag a wire's segment sideways to re-route it (right-click > Clean Up Wire
+onto the diagram and drop it where the block should go (a .lpvi file dropped from a file manager
+is placed as a subsystem, as Subsystems > Select a VI... does); drag blocks to move them; drag a
+box to select; drag from a terminal to a terminal to wire (either direction; the wire runs from
+the output); drag a wire's segment sideways to re-route it (right-click > Clean Up Wire
 routes it automatically again); drag the Simulation Loop's right or bottom edge or its bottom-right
 corner to resize it; the arrow keys nudge the selected blocks 1 px (Shift: 8 px); Delete removes;
 double-click opens a block's parameters (or a subsystem's VI); right-click a terminal for
@@ -31,7 +32,7 @@ from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QL
                                QVBoxLayout, QWidget)
 
 from engines.blocks import get_block_type
-from engines.diagram import VI, Endpoint, save
+from engines.diagram import VI, Endpoint, VIFormatError, load, save
 from engines.diagram import edit
 from widgets.diagram.commands import EditCommand
 from widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
@@ -43,6 +44,7 @@ LOOP_CURSORS = {"corner": Qt.CursorShape.SizeFDiagCursor, "right": Qt.CursorShap
                 "bottom": Qt.CursorShape.SizeVerCursor}
 ARROW_KEYS = {Qt.Key.Key_Left: (-1, 0), Qt.Key.Key_Right: (1, 0), Qt.Key.Key_Up: (0, -1), Qt.Key.Key_Down: (0, 1)}
 NUDGE_FAR = 8.0  # px a Shift+arrow moves the selection (an arrow alone: 1 px), as in LabVIEW
+DROP_SPACING = 90.0  # px between the subsystem blocks of several VI files dropped at once
 TIP_WIDTH = 72  # characters a line of a block's tip strip
 WIRE_REACH = 3.0  # screen pixels from a wire's centre line: a press nearer than this takes hold of it
 
@@ -338,10 +340,18 @@ class EditorView(DiagramView):
         self.show_menu(self.editor.functions_menu((pos.x(), pos.y())), event.globalPos())
         event.accept()
 
-    # -- a palette entry dragged onto the diagram ------------------------------------------------------
+    # -- a palette entry, or a VI file from a file manager, dragged onto the diagram -----------------------
     def dragEnterEvent(self, event) -> None:  # noqa: N802 (Qt override)
         if palette_entry(event.mimeData()) is not None:
             event.acceptProposedAction()
+            return
+        files = dropped_files(event.mimeData())
+        if files is not None:
+            if any(is_vi_file(f) for f in files):
+                event.acceptProposedAction()
+            else:  # refused at once: the cursor shows it, the status line says why
+                event.ignore()
+                self.editor.say(not_a_vi_message(files))
             return
         super().dragEnterEvent(event)
 
@@ -350,15 +360,29 @@ class EditorView(DiagramView):
         if palette_entry(event.mimeData()) is not None:
             event.acceptProposedAction()
             return
+        files = dropped_files(event.mimeData())
+        if files is not None:
+            if any(is_vi_file(f) for f in files):
+                event.acceptProposedAction()
+            else:
+                event.ignore()
+            return
         super().dragMoveEvent(event)
 
     def dropEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        pos = self.mapToScene(event.position().toPoint())
+        files = dropped_files(event.mimeData())
+        if files is not None:
+            if self.editor.drop_files(files, (pos.x(), pos.y())):
+                event.acceptProposedAction()
+            else:
+                event.ignore()
+            return
         name = palette_entry(event.mimeData())
         if name is None:
             super().dropEvent(event)
             return
         event.acceptProposedAction()
-        pos = self.mapToScene(event.position().toPoint())
         self.editor.drop_entry(name, (pos.x(), pos.y()))
 
     def keyPressEvent(self, event) -> None:  # noqa: N802 (Qt override)
@@ -376,6 +400,29 @@ class EditorView(DiagramView):
             self.editor.disarm()
             return
         super().keyPressEvent(event)
+
+
+def dropped_files(mime: QMimeData | None) -> list[str] | None:
+    """What a drag from a file manager carries: its URLs as local paths ('' for one that is not a local
+    file), or None when it carries no URLs (a palette entry, a FieldPoint channel, text)."""
+    if mime is None or not mime.hasUrls():
+        return None
+    return [url.toLocalFile() if url.isLocalFile() else "" for url in mime.urls()]
+
+
+def is_vi_file(path: str) -> bool:
+    return bool(path) and Path(path).suffix.lower() == ".lpvi"
+
+
+def not_a_vi_message(files: list[str]) -> str:
+    """Why dropped files were refused, and what to drop instead."""
+    names = [Path(f).name for f in files if f]
+    if not names:
+        return ("Only files on this computer can be dropped on the diagram; save the VI to a folder first, "
+                "then drop the .lpvi file.")
+    shown = ", ".join(names[:3]) + (f" and {len(names) - 3} more" if len(names) > 3 else "")
+    return (f"{shown} {'is' if len(names) == 1 else 'are'} not a LabPanel VI; drop a .lpvi file here to place it "
+            "as a subsystem.")
 
 
 def terminal_hint(item: BlockItem, side: str, port: str) -> str:
@@ -611,13 +658,73 @@ class DiagramEditor(QWidget):
             chosen = self.choose_file()
             if not chosen:
                 return None
-            target = Path(chosen).resolve()
-            rel = os.path.relpath(target, self.vi.folder.resolve()).replace(os.sep, "/")
-            return "Subsystem", {"path": rel}
+            params = self._subsystem_params(chosen)
+            return None if params is None else ("Subsystem", params)
         if get_block_type(name) is None:
             self.say(f"There is no block {name!r}; pick one from the Functions palette.")
             return None
         return name, {}
+
+    def _subsystem_params(self, chosen: str) -> dict | None:
+        """A Subsystem block's parameters for a VI file: its path relative to this VI. None (having said
+        what is wrong and what to do) for a file that is no readable VI, or is this VI itself."""
+        target = Path(chosen).resolve()
+        if not target.is_file():
+            self.say(f"{target.name} is not a file (it is missing or a folder); choose a .lpvi file.")
+            return None
+        if self.vi.path is not None and target == Path(self.vi.path).resolve():
+            self.say(f"{target.name} is this VI: a VI cannot be a subsystem of itself; choose another VI.")
+            return None
+        try:
+            load(target)  # read only, to refuse a broken file now rather than place a broken block
+        except VIFormatError as exc:
+            self.say(f"{target.name} cannot be placed as a subsystem: {exc}.")
+            return None
+        except Exception as exc:  # noqa: BLE001 - a student's file never crashes the editor
+            self.say(f"{target.name} cannot be placed as a subsystem: it is not a readable VI ({exc}); "
+                     "re-save it from LabPanel.")
+            return None
+        try:
+            rel = os.path.relpath(target, self.vi.folder.resolve()).replace(os.sep, "/")
+        except ValueError:  # another drive (Windows): no relative path
+            self.say(f"{target.name} is on another drive than this VI; copy it into the VI's folder and drop it "
+                     "from there.")
+            return None
+        return {"path": rel}
+
+    def drop_files(self, files: list[str], position: tuple[float, float]) -> list[str]:
+        """.lpvi files dropped from a file manager: each placed as a Subsystem block (the first centred on
+        `position`, the others below it), all as one undoable edit; other files are refused, saying so.
+        The new blocks' ids."""
+        self.disarm()
+        vis = [f for f in files if is_vi_file(f)]
+        others = [f for f in files if not is_vi_file(f)]
+        if not vis:
+            self.say(not_a_vi_message(files))
+            return []
+        chosen = []
+        for f in vis:
+            params = self._subsystem_params(f)
+            if params is None:
+                return []  # the message says which file and why; nothing placed
+            chosen.append((Path(f).stem, params))
+        placed: list[str] = []
+
+        def change(vi: VI) -> None:
+            for k, (label, params) in enumerate(chosen):
+                pos = (position[0] - BLOCK_WIDTH / 2, position[1] - BLOCK_HEIGHT / 2 + k * DROP_SPACING)
+                placed.append(edit.add_block(vi, "Subsystem", pos, params, label).id)
+
+        if not self.apply("Place Subsystem" if len(chosen) == 1 else f"Place {len(chosen)} Subsystems", change):
+            return []
+        self.select(placed)
+        names = ", ".join(f"{Path(f).name}" for f in vis)
+        message = (f"Placed {names} as a subsystem{'s' if len(vis) > 1 else ''}; "
+                   f"double-click {'one' if len(vis) > 1 else 'it'} to open it.")
+        if others:
+            message += " " + not_a_vi_message(others)
+        self.say(message)
+        return placed
 
     def _place(self, kind: str, params: dict, position: tuple[float, float]) -> str | None:
         """Add one block centred on `position` as one undoable edit; its id."""
