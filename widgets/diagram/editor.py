@@ -477,6 +477,7 @@ class DiagramEditor(QWidget):
         self.view.setObjectName("diagram view")
         self.palette = Palette()
         self.palette.blockChosen.connect(self.arm)
+        self.palette.message.connect(self.say)
         self.armed: str | None = None
         self.armed_params: dict = {}
         self.broken_blocks: set[str] = set()

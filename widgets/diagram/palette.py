@@ -8,6 +8,8 @@ name as PALETTE_MIME). `Subsystems > Select a VI...` asks for a subsystem file i
 """
 from __future__ import annotations
 
+import difflib
+
 from PySide6.QtCore import QMimeData, QPoint, QRect, Qt, Signal
 from PySide6.QtGui import QColor, QDrag, QFontMetrics, QPainter, QPixmap
 from PySide6.QtWidgets import QLabel, QLineEdit, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
@@ -76,6 +78,7 @@ def _category(tree: QTreeWidget, name: str) -> QTreeWidgetItem:
 
 class Palette(QWidget):
     blockChosen = Signal(str)  # a block type name, or SELECT_VI
+    message = Signal(str)  # for the status line: why Quick Drop placed nothing, and what to type instead
 
     def __init__(self, parent: QWidget | None = None):
         super().__init__(parent)
@@ -147,7 +150,15 @@ class Palette(QWidget):
         return [e.text(0) for e in self.entries() if not e.isHidden() and not e.parent().isHidden()]
 
     def choose_first(self) -> None:
-        text = self.search.text().strip().lower()
+        """Enter in Quick Drop: the entry named (exactly, else the first that starts so, else the first
+        shown). Nothing typed, or nothing matching, says so (and keeps the text to correct)."""
+        typed = self.search.text().strip()
+        text = typed.lower()
+        if not text:
+            self.message.emit("Type part of a block's name in Quick Drop first (such as gain, integrator or pid), "
+                              "then press Enter.")
+            return
+        self.filter(typed)  # what Enter picks from is what was typed, even if the list was not yet filtered
         visible = self.visible_entries()
         exact = [v for v in visible if v.lower() == text]
         starts = [v for v in visible if v.lower().startswith(text)]
@@ -155,6 +166,20 @@ class Palette(QWidget):
         if pick:
             self.blockChosen.emit(pick)
             self.search.clear()
+            return
+        self.message.emit(f"No block is called '{typed}'; try {self.suggestion(text)}.")
+
+    def suggestion(self, text: str) -> str:
+        """Entries whose names are near `text` (a typing slip), else a hint at what Quick Drop matches."""
+        names = [e.text(0) for e in self.entries()]
+        near = difflib.get_close_matches(text, [n.lower() for n in names], n=3, cutoff=0.6)
+        if not near:  # compare with each word too: 'integrater' is near 'Integrator', 'tranfer' near 'Transfer'
+            words = {w.lower(): n for n in names for w in n.split()}
+            near = [words[w].lower() for w in difflib.get_close_matches(text, list(words), n=3, cutoff=0.7)]
+        chosen = list(dict.fromkeys(next(n for n in names if n.lower() == m) for m in near))
+        if chosen:
+            return " or ".join(chosen)
+        return "part of a name such as gain, sum or integrator, or pick a block from the Functions palette below"
 
     def _clicked(self, item: QTreeWidgetItem, _column: int) -> None:
         name = item.data(0, Qt.ItemDataRole.UserRole)
