@@ -525,8 +525,8 @@ class VIController(QObject):
         """Subsystem paths are relative to the VI's folder: keep them pointing at the same files."""
         for block in self.vi.diagram.blocks:
             rel = block.params.get("path") if block.type == "Subsystem" else None
-            if isinstance(rel, str) and rel and self.vi.path is not None:
-                target = (self.vi.path.parent / rel).resolve()
+            if isinstance(rel, str) and rel:
+                target = (self.vi.folder / rel).resolve()  # an unsaved VI's paths are from the working folder
                 block.params["path"] = os.path.relpath(target, folder.resolve()).replace(os.sep, "/")
 
     def _write(self, path: Path) -> bool:

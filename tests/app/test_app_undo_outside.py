@@ -111,3 +111,25 @@ def test_a_subsystem_made_in_a_built_in_example_asks_for_a_copy_first(qtbot, ope
     assert editor.create_subsystem() is not None
     assert copy.exists() and (tmp_path / "part.lpvi").exists()
     assert sorted(p.name for p in EXAMPLES.iterdir()) == shipped
+
+
+def test_saving_a_new_vi_keeps_its_subsystems_found(qtbot, vi_copy, tmp_path, monkeypatch):
+    from app.launcher import blank_vi
+    from app.vi_window import VIController
+    from engines.diagram import edit, load
+
+    sub = vi_copy("electrical_subsystem")
+    monkeypatch.chdir(sub.parent)  # an unsaved VI's relative paths start from the working folder
+    controller = VIController(blank_vi(), remember_layout=False)
+    try:
+        controller.diagram_window.editor.apply("Place", lambda vi: edit.add_block(
+            vi, "Subsystem", (200.0, 200.0), params={"path": sub.name}))
+        elsewhere = tmp_path / "mine" / "motor.lpvi"
+        elsewhere.parent.mkdir()
+        assert controller.save_as(elsewhere)
+        saved = load(elsewhere)
+        block = next(b for b in saved.diagram.blocks if b.type == "Subsystem")
+        assert (elsewhere.parent / block.params["path"]).resolve() == sub.resolve()
+    finally:
+        controller.modified = False
+        controller.close()

@@ -90,3 +90,11 @@ def test_arrows_with_nothing_selected_change_nothing(editor, student):
         QTest.keyClick(editor.view, key)
         QTest.keyClick(editor.view, key, SHIFT)
     assert dumps(editor.vi) == before and editor.undo_stack.count() == 1
+
+
+def test_nudging_there_and_back_leaves_no_empty_undo_step(editor, student):
+    gain = student.place(editor, "Gain", (300, 200))
+    click(student, editor, gain)
+    QTest.keyClick(editor.view, Qt.Key.Key_Right)
+    QTest.keyClick(editor.view, Qt.Key.Key_Left)
+    assert editor.undo_stack.count() == 1 and editor.undo_action.text() == "Undo Place Gain"

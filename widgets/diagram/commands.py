@@ -33,6 +33,8 @@ class EditCommand(QUndoCommand):
         if not isinstance(other, EditCommand) or other.merge != self.merge:
             return False
         self.after = other.after
+        if self.after == self.before:
+            self.setObsolete(True)  # moved there and back: no step left to undo
         return True
 
     def redo(self) -> None:
