@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, example, given, settings, strategies as st
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMessageBox
@@ -107,21 +107,73 @@ def test_error_list_refuses_run_selects_the_block_and_shows_an_algebraic_loop(qt
     c.wait_for_run(60)
 
 
-OPS = st.lists(st.tuples(st.sampled_from(["place", "wire", "delete", "move", "undo", "redo", "broken", "paste"]),
-                         st.integers(0, 30), st.integers(0, 30)), min_size=1, max_size=25)
+OPS = st.lists(st.tuples(st.sampled_from(["place", "wire", "delete", "move", "undo", "redo", "broken", "paste",
+                                           "dangle_out", "dangle_in", "subsystem", "align", "distribute", "route",
+                                           "loop"]),
+                         st.integers(0, 30), st.integers(0, 30)), min_size=6, max_size=30)
 TYPES = ["Constant", "Gain", "Summation", "Integrator", "Indicator", "Chart", "Multiplication", "Control"]
+# The reviewer's sequence that desynchronised them: Constant -> Gain1, Gain1.out let go on empty
+# space, a wire into Gain2.in from empty space, both Gains made a subsystem (model 3 wires, scene 1).
+BROKEN_WIRES_INTO_A_SUBSYSTEM = [("place", 0, 0), ("place", 1, 5), ("place", 9, 10), ("wire", 0, 4),
+                                 ("dangle_out", 1, 0), ("dangle_in", 2, 0), ("subsystem", 1, 2)]
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+def expected_end(editor, wire, role: int):
+    """Where a wire's end must be drawn: at the terminal it names, on the side that terminal is on
+    (role +1 for the source, -1 for the target decides only for a port the block lacks), or at the
+    loose end of a dangling wire."""
+    end = wire.source if role > 0 else wire.target
+    item = editor.scene.blocks.get(end.block)
+    if item is None:
+        return wire.points[-1]
+    if end.port in item.outputs or (end.port not in item.inputs and role > 0):
+        point = item.output_point(end.port)
+    else:
+        point = item.input_point(end.port)
+    return point.x(), point.y()
+
+
+def assert_model_and_scene_in_step(editor):
+    model_ids = [blk.id for blk in editor.vi.diagram.blocks]
+    assert list(editor.scene.blocks) == model_ids
+    assert all(editor.scene.blocks[i].block is editor.vi.diagram.block(i) for i in model_ids)
+    wires = editor.vi.diagram.wires
+    drawn = sorted(w.index for w in editor.scene.wires)
+    assert drawn == list(range(len(wires))), f"{len(wires)} wires in the model, {len(drawn)} drawn"
+    for item in editor.scene.wires:
+        assert item.wire is wires[item.index]
+        points = item.vertices()
+        for got, role in ((points[0], 1), (points[-1], -1)):
+            want = expected_end(editor, item.wire, role)
+            assert abs(got[0] - want[0]) < 0.5 and abs(got[1] - want[1]) < 0.5, (item.wire, role, got, want)
+    assert {w.index for w in editor.scene.wires if w.broken} == set(broken_wires(editor.vi))
+    assert {i.id for i in editor.vi.panel.items} <= set(model_ids)
+    validate(editor.vi)  # never raises
+
+
+# Each example takes a few milliseconds (about 12 s in all here). At this many the search found the
+# broken-wires subsystem desync on its own (tried without the explicit example below, which pins it).
+@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(ops=OPS)
-def test_random_edits_keep_model_and_scene_in_step(editor, ops):
+@example(ops=BROKEN_WIRES_INTO_A_SUBSYSTEM)
+def test_random_edits_keep_model_and_scene_in_step(editor, tmp_path, ops):
+    from engines.diagram import Endpoint, edit
+
     editor.undo_stack.clear()
     editor.vi.diagram.blocks.clear()
     editor.vi.diagram.wires.clear()
     editor.vi.panel.items.clear()
+    editor.vi.diagram.loop_bounds = (20.0, 20.0, 760.0, 420.0)
+    editor.vi.path = tmp_path / "random.lpvi"  # Create Simulation Subsystem saves beside it
+    editor.choose_subsystem_path = str  # the proposed free name, accepted
     editor.refresh()
     for op, a, b in ops:
         blocks = editor.vi.diagram.blocks
+
+        def pick(k: int) -> list[str]:  # k blocks (fewer when there are fewer), from a and b
+            ids = [blk.id for blk in blocks]
+            return list(dict.fromkeys(ids[(a + j * (b + 1)) % len(ids)] for j in range(k))) if ids else []
+
         if op == "place":
             editor.arm(TYPES[a % len(TYPES)])
             editor.place_armed((80.0 + 25 * a, 80.0 + 20 * b))
@@ -131,15 +183,21 @@ def test_random_edits_keep_model_and_scene_in_step(editor, ops):
             ports_x = xi.outputs + xi.inputs
             ports_y = yi.inputs + yi.outputs
             if ports_x and ports_y:
-                from engines.diagram import Endpoint
                 editor.wire(Endpoint(x.id, ports_x[a % len(ports_x)]), Endpoint(y.id, ports_y[b % len(ports_y)]))
+        elif op in ("dangle_out", "dangle_in") and blocks:  # a drag from a terminal let go on empty diagram
+            x = blocks[a % len(blocks)]
+            item = editor.scene.blocks[x.id]
+            names = item.outputs if op == "dangle_out" else item.inputs
+            if names:
+                start = Endpoint(x.id, names[b % len(names)])
+                loose = (item.pos().x() + (160.0 if op == "dangle_out" else -60.0), item.pos().y() + 10.0 * b)
+                editor.apply("Wire", lambda vi: edit.connect_dangling(vi, start, loose))
         elif op == "delete" and blocks:
             editor.select([blocks[a % len(blocks)].id])
             editor.delete_selection()
         elif op == "move" and blocks:
-            from engines.diagram.edit import move_blocks
             bid = blocks[a % len(blocks)].id
-            editor.apply("Move", lambda vi: move_blocks(vi, {bid: (10.0 * a, 10.0 * b)}))
+            editor.apply("Move", lambda vi: edit.move_blocks(vi, {bid: (10.0 * a, 10.0 * b)}))
         elif op == "undo":
             editor.undo_stack.undo()
         elif op == "redo":
@@ -151,11 +209,26 @@ def test_random_edits_keep_model_and_scene_in_step(editor, ops):
             editor.select([blocks[a % len(blocks)].id])
             editor.copy()
             editor.paste()
-        model_ids = [blk.id for blk in editor.vi.diagram.blocks]
-        assert list(editor.scene.blocks) == model_ids
-        assert all(editor.scene.blocks[i].block is editor.vi.diagram.block(i) for i in model_ids)
-        drawn = sorted(w.index for w in editor.scene.wires)
-        assert drawn == list(range(len(editor.vi.diagram.wires)))
-        assert {w.index for w in editor.scene.wires if w.broken} == set(broken_wires(editor.vi))
-        assert {i.id for i in editor.vi.panel.items} <= set(model_ids)
-        validate(editor.vi)  # never raises
+        elif op == "subsystem" and blocks:
+            editor.select(pick(1 + b % 3))
+            editor.create_subsystem()
+        elif op == "align" and blocks:
+            editor.select(pick(2 + b % 2))
+            editor.align(edit.ALIGNMENTS[a % len(edit.ALIGNMENTS)])
+        elif op == "distribute" and blocks:
+            editor.select(pick(3))
+            editor.distribute(edit.DISTRIBUTIONS[a % len(edit.DISTRIBUTIONS)])
+        elif op == "route" and editor.scene.wires:
+            item = editor.scene.wires[a % len(editor.scene.wires)]
+            polyline = item.vertices()
+            if len(polyline) >= 2:
+                segment = b % (len(polyline) - 1)
+                bends = edit.moved_segment(polyline, segment, (8.0 * (a % 5) - 16.0, 6.0 * (b % 5) - 12.0))
+                editor.set_wire_route(item.index, bends)  # a dangling wire's is refused, with a message
+        elif op == "loop":
+            x0, y0, _w, _h = editor.vi.diagram.loop_bounds
+            hold = editor.scene.loop_must_hold()
+            must = None if hold is None else (hold.x(), hold.y(), hold.width(), hold.height())
+            bounds, clamped = edit.clamped_loop_bounds((x0, y0, 150.0 + 40 * a, 100.0 + 30 * b), must)
+            editor.resize_loop(bounds, clamped)
+        assert_model_and_scene_in_step(editor)
