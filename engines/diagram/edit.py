@@ -530,18 +530,8 @@ class SubsystemResult:
     outputs: list[str]
 
 
-def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[str], name: str = "",
-                     write: bool = True) -> SubsystemResult:
-    """Move the selected blocks into a new VI saved at `path` and put a Subsystem block in their place.
-
-    Wires that entered the selection become Controls of the sub-VI (one per outside source, named
-    after it), wires that left it become Indicators (one per inside source); the parent's wires are
-    re-attached to the new block's ports of those names. Controls and Indicators inside the
-    selection stay what they are, so they too are ports. The parent refers to the sub-VI by a path
-    relative to its own folder. Flattening gives the same diagram, so a run gives the same result.
-    """
-    from engines.diagram.vifile import save
-
+def check_subsystem_selection(vi: VI, block_ids: Iterable[str]) -> list[str]:
+    """The selected block ids, in diagram order, if they can become a subsystem; EditError says why not."""
     ids = [b.id for b in vi.diagram.blocks if b.id in set(block_ids)]
     if not ids:
         raise EditError("select the blocks to put into the subsystem first (drag a box around them)")
@@ -559,6 +549,24 @@ def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[s
                         f"dashed red) and a broken wire cannot become a subsystem terminal: press Ctrl+B to remove "
                         f"broken wires (or wire {'their' if many else 'its'} loose ends to terminals), then create "
                         "the subsystem again")
+    return ids
+
+
+def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[str], name: str = "",
+                     write: bool = True) -> SubsystemResult:
+    """Move the selected blocks into a new VI saved at `path` and put a Subsystem block in their place.
+
+    Wires that entered the selection become Controls of the sub-VI (one per outside source, named
+    after it), wires that left it become Indicators (one per inside source); the parent's wires are
+    re-attached to the new block's ports of those names. Controls and Indicators inside the
+    selection stay what they are, so they too are ports. The parent refers to the sub-VI by a path
+    relative to its own folder. Flattening gives the same diagram, so a run gives the same result.
+    """
+    from engines.diagram.vifile import save
+
+    ids = check_subsystem_selection(vi, block_ids)
+    inside = set(ids)
+    d = vi.diagram
     path = Path(path)
     sub_blocks = [copy.deepcopy(b) for b in d.blocks if b.id in inside]
     xs = [b.position[0] for b in sub_blocks]
@@ -668,7 +676,7 @@ def subsystem_path_for(vi: VI, stem: str = "subsystem") -> Path:
 
 
 __all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "MIME_TYPE", "MIN_LOOP_SIZE", "add_block", "align_blocks",
-           "aligned_positions", "broken_wires", "clamped_loop_bounds", "clean_up_wire", "connect",
+           "aligned_positions", "broken_wires", "check_subsystem_selection", "clamped_loop_bounds", "clean_up_wire", "connect",
            "connect_dangling", "copy_fragment", "create_subsystem", "create_terminal", "disconnect",
            "distribute_blocks", "distributed_positions", "EditError", "move_blocks", "moved_segment",
            "paste_fragment", "ports", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",

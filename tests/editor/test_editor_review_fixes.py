@@ -31,8 +31,10 @@ def test_create_subsystem_with_broken_wires_attached_is_refused_and_says_ctrl_b(
     dangle(student, editor, g2, "in", (200, 380))  # a wire into Gain2 from empty space
     assert drawn_wires(editor) == 3 and len(broken_wires(editor.vi)) == 2
     editor.select([g1, g2])
-    editor.choose_subsystem_path = str
+    asked = []
+    editor.choose_subsystem_path = lambda proposed: asked.append(proposed) or str(proposed)
     editor.subsystem_action.trigger()
+    assert asked == []  # refused before any file dialog: no name to give for an edit that cannot be done
     assert not any(b.type == "Subsystem" for b in editor.vi.diagram.blocks)  # refused: nothing changed
     assert len(editor.vi.diagram.wires) == 3 and drawn_wires(editor) == 3
     assert "Ctrl+B" in editor.status.text() and "broken wire" in editor.status.text()
@@ -146,3 +148,11 @@ def test_wiring_the_same_two_terminals_twice_is_refused_with_a_message(editor, s
         assert "wired together already" in editor.status.text() and f"{k}.out" in editor.status.text().lower()
     assert editor.undo_stack.count() == depth  # nothing to undo
     assert broken_wires(editor.vi) == []
+
+
+def test_status_sentences_keep_block_ids_as_drawn():
+    from widgets.diagram.editor import sentence
+
+    assert sentence("const1.out is wired already") == "const1.out is wired already."
+    assert sentence("select the blocks first") == "Select the blocks first."
+    assert sentence("nothing to do.") == "Nothing to do."

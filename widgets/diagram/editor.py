@@ -458,6 +458,15 @@ def block_tip(item: BlockItem, vi: VI) -> str:
 OUTSIDE_CHANGE = "Change on the Front Panel"  # an unnamed change made outside the diagram
 
 
+def sentence(reason: str) -> str:
+    """An EditError's reason as a status-line sentence: a capital first letter unless it starts with
+    a block id or terminal (const1.out stays as the student sees it on the diagram), and a full stop."""
+    first = reason.split(" ", 1)[0]
+    keep = "." in first or any(ch.isdigit() for ch in first)
+    text = reason if keep else reason[:1].upper() + reason[1:]
+    return text if text.endswith((".", "!", "?")) else text + "."
+
+
 class DiagramEditor(QWidget):
     """Palette + editable diagram of one VI. `changed` fires after every edit, undo and redo;
     `openSubsystemRequested(path)` when a subsystem block is double-clicked."""
@@ -568,7 +577,7 @@ class DiagramEditor(QWidget):
         except edit.EditError as exc:
             edit.restore(self.vi, before)
             self.refresh()  # the scene's items must hold the restored model's objects
-            self.say(str(exc)[:1].upper() + str(exc)[1:] + ".")
+            self.say(sentence(str(exc)))
             return False
         after = edit.snapshot(self.vi)
         if after == before:
@@ -990,6 +999,11 @@ class DiagramEditor(QWidget):
         blocks = self.selected_blocks()
         if not blocks:
             self.say("Select the blocks for the subsystem first: drag a box around them.")
+            return None
+        try:
+            edit.check_subsystem_selection(self.vi, blocks)  # before any dialog: nothing to save for nothing
+        except edit.EditError as exc:
+            self.say(sentence(str(exc)))
             return None
         if self.needs_own_file():
             if not self.save_first():
