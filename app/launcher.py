@@ -367,10 +367,11 @@ _untitled = itertools.count(1)
 
 
 def blank_vi():
-    """An empty VI named as LabVIEW names new ones, with the Simulation Loop's default settings."""
-    from engines.diagram import VI
+    """An empty VI named as LabVIEW names new ones: no Simulation Loop yet (the student places it,
+    manual Step 3); its settings are the Configure Simulation Parameters dialog's defaults."""
+    from engines.diagram import VI, Diagram
 
-    return VI(f"Untitled {next(_untitled)}", "")
+    return VI(f"Untitled {next(_untitled)}", "", Diagram(loop_bounds=None))
 
 
 def _blank_acquisition_vi(name: str):

@@ -670,9 +670,13 @@ class BlockDiagramWindow(QMainWindow):
         for action in self.editor.edit_actions():
             edit_menu.addSeparator() if action is None else edit_menu.addAction(action)
         self.menuBar().insertMenu(self.menuBar().actions()[1], edit_menu)
-        self.statusBar().showMessage("Drag a palette entry onto the diagram (or click it, then the diagram) to "
-                                     "place a block; drag from a terminal to a terminal to wire; middle-drag pans, "
-                                     "Ctrl+wheel zooms.")
+        if controller.vi.diagram.loop_bounds is None:  # a new VI: the manual's Step 3 comes first
+            self.statusBar().showMessage("Start with the loop: click Structures > Simulation Loop in the palette, "
+                                         "then click the diagram where its top-left corner goes.")
+        else:
+            self.statusBar().showMessage("Drag a palette entry onto the diagram (or click it, then the diagram) "
+                                         "to place a block; drag from a terminal to a terminal to wire; "
+                                         "middle-drag pans, Ctrl+wheel zooms.")
         rect = self.scene.sceneRect()
         self.resize(int(min(rect.right() + 40, 1400)), int(min(rect.bottom() + 130, 1000)))
         # A FieldPoint I/O point dragged from the configuration explorer becomes a block here.

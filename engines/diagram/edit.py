@@ -237,6 +237,26 @@ def clamped_loop_bounds(requested: Rect, must_hold: Rect | None) -> tuple[Rect, 
     return clamped, clamped != (x, y, width, height)
 
 
+DEFAULT_LOOP_SIZE = (560.0, 340.0)  # px: a new Simulation Loop, as LabVIEW's click-placed one
+
+
+def place_loop(vi: VI, corner: tuple[float, float], must_hold: Rect | None = None) -> Rect:
+    """Place the VI's Simulation Loop with its top-left corner at `corner`, grown to enclose
+    `must_hold` (the blocks already on the diagram: they run in it). One loop per VI."""
+    if vi.diagram.loop_bounds is not None:
+        raise EditError("this VI has its Simulation Loop already (a VI runs one loop): resize it by dragging its "
+                        "bottom-right corner, or right-click its border for its settings")
+    x, y = float(corner[0]), float(corner[1])
+    right, bottom = x + DEFAULT_LOOP_SIZE[0], y + DEFAULT_LOOP_SIZE[1]
+    if must_hold is not None:
+        hx, hy, hw, hh = must_hold
+        x, y = min(x, hx), min(y, hy)
+        right, bottom = max(right, hx + hw), max(bottom, hy + hh)
+    bounds = tuple(round(v, 1) for v in (x, y, right - x, bottom - y))
+    vi.diagram.loop_bounds = bounds  # type: ignore[assignment]
+    return bounds  # type: ignore[return-value]
+
+
 def resize_loop(vi: VI, bounds: Rect) -> None:
     """Store the Simulation Loop frame's new bounds (x, y, width, height)."""
     if len(bounds) != 4 or not all(isinstance(v, (int, float)) and v == v and abs(v) != float("inf") for v in bounds):
@@ -679,5 +699,5 @@ __all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "MIME_TYPE", "MIN_LOOP_SIZE", "add_blo
            "aligned_positions", "broken_wires", "check_subsystem_selection", "clamped_loop_bounds", "clean_up_wire", "connect",
            "connect_dangling", "copy_fragment", "create_subsystem", "create_terminal", "disconnect",
            "distribute_blocks", "distributed_positions", "EditError", "move_blocks", "moved_segment",
-           "paste_fragment", "ports", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",
+           "paste_fragment", "place_loop", "ports", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",
            "set_wire_points", "snapshot", "subsystem_path_for", "SubsystemResult"]

@@ -56,8 +56,9 @@ class Wire:
 class Diagram:
     blocks: list[Block] = field(default_factory=list)
     wires: list[Wire] = field(default_factory=list)
-    # The Simulation Loop frame on the diagram: x, y, width, height.
-    loop_bounds: tuple[float, float, float, float] = (20.0, 20.0, 760.0, 420.0)
+    # The Simulation Loop frame on the diagram: x, y, width, height; None before one is placed
+    # (a new VI, as in LabVIEW, where the student places the loop first: manual Step 3).
+    loop_bounds: tuple[float, float, float, float] | None = (20.0, 20.0, 760.0, 420.0)
 
     def block(self, block_id: str) -> Block | None:
         return next((b for b in self.blocks if b.id == block_id), None)

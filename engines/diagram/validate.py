@@ -50,9 +50,16 @@ def validate(vi: VI) -> list[DiagramError]:
     return analyse(vi).errors
 
 
+NO_LOOP = "Simulation Loop"  # the Error List's name for a diagram without its loop
+
+
 def analyse(vi: VI) -> Analysis:
     flat = flatten(vi)
     errors = list(flat.errors)
+    if vi.diagram.loop_bounds is None:  # only the VI that runs needs one; a subsystem runs in its parent's
+        errors.insert(0, DiagramError(NO_LOOP, None, "the diagram has no Simulation Loop to run the blocks in",
+                                      "place one: Functions > Control Design & Simulation > Simulation > "
+                                      "Simulation Loop in the palette, then click the diagram", kind="no loop"))
     nodes = _resolve_nodes(flat, errors)
     _connect(flat, nodes, errors)
     order: list[str] = []

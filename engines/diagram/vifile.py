@@ -131,7 +131,9 @@ class _Reader:
         self.require(dup is None, "diagram.blocks", f"two blocks share the id {dup!r}")
         bounds = data.get("loop_bounds")
         diagram = Diagram(blocks=blocks, wires=wires)
-        if bounds is not None:
+        if "loop_bounds" in data and bounds is None:
+            diagram.loop_bounds = None  # no Simulation Loop placed yet (a file without the key has one)
+        elif bounds is not None:
             diagram.loop_bounds = self.point(bounds, "diagram.loop_bounds", 4)
         return diagram
 
@@ -209,7 +211,7 @@ def to_json(vi: VI) -> dict[str, Any]:
         "diagram": {
             "blocks": [_block_json(b) for b in d.blocks],
             "wires": [_wire_json(w) for w in d.wires],
-            "loop_bounds": list(d.loop_bounds),
+            "loop_bounds": None if d.loop_bounds is None else list(d.loop_bounds),
         },
         "panel": {
             "size": list(vi.panel.size),

@@ -31,6 +31,16 @@ class Student:
         return self.viewport_point(editor, point)
 
     # -- gestures ------------------------------------------------------------------------------------
+    def place_loop(self, editor: DiagramEditor, at: tuple[float, float]) -> None:
+        """Step 3: click the palette's Simulation Loop, then the diagram where its top-left corner goes."""
+        item = editor.palette.entry("Simulation Loop")
+        assert item is not None
+        tree = editor.palette.tree
+        tree.scrollToItem(item)
+        QTest.mouseClick(tree.viewport(), Qt.MouseButton.LeftButton, pos=tree.visualItemRect(item).center())
+        QTest.mouseClick(editor.view.viewport(), Qt.MouseButton.LeftButton,
+                         pos=self.viewport_point(editor, QPointF(*at)))
+
     def place(self, editor: DiagramEditor, entry: str, at: tuple[float, float]) -> str:
         """Click the palette entry, then click the diagram: the new block's id."""
         item = editor.palette.entry(entry)

@@ -20,7 +20,8 @@ def test_empty_space_offers_the_functions_palette_and_places_at_the_clicked_poin
     menu = student.right_click(editor, student.viewport_point(editor, QPointF(420, 260)))
     assert menu is not None and menu.objectName() == "Functions menu"
     assert student.menu_texts(menu) == [name for name, _ in editor.palette.categories()]
-    assert student.menu_texts(menu)[:3] == ["Continuous Linear Systems", "Signal Arithmetic", "Signal Generation"]
+    assert student.menu_texts(menu)[:4] == ["Structures", "Continuous Linear Systems", "Signal Arithmetic",
+                                            "Signal Generation"]
     arithmetic = next(a.menu() for a in menu.actions() if a.text() == "Signal Arithmetic")
     assert student.menu_texts(arithmetic) == ["Gain", "Multiplication", "Summation"]
     student.choose(menu, "Signal Arithmetic > Gain")

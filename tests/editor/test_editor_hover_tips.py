@@ -62,4 +62,4 @@ def test_while_a_block_waits_to_be_placed_terminals_do_not_cover_the_hint(editor
     gain = student.place(editor, "Gain", (320, 220))
     editor.palette.blockChosen.emit("Integrator")  # a palette click: the next click places it
     student.hover(editor, student.terminal(editor, gain, "in") + QPoint(0, 0))
-    assert editor.status.text() == "Click on the diagram to place a Integrator."
+    assert editor.status.text() == "Click on the diagram to place an Integrator."

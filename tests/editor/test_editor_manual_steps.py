@@ -1,4 +1,4 @@
-"""The manual's LabVIEW Steps 4-9 done in LabPanel's Block Diagram window with mouse and keyboard."""
+"""The manual's LabVIEW Steps 3-9 done in LabPanel's Block Diagram window with mouse and keyboard."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,8 +6,9 @@ from pathlib import Path
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
-from PySide6.QtWidgets import QMessageBox
+from PySide6.QtWidgets import QDialogButtonBox, QMessageBox
 
+from app.launcher import blank_vi
 from app.vi_window import VIController
 from engines.diagram import VI, load, validate
 from engines.examples import FOLDER
@@ -17,14 +18,19 @@ from engines.sim.params import SimulationParams
 EULER = SimulationParams(final_time=0.1, solver="Runge-Kutta 1 (Euler)", step_size=1e-5)
 
 
-def open_new(qtbot, path: Path) -> VIController:
-    c = VIController(VI(path.stem))
+def open_new(qtbot, student, path: Path) -> VIController:
+    """File > New VI, Step 3's Simulation Loop from the palette, and Step 4's save."""
+    c = VIController(blank_vi())
     qtbot.addWidget(c.panel_window)
     qtbot.addWidget(c.diagram_window)
-    assert c.save_as(path)  # Step 4: save the VI before implementing the equations
     c.diagram_window.resize(1500, 900)
     c.diagram_window.show_window()
     qtbot.waitExposed(c.diagram_window)
+    ed = c.diagram_window.editor
+    assert ed.scene.loop is None and c.broken  # no loop yet: nothing can run
+    student.place_loop(ed, (30, 30))
+    assert ed.scene.loop is not None and c.vi.diagram.loop_bounds[:2] == (30.0, 30.0)
+    assert c.save_as(path)  # Step 4: save the VI before implementing the equations
     return c
 
 
@@ -48,10 +54,10 @@ def build_equation(student, ed, constants, control, mults, signs, output):
     return ids
 
 
-def test_steps_4_to_9(qtbot, student, tmp_path, monkeypatch):
+def test_steps_3_to_9(qtbot, student, tmp_path, monkeypatch):
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Discard)
     # Steps 4-6: the electrical subsystem, di/dt = (Vapp - R·i - Kemf·θ̇)/L
-    elec = open_new(qtbot, tmp_path / "electrical.lpvi")
+    elec = open_new(qtbot, student, tmp_path / "electrical.lpvi")
     ed = elec.diagram_window.editor
     ids = build_equation(student, ed, [("Vapp", 6.0), ("Kemf", 4.24e-2), ("R", 1.85), ("L", 1.95e-3)],
                          "Theta dot", ["Kemf_w", "R_i"], "+--", "i")
@@ -72,7 +78,7 @@ def test_steps_4_to_9(qtbot, student, tmp_path, monkeypatch):
     assert electrical_file.name == "electrical subsystem.lpvi"
 
     # Step 7: the mechanical subsystem, dω/dt = (Kt·i - B·ω)/J
-    mech = open_new(qtbot, tmp_path / "mechanical.lpvi")
+    mech = open_new(qtbot, student, tmp_path / "mechanical.lpvi")
     ed = mech.diagram_window.editor
     ids = build_equation(student, ed, [("Kt", 4.24e-2), ("B", 3.7e-6), ("J", 8.5e-6)], "i", ["Kt_i", "B_w"], "+-",
                          "Theta dot")
@@ -87,7 +93,7 @@ def test_steps_4_to_9(qtbot, student, tmp_path, monkeypatch):
     mechanical_file = mech.vi.folder / mech.vi.diagram.blocks[0].params["path"]
 
     # Step 8: a new VI, Select a VI... for both, interconnect, two charts, loop parameters, run
-    motor = open_new(qtbot, tmp_path / "motor.lpvi")
+    motor = open_new(qtbot, student, tmp_path / "motor.lpvi")
     ed = motor.diagram_window.editor
     ed.choose_file = lambda: str(electrical_file)
     e = student.place(ed, "Select a VI...", (250, 150))
@@ -103,7 +109,19 @@ def test_steps_4_to_9(qtbot, student, tmp_path, monkeypatch):
     student.wire(ed, f"{e}.i", f"{ci}.i(t)")
     student.wire(ed, f"{m}.Theta dot", f"{co}.omega")
     assert set(motor.panel_window.panel.charts) == {ci, co}  # the charts are on the front panel too
-    motor._set_simulation(EULER)  # what Configure Simulation Parameters' OK stores
+    # Right-click the loop border > Configure Simulation Parameters...: Euler, 1e-5 s, final time 0.1 s
+    loop = ed.scene.loop
+    border = loop.mapToScene(loop.rect.left() + 4, loop.rect.center().y())
+    menu = student.right_click(ed, ed.view.mapFromScene(border))
+    student.choose(menu, "Configure Simulation Parameters...")
+    dialog = motor.params_dialog
+    for name, text in (("final_time", "0.1"), ("step_size", "1e-5")):
+        dialog.edits[name].selectAll()
+        QTest.keyClicks(dialog.edits[name], text)
+    dialog.solver.setCurrentText("Runge-Kutta 1 (Euler)")
+    QTest.mouseClick(dialog.buttons.button(QDialogButtonBox.StandardButton.Ok), Qt.MouseButton.LeftButton)
+    assert motor.vi.simulation == EULER
+    assert "Runge-Kutta 1 (Euler), final 0.1 s, step 1e-05 s" in ed.scene.loop.solver_text  # the input node
     assert motor.modified and "*" in motor.diagram_window.windowTitle()
     motor.save_action.trigger()  # File > Save
     assert not motor.modified

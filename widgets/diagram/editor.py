@@ -36,7 +36,7 @@ from engines.diagram import VI, Endpoint, VIFormatError, load, save
 from engines.diagram import edit
 from widgets.diagram.commands import EditCommand
 from widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
-from widgets.diagram.palette import SELECT_VI, Palette, palette_entry
+from widgets.diagram.palette import LOOP_ENTRY, SELECT_VI, Palette, palette_entry
 from widgets.diagram.view import DiagramView
 from widgets.dialogs.block_params import BlockParamsDialog
 
@@ -638,7 +638,8 @@ class DiagramEditor(QWidget):
         if self.armed == "Subsystem":
             self.say(f"Click on the diagram to place the subsystem {Path(self.armed_params['path']).name}.")
         else:
-            self.say(f"Click on the diagram to place a {self.armed}.")
+            article = "an" if self.armed[:1].lower() in "aeiou" else "a"
+            self.say(f"Click on the diagram to place {article} {self.armed}.")
         self.view.viewport().setCursor(Qt.CursorShape.CrossCursor)
 
     def disarm(self) -> None:
@@ -670,6 +671,8 @@ class DiagramEditor(QWidget):
                 return None
             params = self._subsystem_params(chosen)
             return None if params is None else ("Subsystem", params)
+        if name == LOOP_ENTRY:
+            return LOOP_ENTRY, {}
         if get_block_type(name) is None:
             self.say(f"There is no block {name!r}; pick one from the Functions palette.")
             return None
@@ -738,6 +741,9 @@ class DiagramEditor(QWidget):
 
     def _place(self, kind: str, params: dict, position: tuple[float, float]) -> str | None:
         """Add one block centred on `position` as one undoable edit; its id."""
+        if kind == LOOP_ENTRY:
+            self.place_loop(position)
+            return None
         label = ""
         if kind == "Subsystem":
             label = Path(params["path"]).stem
@@ -747,6 +753,15 @@ class DiagramEditor(QWidget):
         pos = (position[0] - BLOCK_WIDTH / 2, position[1] - BLOCK_HEIGHT / 2)
         self.apply(f"Place {kind}", lambda vi: placed.append(edit.add_block(vi, kind, pos, params, label).id))
         return placed[0] if placed else None
+
+    def place_loop(self, corner: tuple[float, float]) -> bool:
+        """Step 3: the Simulation Loop, its top-left corner where clicked, around any blocks placed."""
+        hold = self.scene.loop_must_hold()
+        must_hold = None if hold is None else (hold.x(), hold.y(), hold.width(), hold.height())
+        if not self.apply("Place Simulation Loop", lambda vi: edit.place_loop(vi, corner, must_hold)):
+            return False
+        self.say("Placed the Simulation Loop: put the blocks inside it; right-click its border for its settings.")
+        return True
 
     def quick_drop(self) -> None:
         self.palette.search.setFocus()

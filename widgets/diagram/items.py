@@ -307,6 +307,27 @@ class WireItem(QGraphicsPathItem):
         return path
 
 
+def loop_node_text(prm) -> str:
+    """The Simulation Loop's input node, as LabVIEW's: the solver, then each setting that differs
+    from the Configure Simulation Parameters dialog's defaults (the step only where it is used)."""
+    from engines.sim.params import SimulationParams
+
+    default = SimulationParams()
+    shown = [prm.solver]
+    if prm.final_time != default.final_time:
+        shown.append(f"final {prm.final_time:g} s")
+    if prm.fixed_step or prm.step_size != default.step_size:
+        shown.append(f"step {prm.step_size:g} s")
+    if not prm.fixed_step and (prm.relative_tolerance, prm.absolute_tolerance) != (
+            default.relative_tolerance, default.absolute_tolerance):
+        shown.append(f"tol {prm.relative_tolerance:g}/{prm.absolute_tolerance:g}")
+    if prm.initial_time != default.initial_time:
+        shown.append(f"from {prm.initial_time:g} s")
+    if prm.synchronize_to_timing_source:
+        shown.append("real time" if prm.speed_factor == 1 else f"{prm.speed_factor:g}x real time")
+    return ", ".join(shown)
+
+
 class LoopFrameItem(QGraphicsItem):
     """The Simulation Loop: a thick grey frame with the parameter node at its top-left corner.
 
@@ -408,9 +429,10 @@ class DiagramScene(QGraphicsScene):
         self.clear()
         vi = self.vi
         broken_indices = set(broken_wires(vi))
-        prm = vi.simulation
-        self.loop = LoopFrameItem(vi.diagram.loop_bounds, f"{prm.solver}, {prm.step_size:g} s")
-        self.addItem(self.loop)
+        self.loop = None
+        if vi.diagram.loop_bounds is not None:  # a new VI has none until the student places it (Step 3)
+            self.loop = LoopFrameItem(vi.diagram.loop_bounds, loop_node_text(vi.simulation))
+            self.addItem(self.loop)
         self.blocks = {}
         self.junctions: list[QGraphicsEllipseItem] = []
         for block in vi.diagram.blocks:

@@ -16,9 +16,10 @@ from PySide6.QtWidgets import QLabel, QLineEdit, QTreeWidget, QTreeWidgetItem, Q
 
 from engines.blocks import block_types
 
-CATEGORIES = ("Continuous Linear Systems", "Signal Arithmetic", "Signal Generation", "Nonlinear", "Controllers",
+CATEGORIES = ("Structures", "Continuous Linear Systems", "Signal Arithmetic", "Signal Generation", "Nonlinear", "Controllers",
               "Graph Utilities", "Utilities", "Subsystems", "Measurement I/O")
 SELECT_VI = "Select a VI..."
+LOOP_ENTRY = "Simulation Loop"  # not a block: the frame the blocks run in (one per VI)
 PALETTE_MIME = "application/x-labpanel-palette-entry"  # a palette entry being dragged: its name, UTF-8
 
 
@@ -96,6 +97,10 @@ class Palette(QWidget):
         groups: dict[str, QTreeWidgetItem] = {}
         for name in CATEGORIES:
             groups[name] = _category(self.tree, name)
+        loop = QTreeWidgetItem(groups["Structures"], [LOOP_ENTRY])
+        loop.setData(0, Qt.ItemDataRole.UserRole, LOOP_ENTRY)
+        loop.setToolTip(0, "The Simulation Loop: the frame the diagram's blocks run in, with its solver, step and "
+                           "final time. Place it first (click here, then the diagram); a VI has one.")
         for kind in block_types():
             group = groups.get(kind.category)
             if group is None:
