@@ -570,8 +570,8 @@ class DiagramEditor(QWidget):
     def apply(self, text: str, change: Callable[[VI], object], merge: str | None = None) -> bool:
         """Do one edit as an undoable command; an edit that is refused changes nothing and says why.
         Consecutive edits with one `merge` key are one undo step."""
-        self.record(OUTSIDE_CHANGE)
         before = edit.snapshot(self.vi)
+        self.record(OUTSIDE_CHANGE, current=before)  # a change made elsewhere first, as its own step
         try:
             change(self.vi)
         except edit.EditError as exc:
@@ -592,13 +592,13 @@ class DiagramEditor(QWidget):
             return self.undo_stack.command(0).before if self.undo_stack.count() else self._base_state
         return self.undo_stack.command(index - 1).after
 
-    def record(self, text: str, merge: str | None = None) -> bool:
+    def record(self, text: str, merge: str | None = None, current: dict | None = None) -> bool:
         """Put a change already made to the VI outside the diagram (a tuned gain, a chart gesture,
         the Simulation Loop settings, a FIS exported from the designer) on the undo stack, so the
         dirty marker shows it and undo can take it back. Consecutive records with one `merge`
         key are one undo step."""
         before = self.expected_state()
-        after = edit.snapshot(self.vi)
+        after = current if current is not None else edit.snapshot(self.vi)  # `current`: taken just now
         if after == before:
             return False
         self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh, merge))
