@@ -318,7 +318,7 @@ class Tuning:
         if self._unrecorded is not None:
             text, key = self._unrecorded
             self._unrecorded = None
-            self.controller.record(text, merge=key)
+            self.controller.record(text)  # the timer already made one drag one step: no merging across pauses
 
     def control_changed(self, block_id: str, value: float) -> None:
         if self.active and not self.controller.running:

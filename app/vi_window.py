@@ -22,7 +22,7 @@ from app.icons import icon
 from app.run_worker import RunOutcome, RunThread
 from app.tuning import attach_tuning
 from engines.blocks import get_block_type
-from engines.diagram import VI, DiagramError, load, save, validate
+from engines.diagram import VI, DiagramError, edit, load, save, validate
 from engines.examples import FOLDER as EXAMPLES_FOLDER
 from widgets.diagram.editor import DiagramEditor
 from widgets.dialogs import ErrorListDialog, SimulationParamsDialog
@@ -366,6 +366,8 @@ class VIController(QObject):
         if not running:
             self.pause_action.setChecked(False)
         self.configure_action.setEnabled(not running)
+        if hasattr(self, "diagram_window"):
+            self.diagram_window.editor.set_run_lock(running)
         if running:
             self.run_action.setIcon(icon("running"))
         elif hasattr(self, "errors"):
@@ -517,25 +519,28 @@ class VIController(QObject):
         path = Path(path)
         if path.suffix != ".lpvi":
             path = path.with_suffix(".lpvi")
-        self._relocate_subsystems(path.parent)
-        self.diagram_window.editor.accept_current_state()  # re-pointed paths are no edit of the student's
         return self._write(path)
 
-    def _relocate_subsystems(self, folder: Path) -> None:
-        """Subsystem paths are relative to the VI's folder: keep them pointing at the same files."""
-        for block in self.vi.diagram.blocks:
-            rel = block.params.get("path") if block.type == "Subsystem" else None
-            if isinstance(rel, str) and rel:
-                target = (self.vi.folder / rel).resolve()  # an unsaved VI's paths are from the working folder
-                block.params["path"] = os.path.relpath(target, folder.resolve()).replace(os.sep, "/")
-
     def _write(self, path: Path) -> bool:
+        """Save to `path`. Into another folder, the file paths (subsystems, .fis files: relative to the
+        VI's folder) are re-pointed to reach the same files, in the file written, in the VI and in
+        its undo history; a save that fails changes nothing."""
+        if self.tuning is not None:
+            self.tuning.record_tuning()  # a gain still waiting to be recorded is part of what is saved
+        old_folder, new_folder = self.vi.folder.resolve(), path.parent.resolve()
+        written = copy.deepcopy(self.vi)
+        if new_folder != old_folder:
+            edit.relocate_files(written, new_folder)  # the VI's folder is still the old one here
         try:
-            save(self.vi, path)
+            save(written, path)
         except OSError as exc:
             QMessageBox.warning(self.active_window(), "Save VI",
                                 f"Could not save {path}: {exc.strerror or exc}. Choose a folder you can write to.")
             return False
+        if new_folder != old_folder:
+            edit.relocate_files(self.vi, new_folder)
+            self.diagram_window.editor.relocate_history(old_folder, new_folder)
+        self.vi.path = written.path
         self.set_modified(False)
         remember_recent(path)
         return True

@@ -494,6 +494,39 @@ def _rebase_files(vi: VI, block: Block, source_folder: Path) -> None:
             block.params[name] = str(target)
 
 
+def _moved_path(value: Any, old_folder: Path, new_folder: Path) -> Any:
+    """A relative file path from `old_folder`, rewritten to reach the same file from `new_folder`."""
+    if not isinstance(value, str) or not value or Path(value).is_absolute():
+        return value
+    target = (old_folder / value).resolve()
+    try:
+        return os.path.relpath(target, new_folder.resolve()).replace(os.sep, "/")
+    except ValueError:  # another drive (Windows): no relative path leads there
+        return str(target)
+
+
+def relocate_files(vi: VI, new_folder: Path) -> None:
+    """Save As into another folder: every relative file path of the VI's blocks (subsystems, .fis
+    files) re-pointed so it reaches the same file from `new_folder`."""
+    old_folder = vi.folder
+    for block in vi.diagram.blocks:
+        for name in _file_param_names(block):
+            block.params[name] = _moved_path(block.params.get(name), old_folder, new_folder)
+
+
+def relocate_snapshot(state: dict[str, Any], old_folder: Path, new_folder: Path) -> None:
+    """`relocate_files` for a snapshot (undo history), in place."""
+    for data in state["diagram"].get("blocks", []):
+        params = data.get("params") or {}
+        kind = get_block_type(data.get("type", ""))
+        names = list(kind.file_params) if kind is not None else []
+        if data.get("type") == "Subsystem" and "path" not in names:
+            names.append("path")
+        for name in names:
+            if name in params:
+                params[name] = _moved_path(params[name], old_folder, new_folder)
+
+
 def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)) -> list[str]:
     """Paste blocks copied by `copy_fragment` (new ids, shifted by `offset`); the new ids. Anything that
     is not such a fragment raises EditError and changes nothing."""
@@ -699,5 +732,5 @@ __all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "MIME_TYPE", "MIN_LOOP_SIZE", "add_blo
            "aligned_positions", "broken_wires", "check_subsystem_selection", "clamped_loop_bounds", "clean_up_wire", "connect",
            "connect_dangling", "copy_fragment", "create_subsystem", "create_terminal", "disconnect",
            "distribute_blocks", "distributed_positions", "EditError", "move_blocks", "moved_segment",
-           "paste_fragment", "place_loop", "ports", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",
+           "paste_fragment", "place_loop", "ports", "relocate_files", "relocate_snapshot", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",
            "set_wire_points", "snapshot", "subsystem_path_for", "SubsystemResult"]

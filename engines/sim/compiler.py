@@ -28,8 +28,9 @@ from engines.diagram.validate import Analysis, Node
 
 CODEGEN_VERSION = "6"
 KERNELS = ("auto", "compiled", "interpreted")
-# Lines of block code above which "auto" interprets: about 60 blocks, 2-3 s of numba compile.
-INTERPRET_ABOVE = 250
+# Lines of block code above which "auto" interprets: about twice the fuzzy-PID motor (46 lines),
+# where numba's first compile would pass 4 s.
+INTERPRET_ABOVE = 80
 
 
 def cache_dir() -> Path:
@@ -128,7 +129,9 @@ class BlockCode:
 
     @property
     def n_lines(self) -> int:
-        return len(self.outputs) + len(self.derivatives) + len(self.update)
+        """Lines of code, without the '# Block 'id'' headers."""
+        return sum(not line.lstrip().startswith("#") for part in (self.outputs, self.derivatives, self.update)
+                   for line in part)
 
 
 def block_code(analysis: Analysis, layout: Layout) -> BlockCode:
@@ -387,7 +390,7 @@ def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledMode
     `kernel` is "compiled" (numba compiles this model's own kernel: fastest per step, about 35 ms
     of compile time per block the first time a structure runs), "interpreted" (the model's tape on
     the interpreter compiled once per install: no wait, a few times slower per step) or "auto":
-    compiled up to INTERPRET_ABOVE lines of block code, interpreted above, where the compile would
+    compiled up to INTERPRET_ABOVE lines of block code (headers not counted), interpreted above, where the compile would
     keep a student waiting longer than the run itself. None means `default_kernel()`.
     """
     if analysis.errors:

@@ -181,7 +181,7 @@ class _Translator:
             value = self.expression(node.value, code)
             code.append([_BINARY[type(node.op)], target, target, value])
         elif isinstance(node, ast.If):
-            test = self.expression(node.test, code)
+            test = self.expression(node.test, code, as_test=True)
             jump_to_else = ["JZ", None, test]
             code.append(jump_to_else)
             for inner in node.body:
@@ -220,8 +220,10 @@ class _Translator:
         raise TapeUnsupported(ast.unparse(node))
 
     # -- expressions ---------------------------------------------------------------------------------------
-    def expression(self, node: ast.expr, code: list[list], into: tuple[str, int] | None = None) -> tuple[str, int]:
-        """Instructions computing the expression; returns the register holding it (`into` if given)."""
+    def expression(self, node: ast.expr, code: list[list], into: tuple[str, int] | None = None,
+                   as_test: bool = False) -> tuple[str, int]:
+        """Instructions computing the expression; returns the register holding it (`into` if given).
+        `as_test`: only its truth counts (an `if` or `x if c else y` test, an operand of and/or/not)."""
         leaf = self.leaf(node)
         if leaf is not None:
             if into is not None:
@@ -237,11 +239,13 @@ class _Translator:
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.UAdd):
             code.append(["MOV", dest, self.expression(node.operand, code)])
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
-            code.append(["NOT", dest, self.expression(node.operand, code)])
+            code.append(["NOT", dest, self.expression(node.operand, code, as_test=True)])
         elif isinstance(node, ast.Compare):
             self.compare(node, code, dest)
         elif isinstance(node, ast.BoolOp):
-            # Only as a test: Python's `a or b` is a value, the tape's is 1.0 or 0.0.
+            # Only as a test: Python's `a or b` is a value (a or b itself), the tape's is 1.0 or 0.0.
+            if not as_test:
+                raise TapeUnsupported(f"{ast.unparse(node)} used as a value, not as a test")
             op = "AND" if isinstance(node.op, ast.And) else "OR"
             acc = self.truth(node.values[0], code)
             for value in node.values[1:]:
@@ -249,7 +253,7 @@ class _Translator:
                 code.append([op, acc_next, acc, self.truth(value, code)])
                 acc = acc_next
         elif isinstance(node, ast.IfExp):
-            test = self.expression(node.test, code)
+            test = self.expression(node.test, code, as_test=True)
             a, b = self.expression(node.body, code), self.expression(node.orelse, code)
             code.append(["SELECT", dest, test, a, b])
         elif isinstance(node, ast.Call):
@@ -273,7 +277,7 @@ class _Translator:
 
     def truth(self, node: ast.expr, code: list[list]) -> tuple[str, int]:
         """A value as 1.0 or 0.0: comparisons and logic already are; anything else is compared to 0."""
-        value = self.expression(node, code)
+        value = self.expression(node, code, as_test=True)
         if isinstance(node, (ast.Compare, ast.BoolOp)) or (isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not)):
             return value
         flag = self.temporary()

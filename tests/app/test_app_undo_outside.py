@@ -133,3 +133,58 @@ def test_saving_a_new_vi_keeps_its_subsystems_found(qtbot, vi_copy, tmp_path, mo
     finally:
         controller.modified = False
         controller.close()
+
+
+def test_saving_right_after_a_tuning_move_keeps_the_dirty_marker_true(qtbot, open_vi, vi_copy):
+    controller = open_vi(vi_copy("dc_motor_pid"))
+    controller.tuning.widget.sliders["pid.Kp"].setValue(0.3)
+    assert controller.save()  # before the slide's pause is recorded
+    qtbot.wait(700)  # the record timer's time has passed
+    assert not controller.modified
+    editor = controller.diagram_window.editor
+    editor.undo()
+    assert controller.modified and controller.vi.diagram.block("pid").params["Kp"] != 0.3
+
+
+def test_undo_waits_while_the_vi_runs(qtbot, open_vi, vi_copy):
+    from dataclasses import replace
+
+    controller = open_vi(vi_copy("dc_motor"))
+    controller._set_simulation(replace(controller.vi.simulation, final_time=float("inf"),
+                                       synchronize_to_timing_source=True))
+    editor = controller.diagram_window.editor
+    assert controller.run()
+    try:
+        assert not editor.undo_action.isEnabled()
+        editor.undo()
+        assert controller.vi.simulation.final_time == float("inf")  # nothing undone mid-run
+    finally:
+        controller.abort_action.trigger()
+        controller.wait_for_run(30)
+    assert editor.undo_action.isEnabled()
+
+
+def test_save_as_elsewhere_keeps_subsystems_and_fis_files_found_even_after_undo(qtbot, open_vi, vi_copy, tmp_path):
+    from engines.diagram import validate
+
+    controller = open_vi(vi_copy("dc_motor_fuzzy_pid"))
+    place_constant(controller)
+    deeper = tmp_path / "deep" / "er"
+    deeper.mkdir(parents=True)
+    assert controller.save_as(deeper / "m.lpvi")
+    assert validate(controller.vi) == [] and not controller.modified
+    controller.diagram_window.editor.undo()  # the constant goes; the paths stay re-pointed
+    assert [e for e in validate(controller.vi) if "missing" in e.message or "does not exist" in e.message] == []
+
+
+def test_a_save_as_that_fails_changes_nothing(qtbot, open_vi, vi_copy, monkeypatch):
+    from PySide6.QtWidgets import QMessageBox
+
+    from engines.diagram import validate
+
+    monkeypatch.setattr(QMessageBox, "warning", lambda *a, **k: None)
+    controller = open_vi(vi_copy("dc_motor_fuzzy_pid"))
+    before = [dict(b.params) for b in controller.vi.diagram.blocks]
+    assert not controller.save_as("/proc/no such folder/x.lpvi")
+    assert [dict(b.params) for b in controller.vi.diagram.blocks] == before
+    assert validate(controller.vi) == []

@@ -132,3 +132,13 @@ def test_an_unreachable_address_says_so_in_one_line(qtbot, explorer):
     explorer.create_fieldpoint("127.0.0.1", port)
     qtbot.waitUntil(lambda: "not reachable" in explorer.remote.child(0).text(0), timeout=5000)
     assert "cannot reach" in explorer.status.text() and "Traceback" not in explorer.status.text()
+
+
+def test_a_fieldpoint_point_goes_onto_a_new_vi_that_has_no_loop_yet():
+    from app.launcher import blank_vi
+    from widgets.daq.placement import add_fieldpoint_block
+
+    vi = blank_vi()
+    assert vi.diagram.loop_bounds is None
+    placed = add_fieldpoint_block(vi, "127.0.0.1", 5020, "AI0", is_input=True, unit="V")
+    assert placed.block in vi.diagram.blocks and placed.block.position[0] >= 0

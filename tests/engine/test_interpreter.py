@@ -162,6 +162,8 @@ def test_division_by_zero_gives_inf_and_nan_as_in_the_compiled_kernel():
     "s[0] = (lambda v: v)(1.0)",                 # anything else
     "s[0] = p[0] // 2.0",                        # floor division
     "s[0] = 'text'",
+    "s[0] = p[0] or p[1]",                       # and/or as values (Python gives an operand, not 1.0)
+    "s[0] = p[0] and p[1]",
 ])
 def test_code_beyond_the_tape_is_refused_not_guessed(line):
     with pytest.raises(TapeUnsupported):

@@ -97,8 +97,8 @@ class Placed:
 
 
 def _free_spot(vi: VI) -> tuple[float, float]:
-    """Left of the loop, below whatever is there already."""
-    x0, y0, _, _ = vi.diagram.loop_bounds
+    """Left of the loop, below whatever is there already (a VI with no loop yet: from the diagram's corner)."""
+    x0, y0, _, _ = vi.diagram.loop_bounds or (20.0, 20.0, 0.0, 0.0)
     ys = [b.position[1] for b in vi.diagram.blocks if b.position[0] < x0 + 200]
     return x0 + 40.0, (max(ys) + 80.0) if ys else y0 + 40.0
 

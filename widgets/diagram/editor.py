@@ -605,20 +605,32 @@ class DiagramEditor(QWidget):
         return True
 
     def undo(self) -> None:
+        if getattr(self, "_run_locked", False):
+            self.say("Stop the run first (Abort): undo changes the VI the run was started from.")
+            return
         self.record(OUTSIDE_CHANGE)
         self.undo_stack.undo()
 
     def redo(self) -> None:
+        if getattr(self, "_run_locked", False):
+            self.say("Stop the run first (Abort): redo changes the VI the run was started from.")
+            return
         if self.record(OUTSIDE_CHANGE):
             return  # a new change ends the redo history, as any edit does
         self.undo_stack.redo()
 
+    def set_run_lock(self, locked: bool) -> None:
+        """While the VI runs, undo and redo wait: the running model could not follow them."""
+        self._run_locked = locked
+        self._name_undo_actions()
+
     def _name_undo_actions(self, *_args) -> None:
         stack = self.undo_stack
+        locked = getattr(self, "_run_locked", False)
         self.undo_action.setText(f"Undo {stack.undoText()}".strip())
         self.redo_action.setText(f"Redo {stack.redoText()}".strip())
-        self.undo_action.setEnabled(stack.canUndo())
-        self.redo_action.setEnabled(stack.canRedo())
+        self.undo_action.setEnabled(stack.canUndo() and not locked)
+        self.redo_action.setEnabled(stack.canRedo() and not locked)
 
     def refresh(self) -> None:
         self.scene.rebuild(self.broken_blocks)
@@ -1068,16 +1080,14 @@ class DiagramEditor(QWidget):
         save(self.vi, Path(chosen).with_suffix(".lpvi"))
         return True
 
-    def accept_current_state(self) -> None:
-        """The VI changed in a way that is no edit (Save As re-pointed its subsystem paths): the undo
-        stack takes the current state as the one its last command left, so it is not taken for a change."""
-        index = self.undo_stack.index()
-        if index == 0:
-            self._base_state = edit.snapshot(self.vi)
-            if self.undo_stack.count():
-                self.undo_stack.command(0).before = self._base_state
-        else:
-            self.undo_stack.command(index - 1).after = edit.snapshot(self.vi)
+    def relocate_history(self, old_folder: Path, new_folder: Path) -> None:
+        """The VI was saved into another folder and its file paths re-pointed: so is every state the
+        undo stack can return to, or an undo would bring back paths from the old folder."""
+        edit.relocate_snapshot(self._base_state, old_folder, new_folder)
+        for k in range(self.undo_stack.count()):
+            command = self.undo_stack.command(k)
+            edit.relocate_snapshot(command.before, old_folder, new_folder)
+            edit.relocate_snapshot(command.after, old_folder, new_folder)
 
     # -- file dialogs (replaceable) --------------------------------------------------------------------------------
     def _choose_file(self) -> str | None:
