@@ -372,7 +372,7 @@ def moved_segment(polyline: list[Point], segment: int, delta: Point) -> list[Poi
     for k in (segment, segment + 1):
         x, y = pts[k]
         pts[k] = (x, round(y + delta[1], 1)) if horizontal else (round(x + delta[0], 1), y)
-    return _tidy(pts)[1:-1]
+    return tidy_polyline(pts)[1:-1]
 
 
 def _toward(port: Point, other: Point) -> Point:
@@ -385,8 +385,9 @@ def _toward(port: Point, other: Point) -> Point:
     return (round(port[0] + dx * step, 1), round(port[1] + dy * step, 1))
 
 
-def _tidy(points: list[Point]) -> list[Point]:
-    """Drop repeated points and the middle one of three on a line (the ends stay)."""
+def tidy_polyline(points: list[Point]) -> list[Point]:
+    """Drop repeated points and the middle one of three on a line (the ends stay); the wire router
+    (widgets/diagram/routing.py) uses it too."""
     out: list[Point] = []
     for p in points:
         if out and p == out[-1]:
@@ -733,4 +734,4 @@ __all__ = ["ALIGNMENTS", "DISTRIBUTIONS", "MIME_TYPE", "MIN_LOOP_SIZE", "add_blo
            "connect_dangling", "copy_fragment", "create_subsystem", "create_terminal", "disconnect",
            "distribute_blocks", "distributed_positions", "EditError", "move_blocks", "moved_segment",
            "paste_fragment", "place_loop", "ports", "relocate_files", "relocate_snapshot", "remove_blocks", "remove_broken_wires", "resize_loop", "restore", "set_params",
-           "set_wire_points", "snapshot", "subsystem_path_for", "SubsystemResult"]
+           "set_wire_points", "snapshot", "tidy_polyline", "subsystem_path_for", "SubsystemResult"]

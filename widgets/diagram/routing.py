@@ -14,6 +14,8 @@ import heapq
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
+from engines.diagram.edit import tidy_polyline
+
 Rect = tuple[float, float, float, float]  # x0, y0, x1, y1
 Point = tuple[float, float]
 
@@ -258,18 +260,6 @@ def _beside(grid: _Grid, occ: _Occupancy, key, i: int, j: int, ni: int, nj: int,
     return cost
 
 
-def _simplify(points: list[Point]) -> list[Point]:
-    out: list[Point] = []
-    for p in points:
-        if out and p == out[-1]:
-            continue
-        if len(out) >= 2 and (out[-2][0] == out[-1][0] == p[0] or out[-2][1] == out[-1][1] == p[1]):
-            out[-1] = p
-        else:
-            out.append(p)
-    return out
-
-
 def route_nets(obstacles: list[Rect], nets: list[Net]) -> Routes:
     """Route every net; a connection the grid cannot carry is left out of `paths` (draw it plainly)."""
     routes = Routes()
@@ -314,7 +304,7 @@ def route_nets(obstacles: list[Rect], nets: list[Net]) -> Routes:
             for a, b in zip(path, path[1:]):
                 tree_edges[_edge(a, b)] = 1
             pts = [net.source] + [(grid.xs[i], grid.ys[j]) for i, j in path] + [target]
-            routes.paths[(net.key, k)] = _simplify(pts)
+            routes.paths[(net.key, k)] = tidy_polyline(pts)
         degree: dict[tuple[int, int], int] = {}
         for a, b in tree_edges:
             degree[a] = degree.get(a, 0) + 1
