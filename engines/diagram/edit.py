@@ -469,41 +469,35 @@ def copy_fragment(vi: VI, block_ids: Iterable[str]) -> str:
                        "wires": wires}, ensure_ascii=False)
 
 
-def _file_param_names(block: Block) -> list[str]:
-    """The parameters of a block holding a file path relative to its VI's folder."""
-    kind = get_block_type(block.type)
+def _file_param_names(block_type: str) -> list[str]:
+    """The parameters of a block type holding a file path relative to its VI's folder."""
+    kind = get_block_type(block_type)
     names = list(kind.file_params) if kind is not None else []
-    if block.type == "Subsystem" and "path" not in names:
+    if block_type == "Subsystem" and "path" not in names:
         names.append("path")
     return names
 
 
-def _rebase_files(vi: VI, block: Block, source_folder: Path) -> None:
-    """Make a pasted block's relative file paths point, from `vi`'s folder, at the files they named from
-    the folder it was copied in (absolute when `vi` has no file yet, or no relative path reaches them)."""
-    for name in _file_param_names(block):
-        value = block.params.get(name)
-        if not isinstance(value, str) or not value or Path(value).is_absolute():
-            continue
-        target = (source_folder / value).resolve()
-        if vi.path is None:
-            block.params[name] = str(target)
-            continue
-        try:
-            block.params[name] = os.path.relpath(target, vi.folder.resolve()).replace(os.sep, "/")
-        except ValueError:  # another drive (Windows): no relative path leads there
-            block.params[name] = str(target)
-
-
-def _moved_path(value: Any, old_folder: Path, new_folder: Path) -> Any:
-    """A relative file path from `old_folder`, rewritten to reach the same file from `new_folder`."""
+def _moved_path(value: Any, old_folder: Path, new_folder: Path | None) -> Any:
+    """A relative file path from `old_folder`, rewritten to reach the same file from `new_folder`
+    (absolute when there is no new folder yet, an unsaved VI, or no relative path leads there)."""
     if not isinstance(value, str) or not value or Path(value).is_absolute():
         return value
     target = (old_folder / value).resolve()
+    if new_folder is None:
+        return str(target)
     try:
         return os.path.relpath(target, new_folder.resolve()).replace(os.sep, "/")
     except ValueError:  # another drive (Windows): no relative path leads there
         return str(target)
+
+
+def _rebase_files(vi: VI, block: Block, source_folder: Path) -> None:
+    """Make a pasted block's relative file paths point, from `vi`'s folder, at the files they named from
+    the folder it was copied in."""
+    for name in _file_param_names(block.type):
+        if name in block.params:
+            block.params[name] = _moved_path(block.params[name], source_folder, vi.folder if vi.path else None)
 
 
 def relocate_files(vi: VI, new_folder: Path) -> None:
@@ -511,19 +505,16 @@ def relocate_files(vi: VI, new_folder: Path) -> None:
     files) re-pointed so it reaches the same file from `new_folder`."""
     old_folder = vi.folder
     for block in vi.diagram.blocks:
-        for name in _file_param_names(block):
-            block.params[name] = _moved_path(block.params.get(name), old_folder, new_folder)
+        for name in _file_param_names(block.type):
+            if name in block.params:
+                block.params[name] = _moved_path(block.params[name], old_folder, new_folder)
 
 
 def relocate_snapshot(state: dict[str, Any], old_folder: Path, new_folder: Path) -> None:
     """`relocate_files` for a snapshot (undo history), in place."""
     for data in state["diagram"].get("blocks", []):
         params = data.get("params") or {}
-        kind = get_block_type(data.get("type", ""))
-        names = list(kind.file_params) if kind is not None else []
-        if data.get("type") == "Subsystem" and "path" not in names:
-            names.append("path")
-        for name in names:
+        for name in _file_param_names(data.get("type", "")):
             if name in params:
                 params[name] = _moved_path(params[name], old_folder, new_folder)
 

@@ -334,7 +334,6 @@ class TapeKernel:
         self.record_registers = np.array([regs.s0 + slot for slot in record_slots], dtype=np.int64)
         self._reg = regs.initial()
         self._no_dx = np.zeros(regs.n_states)
-        self._no_code = np.zeros((0, tape.outputs.shape[1]), dtype=np.int64)
         for order in (1, 2, 3, 4):
             setattr(self, f"run_fixed_{order}", self._fixed(order))
 
