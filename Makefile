@@ -19,7 +19,10 @@ run: $(STAMP)
 
 test: $(STAMP)
 	QT_QPA_PLATFORM=offscreen $(BIN)/python -m pytest -q
-	$(BIN)/lint-imports
+
+# The import contracts of pyproject.toml (layers, no Qt below widgets, no bare layer names, no cycles)
+lint: $(STAMP)
+	$(BIN)/python -m pytest -q tests/test_layering.py
 
 bench: $(STAMP)
 	QT_QPA_PLATFORM=offscreen $(BIN)/python -m benchmarks

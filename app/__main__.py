@@ -1,3 +1,3 @@
-from app.cli import main
+from labpanel.app.cli import main
 
 raise SystemExit(main())

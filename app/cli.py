@@ -7,8 +7,8 @@ import pkgutil
 import re
 import sys
 
-import app.commands
-from app.errors import UserError
+from labpanel.app import commands as app_commands
+from labpanel.app.errors import UserError
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -18,8 +18,8 @@ def build_parser() -> argparse.ArgumentParser:
                     "(examples, experiments, recent files); give a command below to work from the command line.",
         epilog="With no COMMAND, labpanel opens the launcher window. `labpanel COMMAND --help` describes a command.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for info in sorted(pkgutil.iter_modules(app.commands.__path__), key=lambda m: m.name):
-        importlib.import_module(f"app.commands.{info.name}").add_parser(sub)
+    for info in sorted(pkgutil.iter_modules(app_commands.__path__), key=lambda m: m.name):
+        importlib.import_module(f"labpanel.app.commands.{info.name}").add_parser(sub)
     for each in _parsers(parser):
         # argparse takes '-1e-3' for an option; students type such numbers as values.
         each._negative_number_matcher = NEGATIVE_NUMBER
@@ -54,6 +54,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("labpanel: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `labpanel examples | head`: the reader left, which is no error of ours
+        sys.stderr.close()
+        return 0
 
 
 def _open_launcher() -> int:
@@ -63,10 +66,10 @@ def _open_launcher() -> int:
               file=sys.stderr)
         return 1
     try:
-        launcher = importlib.import_module("app.launcher")
+        launcher = importlib.import_module("labpanel.app.launcher")
     except ModuleNotFoundError:
         # Until the app window exists, `labpanel` with no command runs the DC motor example.
-        from app.commands.run import run_default_example
+        from labpanel.app.commands.run import run_default_example
 
         return run_default_example()
     return launcher.main()

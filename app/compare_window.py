@@ -19,10 +19,10 @@ from PySide6.QtWidgets import (QFileDialog, QHBoxLayout, QHeaderView, QLabel, QL
                                QMainWindow, QProgressBar, QPushButton, QSplitter, QTableWidget, QTableWidgetItem,
                                QVBoxLayout, QWidget)
 
-from engines.diagram import VI, VIFormatError, load
-from engines.examples import FOLDER
-from widgets.charts import WaveformChart
-from widgets.tables import fill_table
+from labpanel.engines.diagram import VI, VIFormatError, load
+from labpanel.engines.examples import FOLDER
+from labpanel.widgets.charts import WaveformChart
+from labpanel.widgets.tables import fill_table
 
 SPEED_CONTROL = ("dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid")
 ROLE_VI = Qt.ItemDataRole.UserRole
@@ -64,7 +64,7 @@ def vi_plan(vi: VI) -> Plan:
 
 def metric_labels(unit: str) -> list[str]:
     """The metric rows of the table, as metrics_table labels them, for a response in ``unit``."""
-    from engines.analysis.metrics import StepMetrics
+    from labpanel.engines.analysis.metrics import StepMetrics
 
     values = {f.name: math.nan for f in dataclasses.fields(StepMetrics)
               if f.name not in ("settling_band", "t_start", "disturbance_time", "y_unit", "notes")}
@@ -95,9 +95,9 @@ class CompareThread(QThread):
         self.named = named
 
     def run(self) -> None:
-        from app.commands.compare import Run
-        from engines.analysis.vi_metrics import result_metrics, tracking_traces
-        from engines.sim.run import Simulation, SimulationError
+        from labpanel.app.commands.compare import Run
+        from labpanel.engines.analysis.vi_metrics import result_metrics, tracking_traces
+        from labpanel.engines.sim.run import Simulation, SimulationError
 
         runs, metrics = [], {}
         try:
@@ -310,9 +310,9 @@ class CompareWindow(QMainWindow):
         self.statusBar().showMessage(f"Running {name}..." if name else "Done.")
 
     def _done(self, runs: list, metrics: dict, error: str) -> None:
-        from app.commands.compare import common_grid
-        from app.errors import UserError
-        from engines.analysis import metrics_table
+        from labpanel.app.commands.compare import common_grid
+        from labpanel.app.errors import UserError
+        from labpanel.engines.analysis import metrics_table
 
         thread, self.thread = self.thread, None
         if thread is not None:

@@ -8,7 +8,7 @@ import html
 from PySide6.QtCore import QEvent, QObject, Qt
 from PySide6.QtWidgets import QApplication, QDockWidget, QTextBrowser, QWidget
 
-from engines.blocks import get_block_type
+from labpanel.engines.blocks import get_block_type
 
 
 def block_help(block) -> str:

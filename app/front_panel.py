@@ -12,11 +12,11 @@ import numpy as np
 from PySide6.QtCore import QEvent, QRect, Signal
 from PySide6.QtWidgets import QLabel, QWidget
 
-from engines.blocks import get_block_type
-from engines.diagram import VI, Block
-from widgets.charts import CHART_DEFAULTS, WaveformChart
-from widgets.panel import KnobControl, NumericControl, NumericIndicator, SliderControl
-from widgets.style import apply_panel_style
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.diagram import VI, Block
+from labpanel.widgets.charts import CHART_DEFAULTS, WaveformChart
+from labpanel.widgets.panel import KnobControl, NumericControl, NumericIndicator, SliderControl
+from labpanel.widgets.style import apply_panel_style
 
 # Chart block parameters the chart's gestures change (history, axes, autoscale, mode, names).
 STORED_CHART_KEYS = ("history_length", "x_range", "y_range", "autoscale_x", "autoscale_y", "update_mode",

@@ -17,7 +17,7 @@ from PySide6.QtWidgets import (QApplication, QFileDialog, QHBoxLayout, QLabel, Q
                                QMainWindow, QMessageBox, QPushButton, QTreeWidget, QTreeWidgetItem, QVBoxLayout,
                                QWidget)
 
-from engines.examples import examples
+from labpanel.engines.examples import examples
 
 
 @dataclass(frozen=True)
@@ -209,7 +209,7 @@ class Launcher(QMainWindow):
 
     def refresh_recent(self) -> None:
         """Newest first, each file once (by its resolved path), as its name over its folder."""
-        from app.vi_window import recent_files
+        from labpanel.app.vi_window import recent_files
 
         self.recent.clear()
         for path in unique_recent(recent_files()):
@@ -237,7 +237,7 @@ class Launcher(QMainWindow):
 
     def new_vi(self):
         """File > New VI (Ctrl+N): a blank VI, its Block Diagram in front, as the manual's "Open a new VI"."""
-        from app.vi_window import VIController
+        from labpanel.app.vi_window import VIController
 
         controller = VIController(blank_vi())
         self._show_controller(controller)
@@ -246,8 +246,8 @@ class Launcher(QMainWindow):
 
     def open_daq_assistant(self):
         """The manual's myDAQ steps 4-9: a blank VI, the DAQ Assistant, its value on an indicator."""
-        from app.vi_window import VIController
-        from widgets.daq import DAQAssistant
+        from labpanel.app.vi_window import VIController
+        from labpanel.widgets.daq import DAQAssistant
 
         vi = _blank_acquisition_vi("myDAQ acquisition")
         self.daq_assistant = DAQAssistant(vi, self)
@@ -257,7 +257,7 @@ class Launcher(QMainWindow):
 
     def open_fuzzy_designer(self, source=None):
         """MATLAB's `fuzzy`: the designer, able to export to the controller blocks of the open VIs."""
-        from widgets.fuzzy import FuzzyDesigner
+        from labpanel.widgets.fuzzy import FuzzyDesigner
 
         self.fuzzy_designer = FuzzyDesigner(source, export_targets=self.export_targets)
         self.fuzzy_designer.show()
@@ -273,7 +273,7 @@ class Launcher(QMainWindow):
 
     def open_explorer(self):
         """The configuration explorer after NI MAX; points added to its VI open in a VI window."""
-        from widgets.explorer import ConfigurationExplorer
+        from labpanel.widgets.explorer import ConfigurationExplorer
 
         vi = _blank_acquisition_vi("FieldPoint I/O")
         self.explorer = ConfigurationExplorer(vi)
@@ -283,7 +283,7 @@ class Launcher(QMainWindow):
         return self.explorer
 
     def _reopen_explorer_vi(self, vi) -> None:
-        from app.vi_window import VIController
+        from labpanel.app.vi_window import VIController
 
         old = getattr(self, "explorer_vi_window", None)
         if old is not None:
@@ -297,7 +297,7 @@ class Launcher(QMainWindow):
         controller.show()
 
     def open_compare(self):
-        from app.compare_window import CompareWindow
+        from labpanel.app.compare_window import CompareWindow
 
         self.compare_window = CompareWindow()
         self.compare_window.show()
@@ -310,8 +310,8 @@ class Launcher(QMainWindow):
 
     def open_path(self, path: str | os.PathLike[str]):
         """Open a VI's windows; a file that cannot be read is explained and nothing else changes."""
-        from app.vi_window import VIController, remember_recent
-        from engines.diagram import VIFormatError
+        from labpanel.app.vi_window import VIController, remember_recent
+        from labpanel.engines.diagram import VIFormatError
 
         path = Path(path).resolve()
         already = VIController.already_open(path)  # from here or as a subsystem from a diagram
@@ -369,7 +369,7 @@ _untitled = itertools.count(1)
 def blank_vi():
     """An empty VI named as LabVIEW names new ones: no Simulation Loop yet (the student places it,
     manual Step 3); its settings are the Configure Simulation Parameters dialog's defaults."""
-    from engines.diagram import VI, Diagram
+    from labpanel.engines.diagram import VI, Diagram
 
     return VI(f"Untitled {next(_untitled)}", "", Diagram(loop_bounds=None))
 
@@ -378,8 +378,8 @@ def _blank_acquisition_vi(name: str):
     """A new VI whose loop runs in real time until stopped, as a LabVIEW acquisition VI does."""
     import math
 
-    from engines.diagram import VI
-    from engines.sim.params import SimulationParams
+    from labpanel.engines.diagram import VI
+    from labpanel.engines.sim.params import SimulationParams
 
     return VI(name, "Live values from a device, read once per loop iteration.",
               simulation=SimulationParams(final_time=math.inf, solver="Runge-Kutta 1 (Euler)", step_size=1e-3,

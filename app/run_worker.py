@@ -23,7 +23,7 @@ from typing import Any
 import numpy as np
 from PySide6.QtCore import QThread, Qt, Signal
 
-from engines.diagram import VI, DiagramError
+from labpanel.engines.diagram import VI, DiagramError
 
 
 @dataclass
@@ -96,7 +96,7 @@ class RunThread(QThread):
         self.finishedRun.emit(outcome)
 
     def _run(self) -> RunOutcome:
-        from engines.sim.run import Diverged, InvalidModel, Simulation, SimulationError
+        from labpanel.engines.sim.run import Diverged, InvalidModel, Simulation, SimulationError
 
         try:
             with self._lock:
@@ -113,7 +113,7 @@ class RunThread(QThread):
         if self._abort.is_set():
             return RunOutcome("aborted", "aborted before the run started")
         self.compiled.emit(list(sim.model.record_names))
-        from hardware.hil import HardwareLoop, HilError, needs_hardware
+        from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
 
         loop = None
         if needs_hardware(sim.analysis):
@@ -162,7 +162,7 @@ class RunThread(QThread):
             self.chunkReady.emit(chunk)
 
     def _apply_pending(self, sim) -> None:
-        from engines.sim.run import SimulationError
+        from labpanel.engines.sim.run import SimulationError
 
         with self._lock:
             pending, self._pending = self._pending, {}
@@ -181,7 +181,7 @@ def chart_history(vi: VI, fallback: int = 100_000) -> int:
 
 def merge_chunks(first, second, keep: int):
     """One chunk of both, in time order, cut to its last `keep` samples."""
-    from engines.sim.run import Chunk
+    from labpanel.engines.sim.run import Chunk
 
     t = np.concatenate([first.t, second.t])[-keep:]
     values = np.concatenate([first.values, second.values])[-keep:]

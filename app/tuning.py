@@ -28,11 +28,11 @@ from PySide6.QtCore import QThread, QTimer, Qt, Signal
 from PySide6.QtWidgets import (QDockWidget, QGroupBox, QHeaderView, QLabel, QTableWidget,
                                QVBoxLayout, QWidget)
 
-from engines.analysis import metrics_table
-from engines.blocks import get_block_type
-from engines.diagram import VI, Block
-from widgets.panel import SliderControl
-from widgets.tables import fill_table
+from labpanel.engines.analysis import metrics_table
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.diagram import VI, Block
+from labpanel.widgets.panel import SliderControl
+from labpanel.widgets.tables import fill_table
 
 GAINS = ("Kp", "Ki", "Kd")
 # Slide ranges for a gain that is zero in the VI (for a non-zero gain: 0 to a round number >= 3x it).
@@ -129,8 +129,8 @@ class TuneWorker(QThread):
             self.ready.emit(self._simulate(seq, values))
 
     def _simulate(self, seq: int, values: dict[str, float]) -> TuneRun:
-        from engines.analysis.vi_metrics import result_metrics
-        from engines.sim.run import Simulation, SimulationError
+        from labpanel.engines.analysis.vi_metrics import result_metrics
+        from labpanel.engines.sim.run import Simulation, SimulationError
 
         started = time.perf_counter()
         run = TuneRun(seq, dict(values))

@@ -17,15 +17,15 @@ from PySide6.QtCore import QObject, QSettings, Qt, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QScrollArea, QToolBar, QWidget)
 
-from app.front_panel import STORED_CHART_KEYS, FrontPanel
-from app.icons import icon
-from app.run_worker import RunOutcome, RunThread
-from app.tuning import attach_tuning
-from engines.blocks import get_block_type
-from engines.diagram import VI, DiagramError, edit, load, save, validate
-from engines.examples import FOLDER as EXAMPLES_FOLDER
-from widgets.diagram.editor import DiagramEditor
-from widgets.dialogs import ErrorListDialog, SimulationParamsDialog
+from labpanel.app.front_panel import STORED_CHART_KEYS, FrontPanel
+from labpanel.app.icons import icon
+from labpanel.app.run_worker import RunOutcome, RunThread
+from labpanel.app.tuning import attach_tuning
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.diagram import VI, DiagramError, edit, load, save, validate
+from labpanel.engines.examples import FOLDER as EXAMPLES_FOLDER
+from labpanel.widgets.diagram.editor import DiagramEditor
+from labpanel.widgets.dialogs import ErrorListDialog, SimulationParamsDialog
 
 ABORT_WAIT_MS = 3000  # closing during a run: how long to wait for the worker to stop
 
@@ -66,7 +66,7 @@ class VIController(QObject):
         self.panel_window.add_edit_menu(self.diagram_window.editor)
         self.tuning = attach_tuning(self)  # the PID Tuning dock, for a VI with Kp, Ki, Kd
         if remember_layout:
-            from app.settings import restore_layout
+            from labpanel.app.settings import restore_layout
 
             restore_layout(self)  # where its windows were when it was last closed
         self.recheck()
@@ -77,7 +77,7 @@ class VIController(QObject):
         """File > New VI: a blank VI with its Block Diagram in front."""
         from PySide6.QtWidgets import QApplication
 
-        from app.launcher import Launcher, blank_vi
+        from labpanel.app.launcher import Launcher, blank_vi
 
         launcher = next((w for w in QApplication.topLevelWidgets() if isinstance(w, Launcher) and w.isVisible()), None)
         if launcher is not None:
@@ -405,7 +405,7 @@ class VIController(QObject):
 
     def show_compare(self):
         """Operate > Compare...: this VI as it is now beside the other speed-control VIs."""
-        from app.compare_window import CompareWindow
+        from labpanel.app.compare_window import CompareWindow
 
         self.compare_window = CompareWindow(self.vi)
         self.compare_window.show()
@@ -413,7 +413,7 @@ class VIController(QObject):
 
     def show_context_help(self):
         """Ctrl+H: show or hide the Context Help window (the hovered or selected object's description)."""
-        from app.context_help import context_help
+        from labpanel.app.context_help import context_help
 
         helper = context_help(self)
         helper.toggle()
@@ -423,7 +423,7 @@ class VIController(QObject):
     # -- tools ----------------------------------------------------------------------------------
     def open_daq_assistant(self):
         """Express > Input > DAQ Assistant: its block and panel terminal arrive as one undoable edit."""
-        from widgets.daq import DAQAssistant
+        from labpanel.widgets.daq import DAQAssistant
 
         dialog = DAQAssistant(self.vi, self.diagram_window)
         self.daq_assistant = dialog
@@ -432,8 +432,8 @@ class VIController(QObject):
 
     def open_explorer(self):
         """The configuration explorer; each point added to the VI is an undoable edit."""
-        from widgets.daq import add_fieldpoint_block
-        from widgets.explorer import ConfigurationExplorer
+        from labpanel.widgets.daq import add_fieldpoint_block
+        from labpanel.widgets.explorer import ConfigurationExplorer
 
         explorer = ConfigurationExplorer(copy.deepcopy(self.vi))  # it places points on a copy; we replay them
 
@@ -451,9 +451,9 @@ class VIController(QObject):
 
     def open_fuzzy_designer(self):
         """The designer on this VI's first fuzzy block's system, exporting back to this VI."""
-        from engines.blocks.fuzzy_controller import load_block_fis
-        from engines.diagram import flatten
-        from widgets.fuzzy import FuzzyDesigner
+        from labpanel.engines.blocks.fuzzy_controller import load_block_fis
+        from labpanel.engines.diagram import flatten
+        from labpanel.widgets.fuzzy import FuzzyDesigner
 
         source = None
         for block in flatten(self.vi).blocks:  # flattened: a .fis path is resolved beside its VI
@@ -568,7 +568,7 @@ class VIController(QObject):
         if self.error_list is not None:
             self.error_list.close()
         if self.remember_layout:
-            from app.settings import save_layout
+            from labpanel.app.settings import save_layout
 
             save_layout(self)
         if getattr(self, "_context_help", None) is not None:
@@ -692,7 +692,7 @@ class BlockDiagramWindow(QMainWindow):
     def eventFilter(self, watched, event) -> bool:  # noqa: N802 (Qt override)
         from PySide6.QtCore import QEvent
 
-        from widgets.explorer import decode_point_mime
+        from labpanel.widgets.explorer import decode_point_mime
 
         kind = event.type()
         if kind in (QEvent.Type.DragEnter, QEvent.Type.DragMove) and decode_point_mime(event.mimeData()):
@@ -707,7 +707,7 @@ class BlockDiagramWindow(QMainWindow):
 
     def drop_point(self, point: dict, position: tuple[float, float]) -> None:
         """Place a FieldPoint block (and its panel object) for a dropped I/O point, as one undoable edit."""
-        from widgets.daq import add_fieldpoint_block
+        from labpanel.widgets.daq import add_fieldpoint_block
 
         def change(vi: VI) -> None:
             placed = add_fieldpoint_block(vi, point["host"], point["port"], point["point"],

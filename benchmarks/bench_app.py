@@ -25,7 +25,7 @@ FIRST_FRAME = r"""
 import time, os
 t0 = float(os.environ["BENCH_T0"])
 from PySide6.QtCore import QTimer
-from app.launcher import Launcher, application
+from labpanel.app.launcher import Launcher, application
 app = application()
 w = Launcher(); w.show()
 QTimer.singleShot(0, lambda: (w.grab(), print(time.time() - t0), app.quit()))
@@ -44,7 +44,7 @@ def cold_start(repeats: int = 3) -> float:
 
 
 def paced_copy(folder: Path, speed: float) -> Path:
-    from engines.examples import FOLDER
+    from labpanel.engines.examples import FOLDER
 
     for path in list(FOLDER.glob("*.lpvi")) + list(FOLDER.glob("*.fis")):
         shutil.copyfile(path, folder / path.name)
@@ -59,8 +59,8 @@ def main() -> None:
     from PySide6.QtCore import QCoreApplication, QTimer
 
     print(f"cold start to the launcher's first frame: {cold_start():.3f} s (target < 1.5 s)")
-    from app.launcher import application
-    from app.vi_window import VIController
+    from labpanel.app.launcher import application
+    from labpanel.app.vi_window import VIController
 
     app = application()
     with tempfile.TemporaryDirectory() as tmp:
@@ -133,8 +133,8 @@ def slider_to_response(moves: int = 20) -> None:
     """Move dc_motor_pid's Kp slide; time each move to the new response drawn and painted."""
     from PySide6.QtCore import QCoreApplication
 
-    from app.vi_window import VIController
-    from engines.examples import FOLDER
+    from labpanel.app.vi_window import VIController
+    from labpanel.engines.examples import FOLDER
 
     controller = VIController.open(FOLDER / "dc_motor_pid.lpvi")
     controller.panel_window.resize(1300, 900)

@@ -21,8 +21,8 @@ def main() -> None:
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     from PySide6.QtWidgets import QApplication, QVBoxLayout, QWidget
 
-    from widgets.charts import WaveformChart
-    from widgets.charts.render import ensure_application
+    from labpanel.widgets.charts import WaveformChart
+    from labpanel.widgets.charts.render import ensure_application
 
     app = ensure_application()
     panel = QWidget()

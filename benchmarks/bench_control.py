@@ -28,9 +28,9 @@ def _best(fn, repeats: int = REPEATS) -> float:
 
 def measure(name: str) -> dict[str, float]:
     """Best wall times (s) of a whole run and of the bare kernel loop over the same 10,000 steps."""
-    from engines.examples import example_path
-    from engines.sim.params import FIXED_STEP
-    from engines.sim.run import Simulation
+    from labpanel.engines.examples import example_path
+    from labpanel.engines.sim.params import FIXED_STEP
+    from labpanel.engines.sim.run import Simulation
 
     sim = Simulation(example_path(name))
     sim.run()  # warm-up: compiles (or loads) the kernel
@@ -54,8 +54,8 @@ def _fis_share(sim, n_total: int) -> dict[str, float]:
     """The time the model's FIS evaluations alone take over the run: each fuzzy block's FIS evaluated
     as often as the kernel does (once per Euler step, twice when a block with a memory update, such
     as the Derivative, makes the loop recompute the outputs after the update)."""
-    from engines.blocks.fuzzy_controller import load_block_fis
-    from engines.fuzzy.compiled import pack, work_size
+    from labpanel.engines.blocks.fuzzy_controller import load_block_fis
+    from labpanel.engines.fuzzy.compiled import pack, work_size
 
     evaluate_all = _evaluate_all()
     per_step = 1 if "fresh = True" in sim.model.source else 2
@@ -77,7 +77,7 @@ def _fis_share(sim, n_total: int) -> dict[str, float]:
 def _evaluate_all():
     from numba import njit
 
-    from engines.fuzzy.compiled import evaluate_packed
+    from labpanel.engines.fuzzy.compiled import evaluate_packed
 
     @njit
     def evaluate_all(packed, xs, y, work):

@@ -15,8 +15,8 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 def generated_vi(n_blocks: int = 500):
     """Chains of Sine -> Gain -> Integrator -> Summation(feedback) -> Chart, laid out on a grid."""
-    from engines.diagram import VI, Block, Diagram
-    from engines.sim.params import SimulationParams
+    from labpanel.engines.diagram import VI, Block, Diagram
+    from labpanel.engines.sim.params import SimulationParams
 
     d = Diagram()
     chains = n_blocks // 5
@@ -42,14 +42,14 @@ def generated_vi(n_blocks: int = 500):
 def main() -> None:
     from PySide6.QtWidgets import QApplication
 
-    from engines.diagram import load, save, validate
+    from labpanel.engines.diagram import load, save, validate
 
     app = QApplication.instance() or QApplication([])
     folder = Path(tempfile.mkdtemp())
     path = folder / "bench500.lpvi"
     save(generated_vi(), path)
 
-    from widgets.diagram.editor import DiagramEditor
+    from labpanel.widgets.diagram.editor import DiagramEditor
 
     t0 = time.perf_counter()
     vi = load(path)
@@ -83,8 +83,8 @@ def main() -> None:
     edit_s = (time.perf_counter() - edit_t0) / 2
     print(f"one edit (snapshot + rebuild): {edit_s * 1000:.0f} ms")
 
-    from engines.diagram import analyse
-    from engines.sim.compiler import compile_model
+    from labpanel.engines.diagram import analyse
+    from labpanel.engines.sim.compiler import compile_model
 
     t0 = time.perf_counter()
     errors = validate(vi)
@@ -94,7 +94,7 @@ def main() -> None:
     how = "interpreted from its tape" if model.interpreted else "compiled by numba"
     print(f"validate + compile: {vc:.3f} s (target < 5 s; errors: {len(errors)}; {how}; "
           "`-m benchmarks interpreter` compares with numba's compile on an empty cache)")
-    from engines.sim import simulate
+    from labpanel.engines.sim import simulate
 
     t0 = time.perf_counter()
     simulate(vi)

@@ -15,13 +15,13 @@ import time
 PROBE = r"""
 import json, sys, time
 import numba, numpy  # imported before the clock starts: we time the compile, not the imports
-from engines.diagram import analyse, load
-from engines.examples import example_path
-from engines.sim.compiler import compile_model
+from labpanel.engines.diagram import analyse, load
+from labpanel.engines.examples import example_path
+from labpanel.engines.sim.compiler import compile_model
 t0 = time.perf_counter()
 vi = load(example_path("dc_motor"))
 model = compile_model(analyse(vi))
-from engines.sim.run import Simulation
+from labpanel.engines.sim.run import Simulation
 sim = Simulation(vi, final_time=1e-3)
 sim.run()  # first call compiles (or loads) the machine code
 print(json.dumps({"compile_s": time.perf_counter() - t0}))
@@ -38,8 +38,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as cache:
         first = _compile_in_fresh_process(cache)
         cached = min(_compile_in_fresh_process(cache) for _ in range(3))
-    from engines.examples import example_path
-    from engines.sim.run import Simulation
+    from labpanel.engines.examples import example_path
+    from labpanel.engines.sim.run import Simulation
 
     sim = Simulation(example_path("dc_motor"), final_time=10.0)
     sim.run()

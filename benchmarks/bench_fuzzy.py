@@ -17,8 +17,8 @@ import warnings
 import numpy as np
 from numba import njit
 
-from engines.fuzzy import fuzzy_pid, speed_controller
-from engines.fuzzy.compiled import evaluate_packed, evaluate_packed_batch, pack, work_size
+from labpanel.engines.fuzzy import fuzzy_pid, speed_controller
+from labpanel.engines.fuzzy.compiled import evaluate_packed, evaluate_packed_batch, pack, work_size
 
 TARGET_RATIO = 10_000
 PID_BUDGET_S = 0.016
@@ -60,7 +60,7 @@ def _kernel_seconds(fis, X) -> float:
 
 
 def _skfuzzy_single(fis, X):
-    from engines.fuzzy.skfuzzy_ref import to_skfuzzy
+    from labpanel.engines.fuzzy.skfuzzy_ref import to_skfuzzy
     from skfuzzy import control as ctrl
 
     sim = ctrl.ControlSystemSimulation(to_skfuzzy(fis), cache=False)
@@ -77,7 +77,7 @@ def _skfuzzy_single(fis, X):
 
 
 def _skfuzzy_batch(fis, X):
-    from engines.fuzzy.skfuzzy_ref import to_skfuzzy
+    from labpanel.engines.fuzzy.skfuzzy_ref import to_skfuzzy
     from skfuzzy import control as ctrl
 
     system = to_skfuzzy(fis)

@@ -27,9 +27,9 @@ def _app():
 
 
 def bench_surface(repeat: int = 40) -> dict[str, float]:
-    from engines.fuzzy import speed_controller
-    from widgets.fuzzy.document import FISDocument
-    from widgets.fuzzy.surface_viewer import SurfaceViewer, compute_surface
+    from labpanel.engines.fuzzy import speed_controller
+    from labpanel.widgets.fuzzy.document import FISDocument
+    from labpanel.widgets.fuzzy.surface_viewer import SurfaceViewer, compute_surface
 
     app = _app()
     fis = speed_controller()
@@ -57,8 +57,8 @@ def bench_drag(moves: int = 60) -> dict[str, float]:
     from PySide6.QtGui import QMouseEvent
     from PySide6.QtWidgets import QApplication
 
-    from engines.fuzzy import speed_controller
-    from widgets.fuzzy import FuzzyDesigner
+    from labpanel.engines.fuzzy import speed_controller
+    from labpanel.widgets.fuzzy import FuzzyDesigner
 
     app = _app()
     designer = FuzzyDesigner(speed_controller())

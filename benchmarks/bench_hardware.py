@@ -13,10 +13,10 @@ import time
 
 import numpy as np
 
-from hardware.fieldpoint.client import FieldPointClient
-from hardware.fieldpoint.server import FieldPointServer
-from hardware.sim.mydaq import MAX_RATE, simulated_device
-from hardware.task import Task
+from labpanel.hardware.fieldpoint.client import FieldPointClient
+from labpanel.hardware.fieldpoint.server import FieldPointServer
+from labpanel.hardware.sim.mydaq import MAX_RATE, simulated_device
+from labpanel.hardware.task import Task
 
 
 def _seconds() -> float:

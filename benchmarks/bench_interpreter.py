@@ -19,12 +19,12 @@ import time
 PROBE = r"""
 import json, sys, time
 import numba, numpy
-from engines.diagram import analyse
-from engines.sim.compiler import compile_model
-from engines.sim.run import Simulation
+from labpanel.engines.diagram import analyse
+from labpanel.engines.sim.compiler import compile_model
+from labpanel.engines.sim.run import Simulation
 from benchmarks.bench_editor import generated_vi
-from engines.examples import example_path
-from engines.diagram import load
+from labpanel.engines.examples import example_path
+from labpanel.engines.diagram import load
 blocks, kernel = int(sys.argv[1]), sys.argv[2]
 vi = generated_vi(blocks) if blocks else load(example_path("dc_motor"))
 t0 = time.perf_counter()
@@ -42,7 +42,7 @@ def _ready_in_fresh_process(cache: str, blocks: int, kernel: str) -> float:
 
 
 def _steps_per_second(vi, kernel: str, steps: int) -> float:
-    from engines.sim.run import Simulation
+    from labpanel.engines.sim.run import Simulation
 
     h = 1e-5
     Simulation(vi, kernel=kernel, final_time=10 * h, step_size=h).run()  # compiled or loaded already
@@ -57,8 +57,8 @@ def _steps_per_second(vi, kernel: str, steps: int) -> float:
 
 def main() -> None:
     from benchmarks.bench_editor import generated_vi
-    from engines.diagram import load
-    from engines.examples import example_path
+    from labpanel.engines.diagram import load
+    from labpanel.engines.examples import example_path
 
     with tempfile.TemporaryDirectory() as cache:
         interpreter_once = _ready_in_fresh_process(cache, 0, "interpreted")

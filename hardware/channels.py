@@ -7,8 +7,8 @@ from __future__ import annotations
 
 import re
 
-from hardware.device import ChannelKind, DeviceInfo
-from hardware.errors import ConfigurationError
+from labpanel.hardware.device import ChannelKind, DeviceInfo
+from labpanel.hardware.errors import ConfigurationError
 
 _ANALOG = re.compile(r"^(?P<prefix>ai|ao)(?P<first>\d+)(?::(?P<last>\d+))?$", re.IGNORECASE)
 _LINES = re.compile(r"^port(?P<port>\d+)(?:/line(?P<first>\d+)(?::(?P<last>\d+))?)?$", re.IGNORECASE)

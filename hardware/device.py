@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from enum import Enum
 
-from hardware.errors import ConfigurationError
+from labpanel.hardware.errors import ConfigurationError
 
 
 class _Choice(str, Enum):

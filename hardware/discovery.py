@@ -7,9 +7,9 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from hardware.device import DeviceInfo
-from hardware.errors import ConfigurationError
-from hardware.taskconfig import Session, TaskConfig
+from labpanel.hardware.device import DeviceInfo
+from labpanel.hardware.errors import ConfigurationError
+from labpanel.hardware.taskconfig import Session, TaskConfig
 
 
 class Backend(Protocol):
@@ -21,8 +21,8 @@ class Backend(Protocol):
 
 def backends() -> list[Backend]:
     """The simulated backend first, then the real driver."""
-    from hardware.daqmx.backend import daqmx_backend
-    from hardware.sim.session import SimBackend
+    from labpanel.hardware.daqmx.backend import daqmx_backend
+    from labpanel.hardware.sim.session import SimBackend
 
     return [SimBackend(), daqmx_backend()]
 
@@ -34,7 +34,7 @@ def list_devices() -> list[DeviceInfo]:
 
 def driver_note() -> str | None:
     """One plain line when the NI-DAQmx driver is not usable, else None."""
-    from hardware.daqmx.backend import daqmx_backend
+    from labpanel.hardware.daqmx.backend import daqmx_backend
 
     return daqmx_backend().status_note()
 

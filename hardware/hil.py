@@ -27,8 +27,8 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from hardware.errors import ConfigurationError, FieldPointError, HardwareError
-from hardware.task import READ_ALL_AVAILABLE, Task
+from labpanel.hardware.errors import ConfigurationError, FieldPointError, HardwareError
+from labpanel.hardware.task import READ_ALL_AVAILABLE, Task
 
 INPUT_TYPES = ("DAQ Assistant", "FieldPoint Input")
 OUTPUT_TYPES = ("DAQ Assistant Output", "FieldPoint Output")
@@ -178,7 +178,7 @@ class HardwareLoop:
             if self._client_factory is not None:
                 client = self._client_factory(host, port)
             else:
-                from hardware.fieldpoint.client import FieldPointClient
+                from labpanel.hardware.fieldpoint.client import FieldPointClient
 
                 client = FieldPointClient(host, port)
             client.connect()

@@ -25,12 +25,12 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from hardware import channels as channel_names
-from hardware.device import ChannelKind, DeviceInfo, SampleMode, TerminalConfig, VoltageRange, format_range
-from hardware.discovery import find_device
-from hardware.errors import INVALID_TASK, ConfigurationError, DaqError
-from hardware.streaming import open_stream
-from hardware.taskconfig import ChannelConfig, Session, TaskConfig, TimingConfig
+from labpanel.hardware import channels as channel_names
+from labpanel.hardware.device import ChannelKind, DeviceInfo, SampleMode, TerminalConfig, VoltageRange, format_range
+from labpanel.hardware.discovery import find_device
+from labpanel.hardware.errors import INVALID_TASK, ConfigurationError, DaqError
+from labpanel.hardware.streaming import open_stream
+from labpanel.hardware.taskconfig import ChannelConfig, Session, TaskConfig, TimingConfig
 
 READ_ALL_AVAILABLE = -1
 _task_numbers = itertools.count(1)

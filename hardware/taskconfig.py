@@ -10,7 +10,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from hardware.device import ChannelKind, DeviceInfo, SampleMode, TerminalConfig, VoltageRange
+from labpanel.hardware.device import ChannelKind, DeviceInfo, SampleMode, TerminalConfig, VoltageRange
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""engines.datafiles: CSV, .lvm and TDMS round-trip exactly, refuse bad input clearly, write atomically."""
+"""labpanel.engines.datafiles: CSV, .lvm and TDMS round-trip exactly, refuse bad input clearly, write atomically."""
 from __future__ import annotations
 
 import os
@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
-from engines import datafiles
-from engines.datafiles import DataFileError, read_csv, read_lvm, read_tdms, write_csv, write_lvm, write_tdms
+from labpanel.engines import datafiles
+from labpanel.engines.datafiles import DataFileError, read_csv, read_lvm, read_tdms, write_csv, write_lvm, write_tdms
 
 FORMATS = {
     "csv": (write_csv, read_csv),

@@ -12,8 +12,8 @@ from typing import Any
 
 import numpy as np
 
-from app.commands.run import _number, _parse_values, resolve_vi_path
-from app.errors import UserError
+from labpanel.app.commands.run import _number, _parse_values, resolve_vi_path
+from labpanel.app.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -43,9 +43,9 @@ class Run:
 
 
 def compare_command(args: argparse.Namespace) -> int:
-    from engines.analysis import format_table
-    from engines.analysis.vi_metrics import result_metrics
-    from engines.datafiles import DataFileError, write_csv
+    from labpanel.engines.analysis import format_table
+    from labpanel.engines.analysis.vi_metrics import result_metrics
+    from labpanel.engines.datafiles import DataFileError, write_csv
 
     out = Path(args.out)
     if out.suffix.lower() != ".csv":
@@ -92,8 +92,8 @@ def _named(texts: list[str]) -> list[tuple[str, str]]:
 
 
 def _prepare(text: str, final_time: float | None):
-    from engines.diagram import VIFormatError
-    from engines.sim.run import Simulation, SimulationError
+    from labpanel.engines.diagram import VIFormatError
+    from labpanel.engines.sim.run import Simulation, SimulationError
 
     overrides = {} if final_time is None else {"final_time": final_time}
     try:
@@ -104,7 +104,7 @@ def _prepare(text: str, final_time: float | None):
 
 def _apply(sims: list[tuple[str, Any]], values: dict[str, float]) -> None:
     """Set each NAME=VALUE in every VI that has it; a name no VI has is an error."""
-    from engines.sim.run import SimulationError
+    from labpanel.engines.sim.run import SimulationError
 
     for key, value in values.items():
         used = False
@@ -121,8 +121,8 @@ def _apply(sims: list[tuple[str, Any]], values: dict[str, float]) -> None:
 
 
 def _run(text: str, sim: Any, trace: str | None, name: str) -> Run:
-    from engines.analysis.vi_metrics import SETPOINT_TRACE, tracking_traces
-    from engines.sim.run import SimulationError
+    from labpanel.engines.analysis.vi_metrics import SETPOINT_TRACE, tracking_traces
+    from labpanel.engines.sim.run import SimulationError
 
     try:
         result = sim.run()
@@ -159,10 +159,10 @@ def common_grid(runs: list[Run]) -> tuple[np.ndarray, dict[str, np.ndarray]]:
 
 def _plot(runs: list[Run], t: np.ndarray, columns: dict[str, np.ndarray], path: str) -> None:
     try:
-        from widgets.charts import render_charts_png
+        from labpanel.widgets.charts import render_charts_png
     except ImportError as exc:
         raise UserError(f"--plot needs the chart widgets, which cannot be loaded here ({exc}); leave out --plot") from None
-    from engines.analysis.vi_metrics import SETPOINT_TRACE
+    from labpanel.engines.analysis.vi_metrics import SETPOINT_TRACE
 
     chart = next(c for c in runs[0].result.charts if runs[0].trace in c.get("traces", []))
     signals = dict(columns)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 
-from hardware.discovery import driver_note, list_devices
+from labpanel.hardware.discovery import driver_note, list_devices
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.errors import UserError
+from labpanel.app.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -15,7 +15,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def examples_command(args: argparse.Namespace) -> int:
-    from engines.examples import copy_examples, examples
+    from labpanel.engines.examples import copy_examples, examples
 
     if args.copy:
         folder = Path(args.copy)

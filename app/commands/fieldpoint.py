@@ -4,10 +4,10 @@ from __future__ import annotations
 import argparse
 import threading
 
-from app.errors import UserError
-from hardware.errors import HardwareError
-from hardware.fieldpoint.modules import DEFAULT_SPEC
-from hardware.fieldpoint.server import DEFAULT_PORT, FieldPointServer
+from labpanel.app.errors import UserError
+from labpanel.hardware.errors import HardwareError
+from labpanel.hardware.fieldpoint.modules import DEFAULT_SPEC
+from labpanel.hardware.fieldpoint.server import DEFAULT_PORT, FieldPointServer
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:

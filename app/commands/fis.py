@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from app.errors import UserError
+from labpanel.app.errors import UserError
 
 
 MAX_SAMPLES = 100_000
@@ -35,8 +35,8 @@ def _usage(parser: argparse.ArgumentParser) -> int:
 
 
 def run_eval(args: argparse.Namespace) -> int:
-    from app.commands.fuzzy import fis_path
-    from engines.fuzzy import FISError, read_fis
+    from labpanel.app.commands.fuzzy import fis_path
+    from labpanel.engines.fuzzy import FISError, read_fis
 
     if args.samples < 2:
         raise UserError(f"--samples {args.samples} is too small; give at least 2 (MATLAB's default is 101)")

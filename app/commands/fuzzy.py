@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.errors import UserError
+from labpanel.app.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -23,7 +23,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def fis_path(text: str) -> Path:
     """The .fis file a path or a built-in system's name names (UserError listing the built-ins if neither)."""
-    from engines.fuzzy.builtin import builtin_names, builtin_path
+    from labpanel.engines.fuzzy.builtin import builtin_names, builtin_path
 
     path = Path(text)
     if path.exists():
@@ -40,7 +40,7 @@ def fis_path(text: str) -> Path:
 
 def resolve_fis(text: str):
     """The FIS a path or built-in name names, read before any window opens (UserError if bad)."""
-    from engines.fuzzy import FISError, read_fis
+    from labpanel.engines.fuzzy import FISError, read_fis
 
     path = fis_path(text)
     try:
@@ -56,9 +56,9 @@ def fuzzy_command(args: argparse.Namespace) -> int:
         import os
 
         os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
-    from app.launcher import application
-    from widgets.fuzzy import FuzzyDesigner
-    from widgets.fuzzy.designer import TABS
+    from labpanel.app.launcher import application
+    from labpanel.widgets.fuzzy import FuzzyDesigner
+    from labpanel.widgets.fuzzy.designer import TABS
 
     app = application()
     designer = FuzzyDesigner(path)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from app.errors import UserError
+from labpanel.app.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -16,8 +16,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def load_vi(text: str):
     """The VI a FILE.lpvi or example name names; UserError says why it cannot be opened."""
-    from app.commands.run import resolve_vi_path
-    from engines.diagram import VIFormatError, load
+    from labpanel.app.commands.run import resolve_vi_path
+    from labpanel.engines.diagram import VIFormatError, load
 
     path = Path(resolve_vi_path(text))
     try:
@@ -28,8 +28,8 @@ def load_vi(text: str):
 
 def open_command(args: argparse.Namespace) -> int:
     vi = load_vi(args.vi)  # read it before any window opens: a bad file is one line, not a window
-    from app.launcher import application
-    from app.vi_window import VIController, remember_recent
+    from labpanel.app.launcher import application
+    from labpanel.app.vi_window import VIController, remember_recent
 
     app = application()
     controller = VIController(vi)

@@ -13,8 +13,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def precompile_command(args: argparse.Namespace) -> int:
-    from engines.sim.compiler import cache_dir
-    from engines.sim.precompile import precompile
+    from labpanel.engines.sim.compiler import cache_dir
+    from labpanel.engines.sim.precompile import precompile
 
     def report(what: str, seconds: float) -> None:
         print(f"  {what}: {seconds:.1f} s", flush=True)

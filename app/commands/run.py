@@ -6,7 +6,7 @@ import math
 import sys
 from pathlib import Path
 
-from app.errors import UserError
+from labpanel.app.errors import UserError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -60,7 +60,7 @@ def resolve_vi_path(text: str) -> Path:
     path = Path(text)
     if path.exists() or path.suffix == ".lpvi" or "/" in text:
         return path
-    from engines.examples import example_path
+    from labpanel.engines.examples import example_path
 
     try:
         return example_path(text)
@@ -69,10 +69,10 @@ def resolve_vi_path(text: str) -> Path:
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from engines.datafiles import DataFileError, write_csv
-    from engines.diagram import VIFormatError
-    from engines.sim.run import Diverged, Simulation, SimulationError
-    from hardware.hil import HardwareLoop, HilError, needs_hardware
+    from labpanel.engines.datafiles import DataFileError, write_csv
+    from labpanel.engines.diagram import VIFormatError
+    from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
+    from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
 
     overrides = {}
     if args.final_time is not None:
@@ -122,7 +122,7 @@ def run_command(args: argparse.Namespace) -> int:
         raise UserError(str(exc)) from None
     print(f"wrote {result.t.size} samples of {', '.join(result.signals) or 'no signals'} to {out}")
     if args.plot:
-        from widgets.charts import render_charts_png
+        from labpanel.widgets.charts import render_charts_png
 
         try:
             render_charts_png(result.charts, result.t, result.signals, args.plot)
@@ -130,14 +130,14 @@ def run_command(args: argparse.Namespace) -> int:
             raise UserError(f"the signals are in {out}, but the plot could not be drawn: {exc}") from None
         print(f"drew {len(result.charts)} chart(s) to {args.plot}")
     if args.metrics:
-        from engines.analysis.vi_metrics import result_metrics_table
+        from labpanel.engines.analysis.vi_metrics import result_metrics_table
 
         print(result_metrics_table(result))
     return 0
 
 
 def _set_bench_supply(volts: float) -> None:
-    from hardware.sim.mydaq import simulated_device
+    from labpanel.hardware.sim.mydaq import simulated_device
 
     if not 0.0 <= volts <= 30.0:
         raise UserError(f"--supply {volts:g}: the bench supply gives 0 to 30 V; choose a voltage in that range")

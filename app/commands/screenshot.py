@@ -9,7 +9,7 @@ import argparse
 import os
 from pathlib import Path
 
-from app.errors import UserError
+from labpanel.app.errors import UserError
 
 DEFAULT_SIZE = (1000, 760)
 
@@ -35,12 +35,12 @@ def parse_size(text: str) -> tuple[int, int]:
 
 
 def screenshot_command(args: argparse.Namespace) -> int:
-    from app.commands.open import load_vi
+    from labpanel.app.commands.open import load_vi
 
     if bool(args.vi) == bool(args.example):
         raise UserError("give either a FILE.lpvi or --example NAME (see `labpanel examples`)")
     if args.example:
-        from engines.examples import example_path
+        from labpanel.engines.examples import example_path
 
         try:
             source = str(example_path(args.example))
@@ -67,8 +67,8 @@ def render_vi(vi, view: str = "panel", run: bool = False, size: tuple[int, int] 
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
     from PySide6.QtCore import QCoreApplication
 
-    from app.launcher import application
-    from app.vi_window import VIController
+    from labpanel.app.launcher import application
+    from labpanel.app.vi_window import VIController
 
     application()
     controller = VIController(vi, remember_layout=False)

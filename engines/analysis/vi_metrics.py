@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from engines.analysis.metrics import StepMetrics, format_table, step_metrics
+from labpanel.engines.analysis.metrics import StepMetrics, format_table, step_metrics
 
 SETPOINT_TRACE = "Setpoint"
 LOAD_PORT = "T_load"

@@ -8,7 +8,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 
-from engines.blocks.base import REGISTRY, BlockType, Emit, Param, WidthError, register
+from labpanel.engines.blocks.base import REGISTRY, BlockType, Emit, Param, WidthError, register
 
 for _info in pkgutil.iter_modules(__path__):
     if _info.name != "base":

@@ -1,5 +1,5 @@
 """Chart: a front-panel waveform chart; each input is one trace, recorded under its name."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

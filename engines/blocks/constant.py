@@ -1,5 +1,5 @@
 """Constant: a fixed value (the manual's Vapp, R, L, Kemf, Kt, B, J)."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

@@ -2,7 +2,7 @@
 
 In a subsystem VI, each control is one input port of the subsystem block, named by its label.
 """
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

@@ -6,7 +6,7 @@ shows them; `value` is the latest reading, which `hardware.hil` writes into the 
 Simulation between chunks (`Simulation.set`), so it reaches the kernel as a packed parameter like
 a Control's value and a new reading never recompiles the model.
 """
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 SAMPLE_MODES = ("1 Sample (On Demand)", "1 Sample (HW Timed)", "N Samples", "Continuous Samples")
 TERMINAL_CONFIGS = ("Default", "Differential", "RSE", "NRSE", "Pseudodifferential")

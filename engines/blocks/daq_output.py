@@ -4,7 +4,7 @@ It records its input under its label (like an indicator, so it also shows on the
 the value sent), and `hardware.hil` writes the last value of each chunk to the device channel.
 No hardware is imported here.
 """
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 OUTPUT_SIGNALS = ("Analog Output", "Digital Output")
 

@@ -1,5 +1,5 @@
 """Dead Zone: zero output inside [start, end], the input shifted by the zone's edge outside it."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Demux: splits a vector signal into equal parts, one per output."""
-from engines.blocks.base import BlockType, Param, WidthError, register
+from labpanel.engines.blocks.base import BlockType, Param, WidthError, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Derivative: the backward difference of its input between the last step and now."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

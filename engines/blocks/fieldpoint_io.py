@@ -5,7 +5,7 @@ reads it through a FieldPoint client once per chunk and sets `value` (a packed p
 recompiling). `FieldPoint Output` records its input (as an indicator does) and the hardware loop
 writes the last value of each chunk to the cFP output channel (AO or DO). No hardware imported.
 """
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 DEFAULT_PORT = 5020  # the simulated controller's port (hardware.fieldpoint.server.DEFAULT_PORT)
 

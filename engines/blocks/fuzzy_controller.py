@@ -17,7 +17,7 @@ import os
 from pathlib import Path
 from typing import Any, Sequence
 
-from engines.blocks.base import BlockType, Emit, Param, WidthError, register
+from labpanel.engines.blocks.base import BlockType, Emit, Param, WidthError, register
 
 FILE, EMBEDDED = "file", "embedded"
 FIS_PARAMS = (
@@ -28,7 +28,7 @@ FIS_PARAMS = (
     Param("fis_text", "str", "", structural=True,
           description="the embedded FIS: the text of a MATLAB .fis file"),
 )
-FIS_HELPER = "engines.fuzzy.compiled:evaluate_packed"
+FIS_HELPER = "labpanel.engines.fuzzy.compiled:evaluate_packed"
 _cache: dict[tuple, Any] = {}
 
 
@@ -38,7 +38,7 @@ class FISProblem(Exception):
 
 def load_block_fis(params: dict[str, Any]):
     """The block's FIS, read once per file version (or text) and kept."""
-    from engines.fuzzy import FISError, parse_fis_text, read_fis
+    from labpanel.engines.fuzzy import FISError, parse_fis_text, read_fis
 
     if params["fis_source"] == EMBEDDED:
         text = params["fis_text"]
@@ -94,7 +94,7 @@ class FISCall:
     """Emits the evaluation of a packed FIS; memory: x (n_in), y (n_out), work; p: the packed FIS."""
 
     def __init__(self, fis, p_start: int, z_start: int):
-        from engines.fuzzy.compiled import pack, work_size
+        from labpanel.engines.fuzzy.compiled import pack, work_size
 
         self.packed = pack(fis)
         self.n_in, self.n_out = fis.n_inputs, fis.n_outputs

@@ -11,11 +11,11 @@ scheduled gains are a second, 3-wide output, so they can be charted.
 """
 from __future__ import annotations
 
-from engines.blocks.base import BlockType, Param, register
-from engines.blocks.fuzzy_controller import (
+from labpanel.engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.fuzzy_controller import (
     EMBEDDED, FIS_HELPER, FIS_PARAMS, FISCall, fis_param_name, fis_problems, load_block_fis,
 )
-from engines.blocks.pid import COMMON_PARAMS, ControlTerms, common_packed, common_problems, controller_inputs, scalar_widths
+from labpanel.engines.blocks.pid import COMMON_PARAMS, ControlTerms, common_packed, common_problems, controller_inputs, scalar_widths
 
 ADD, DIRECT = "add to base gains", "gains from FIS"
 N_GAINS = 8  # packed before the common values: G_e, G_de, Kp0, Ki0, Kd0 (zero when direct), ΔKp, ΔKi, ΔKd

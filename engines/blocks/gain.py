@@ -1,5 +1,5 @@
 """Gain: multiplies its input by a constant."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

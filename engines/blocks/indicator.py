@@ -2,7 +2,7 @@
 
 In a subsystem VI, each indicator is one output port of the subsystem block, named by its label.
 """
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

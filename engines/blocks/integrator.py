@@ -1,7 +1,7 @@
 """Integrator: the continuous state of the model, with an initial condition and optional limits."""
 import math
 
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Lookup Table 1D: piecewise-linear interpolation in a table of breakpoints and values."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 METHODS = ("Interpolate-Use End Values", "Interpolate-Extrapolate")
 

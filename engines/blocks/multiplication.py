@@ -1,5 +1,5 @@
 """Multiplication: multiplies (×) or divides (÷) by each input in turn ('**/')."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 _TIMES = {"*", "×"}
 

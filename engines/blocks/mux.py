@@ -1,5 +1,5 @@
 """Mux: bundles its inputs into one vector signal (e and de for the fuzzy controller)."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from typing import Any, Sequence
 
-from engines.blocks.base import BlockType, Emit, Param, WidthError, register
+from labpanel.engines.blocks.base import BlockType, Emit, Param, WidthError, register
 
 SP_PV = "setpoint and process variable"
 ERROR = "error"

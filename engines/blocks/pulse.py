@@ -1,7 +1,7 @@
 """Pulse: a periodic rectangular pulse (amplitude, period, pulse width %, phase delay)."""
 import math
 
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Quantizer: rounds a signal to a multiple of the quantization interval."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

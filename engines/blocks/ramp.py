@@ -1,5 +1,5 @@
 """Ramp: a signal rising at a constant slope from the start time."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

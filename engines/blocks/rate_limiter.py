@@ -1,5 +1,5 @@
 """Rate Limiter: limits how fast a signal may rise and fall."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Saturation: limits a signal to [lower limit, upper limit] (a motor supply's rails)."""
-from engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Sine Wave: amplitude, frequency in Hz, phase in radians, offset."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

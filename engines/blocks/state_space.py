@@ -1,5 +1,5 @@
 """State-Space: x' = A x + B u, y = C x + D u, with vector input and output."""
-from engines.blocks.base import BlockType, Param, WidthError, register
+from labpanel.engines.blocks.base import BlockType, Param, WidthError, register
 
 
 def _dims(params):

@@ -1,5 +1,5 @@
 """Step: jumps from an initial to a final value at the step time (the load-torque step)."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

@@ -3,7 +3,7 @@
 The compiler never generates code for this block: `engines.diagram.flatten` replaces it by the
 blocks of the VI it names, before ordering. Its ports come from that VI (see `subsystem_ports`).
 """
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

@@ -1,5 +1,5 @@
 """Summation: adds and subtracts its inputs, one sign per input ('+-+')."""
-from engines.blocks.base import BlockType, Param, register
+from labpanel.engines.blocks.base import BlockType, Param, register
 
 
 @register

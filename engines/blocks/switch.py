@@ -1,5 +1,5 @@
 """Switch: passes the first input or the third, chosen by the middle (control) input."""
-from engines.blocks.base import BlockType, Param, common_width, register
+from labpanel.engines.blocks.base import BlockType, Param, common_width, register
 
 CRITERIA = ("u2 >= Threshold", "u2 > Threshold", "u2 ~= 0")
 

@@ -1,5 +1,5 @@
 """Transfer Function: num(s)/den(s), realised in controllable canonical form."""
-from engines.blocks.base import Param, SingleInputBlock, WidthError, register
+from labpanel.engines.blocks.base import Param, SingleInputBlock, WidthError, register
 
 
 def _normalised(params):

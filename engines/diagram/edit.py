@@ -21,9 +21,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Iterable
 
-from engines.blocks import get_block_type
-from engines.diagram.flatten import resolve_subsystem, subsystem_ports
-from engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.diagram.flatten import resolve_subsystem, subsystem_ports
+from labpanel.engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire
 
 FRAGMENT_FORMAT = "labpanel-diagram-fragment"
 MIME_TYPE = "application/x-labpanel-diagram"
@@ -36,7 +36,7 @@ class EditError(ValueError):
 # -- snapshots (for undo) -----------------------------------------------------------------------------
 def snapshot(vi: VI) -> dict[str, Any]:
     """The editable state of a VI (diagram, panel and Simulation Loop settings) as plain data."""
-    from engines.diagram.vifile import to_json
+    from labpanel.engines.diagram.vifile import to_json
 
     data = to_json(vi)
     return copy.deepcopy({"diagram": data["diagram"], "panel": data["panel"], "simulation": data["simulation"],
@@ -45,7 +45,7 @@ def snapshot(vi: VI) -> dict[str, Any]:
 
 def restore(vi: VI, state: dict[str, Any]) -> None:
     """Put a snapshot back into the same VI object (everyone holding the VI sees the change)."""
-    from engines.diagram.vifile import from_json, FORMAT, VERSION
+    from labpanel.engines.diagram.vifile import from_json, FORMAT, VERSION
 
     other = from_json({"format": FORMAT, "version": VERSION, "name": state["name"],
                        "diagram": copy.deepcopy(state["diagram"]), "panel": copy.deepcopy(state["panel"]),
@@ -458,7 +458,7 @@ def unique_label(vi: VI, name: str) -> str:
 # -- copy and paste ----------------------------------------------------------------------------------------------
 def copy_fragment(vi: VI, block_ids: Iterable[str]) -> str:
     """The selected blocks and the wires between them, as JSON text for the clipboard."""
-    from engines.diagram.vifile import _block_json, _wire_json
+    from labpanel.engines.diagram.vifile import _block_json, _wire_json
 
     ids = set(block_ids)
     blocks = [_block_json(b) for b in vi.diagram.blocks if b.id in ids]
@@ -522,7 +522,7 @@ def relocate_snapshot(state: dict[str, Any], old_folder: Path, new_folder: Path)
 def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)) -> list[str]:
     """Paste blocks copied by `copy_fragment` (new ids, shifted by `offset`); the new ids. Anything that
     is not such a fragment raises EditError and changes nothing."""
-    from engines.diagram.vifile import VIFormatError, _Reader
+    from labpanel.engines.diagram.vifile import VIFormatError, _Reader
 
     try:
         data = json.loads(text)
@@ -607,7 +607,7 @@ def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[s
     selection stay what they are, so they too are ports. The parent refers to the sub-VI by a path
     relative to its own folder. Flattening gives the same diagram, so a run gives the same result.
     """
-    from engines.diagram.vifile import save
+    from labpanel.engines.diagram.vifile import save
 
     ids = check_subsystem_selection(vi, block_ids)
     inside = set(ids)

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from engines.diagram.errors import DiagramError
-from engines.diagram.model import VI, Block, Endpoint, Wire
+from labpanel.engines.diagram.errors import DiagramError
+from labpanel.engines.diagram.model import VI, Block, Endpoint, Wire
 
 
 @dataclass
@@ -33,7 +33,7 @@ def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
 
 def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None]:
     """The VI a Subsystem block names (by relative path or embedded), or (None, "what is wrong; what to do")."""
-    from engines.diagram.vifile import VIFormatError, from_json, load
+    from labpanel.engines.diagram.vifile import VIFormatError, from_json, load
 
     params = block.params
     embedded: Any = params.get("vi")
@@ -59,7 +59,7 @@ def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None
 def _with_files_located(block: Block, folder: Path) -> dict[str, Any]:
     """The block's parameters with its relative file paths (its type's `file_params`) made absolute
     against the folder of the VI it sits in, as a subsystem's path is."""
-    from engines.blocks import get_block_type
+    from labpanel.engines.blocks import get_block_type
 
     kind = get_block_type(block.type)
     names = [n for n in (kind.file_params if kind else ()) if isinstance(block.params.get(n), str)

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from engines.sim.params import SimulationParams
+from labpanel.engines.sim.params import SimulationParams
 
 
 # A block id: letters, digits, '_' and '-' (no '.', which separates the port, nor '/', which

@@ -9,10 +9,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from engines.blocks import BlockType, WidthError, get_block_type
-from engines.diagram.errors import DiagramError
-from engines.diagram.flatten import FlatDiagram, flatten
-from engines.diagram.model import VI, Block, Endpoint, valid_block_id
+from labpanel.engines.blocks import BlockType, WidthError, get_block_type
+from labpanel.engines.diagram.errors import DiagramError
+from labpanel.engines.diagram.flatten import FlatDiagram, flatten
+from labpanel.engines.diagram.model import VI, Block, Endpoint, valid_block_id
 
 
 @dataclass
@@ -83,7 +83,7 @@ def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, N
             continue
         kind = get_block_type(block.type)
         if kind is None or block.type == "Subsystem":
-            from engines.blocks import REGISTRY
+            from labpanel.engines.blocks import REGISTRY
 
             errors.append(DiagramError(block.id, None, f"unknown block type {block.type!r}",
                                        "replace it with a block from the palette "

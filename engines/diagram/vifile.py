@@ -12,8 +12,8 @@ import os
 from pathlib import Path
 from typing import Any, Callable
 
-from engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire, valid_block_id
-from engines.sim.params import SimulationParams
+from labpanel.engines.diagram.model import VI, Block, Diagram, Endpoint, Panel, PanelItem, Wire, valid_block_id
+from labpanel.engines.sim.params import SimulationParams
 
 FORMAT = "labpanel-vi"
 VERSION = 1
@@ -247,7 +247,7 @@ def save(vi: VI, path: str | os.PathLike[str]) -> Path:
     """Write a VI file atomically: a failed write leaves any previous file untouched.
 
     Raises engines.datafiles.DataFileError saying why the file could not be written."""
-    from engines.datafiles import write_text_atomic
+    from labpanel.engines.datafiles import write_text_atomic
 
     path = Path(path)
     write_text_atomic(path, dumps(vi))

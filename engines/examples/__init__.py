@@ -23,7 +23,7 @@ class Example:
 
 def examples() -> list[Example]:
     """Every built-in VI, in the order the manual meets them."""
-    from engines.examples.build import ORDER
+    from labpanel.engines.examples.build import ORDER
 
     found = []
     for name in ORDER:

@@ -1,14 +1,14 @@
 """Builds the built-in VIs from blocks, as the manual's LabVIEW steps do. Run to rewrite the files:
 
-    python -m engines.examples.build
+    python -m labpanel.engines.examples.build
 """
 from __future__ import annotations
 
 from pathlib import Path
 
-from engines.diagram import VI, Block, Diagram, Panel, PanelItem, dumps
-from engines.plants.dc_motor import MANUAL
-from engines.sim.params import SimulationParams
+from labpanel.engines.diagram import VI, Block, Diagram, Panel, PanelItem, dumps
+from labpanel.engines.plants.dc_motor import MANUAL
+from labpanel.engines.sim.params import SimulationParams
 
 FOLDER = Path(__file__).resolve().parent
 ORDER = ["dc_motor", "dc_motor_load_step", "electrical_subsystem", "mechanical_subsystem"]
@@ -306,7 +306,7 @@ ORDER += ["dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid", "electrical_su
 
 def _add_mydaq() -> None:
     # The myDAQ example builds on the driven electrical subsystem above, so it is added last.
-    from engines.examples.build_mydaq import NAME, dc_motor_mydaq
+    from labpanel.engines.examples.build_mydaq import NAME, dc_motor_mydaq
 
     BUILDERS[NAME] = dc_motor_mydaq
     ORDER.append(NAME)
@@ -322,8 +322,8 @@ def texts() -> dict[str, str]:
 
 def fis_texts() -> dict[str, str]:
     """The fuzzy systems the examples use, copied beside them (so `examples --copy` takes them along)."""
-    from engines.fuzzy import format_fis
-    from engines.fuzzy.builtin import BUILDERS as FIS_BUILDERS
+    from labpanel.engines.fuzzy import format_fis
+    from labpanel.engines.fuzzy.builtin import BUILDERS as FIS_BUILDERS
 
     return {f"{name}.fis": format_fis(build()) for name, build in FIS_BUILDERS.items()}
 

@@ -1,6 +1,6 @@
 """The manual's myDAQ step 10: the virtual (or real) 0-30 V supply on AI0 drives the DC motor's Vapp.
 
-    python -m engines.examples.build_mydaq       # rewrites dc_motor_mydaq.lpvi
+    python -m labpanel.engines.examples.build_mydaq       # rewrites dc_motor_mydaq.lpvi
 
 A DAQ Assistant block (myDAQ1/ai0, ±10 V, 1 Sample (On Demand)) feeds the driven electrical
 subsystem's Vapp; the Simulation Loop is synchronized to the timing source (real time), so
@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from engines.diagram import VI, Block, Diagram, Panel, PanelItem, dumps
-from engines.plants.dc_motor import MANUAL
-from engines.sim.params import SimulationParams
+from labpanel.engines.diagram import VI, Block, Diagram, Panel, PanelItem, dumps
+from labpanel.engines.plants.dc_motor import MANUAL
+from labpanel.engines.sim.params import SimulationParams
 
 FOLDER = Path(__file__).resolve().parent
 NAME = "dc_motor_mydaq"

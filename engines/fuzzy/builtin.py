@@ -16,8 +16,8 @@ import builtins
 from importlib import resources
 from pathlib import Path
 
-from engines.fuzzy.errors import FISError
-from engines.fuzzy.model import FIS, MembershipFunction, Rule, Variable
+from labpanel.engines.fuzzy.errors import FISError
+from labpanel.engines.fuzzy.model import FIS, MembershipFunction, Rule, Variable
 
 DEFAULT_NAMES = {
     3: ("N", "Z", "P"),
@@ -128,19 +128,19 @@ def builtin_path(name: str) -> Path:
     """The committed `.fis` file of a built-in system."""
     if name not in BUILDERS:
         raise FISError(f"there is no built-in fuzzy system {name!r}; use one of {', '.join(builtin_names())}")
-    return Path(str(resources.files("engines.fuzzy.systems") / f"{name}.fis"))
+    return Path(str(resources.files("labpanel.engines.fuzzy.systems") / f"{name}.fis"))
 
 
 def load_builtin(name: str) -> FIS:
     """A built-in system, read from its committed `.fis` file."""
-    from engines.fuzzy.fisfile import read_fis
+    from labpanel.engines.fuzzy.fisfile import read_fis
 
     return read_fis(builtin_path(name))
 
 
 def write_builtins(folder: str | Path | None = None) -> list[Path]:
     """(Re)write the committed `.fis` files from the builder functions."""
-    from engines.fuzzy.fisfile import write_fis
+    from labpanel.engines.fuzzy.fisfile import write_fis
 
     target = Path(folder) if folder is not None else Path(__file__).with_name("systems")
     written = []

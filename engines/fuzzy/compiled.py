@@ -34,9 +34,9 @@ from pathlib import Path
 import numpy as np
 from numba import njit, uint64
 
-from engines.fuzzy.errors import FISError
-from engines.fuzzy.mf import MF_CODES, TRIMF, mf_scalar, padded_params
-from engines.fuzzy.model import (
+from labpanel.engines.fuzzy.errors import FISError
+from labpanel.engines.fuzzy.mf import MF_CODES, TRIMF, mf_scalar, padded_params
+from labpanel.engines.fuzzy.model import (
     AGG_METHODS, AND_METHODS, FIS, IMP_METHODS, MAMDANI, MAMDANI_DEFUZZ, OR_METHODS, SUGENO_DEFUZZ,
     mf_grades, output_samples, term_index,
 )

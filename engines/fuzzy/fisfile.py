@@ -45,8 +45,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from engines.fuzzy.errors import FISError
-from engines.fuzzy.model import DEFAULT_SAMPLES, FIS, MembershipFunction, Rule, Variable
+from labpanel.engines.fuzzy.errors import FISError
+from labpanel.engines.fuzzy.model import DEFAULT_SAMPLES, FIS, MembershipFunction, Rule, Variable
 
 _SECTION = re.compile(r"^\[\s*([A-Za-z]+)\s*(\d*)\s*\]$")
 _KEY = re.compile(r"^([A-Za-z][A-Za-z0-9]*)\s*=\s*(.*)$")
@@ -379,7 +379,7 @@ def format_fis(fis: FIS) -> str:
 
 def write_fis(fis: FIS, path: str | os.PathLike) -> None:
     """Write the FIS as a MATLAB `.fis` file, atomically (the old file stays whole on failure)."""
-    from engines.datafiles import DataFileError, write_text_atomic
+    from labpanel.engines.datafiles import DataFileError, write_text_atomic
 
     text = format_fis(fis)
     try:

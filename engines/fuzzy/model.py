@@ -31,8 +31,8 @@ from typing import Sequence
 
 import numpy as np
 
-from engines.fuzzy.errors import FISError
-from engines.fuzzy.mf import MF_CODES, SUGENO_TYPES, check_params, mf_array, padded_params
+from labpanel.engines.fuzzy.errors import FISError
+from labpanel.engines.fuzzy.mf import MF_CODES, SUGENO_TYPES, check_params, mf_array, padded_params
 
 MAMDANI, SUGENO = "mamdani", "sugeno"
 AND_METHODS = ("min", "prod")
@@ -78,7 +78,7 @@ class MembershipFunction:
 
     def __call__(self, x):
         """The grade of ``x`` (regular MF types only)."""
-        from engines.fuzzy.mf import evaluate_mf
+        from labpanel.engines.fuzzy.mf import evaluate_mf
 
         return evaluate_mf(self.type, x, self.params)
 

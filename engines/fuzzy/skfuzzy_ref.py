@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from engines.fuzzy.mf import evaluate_mf
-from engines.fuzzy.model import FIS, MAMDANI, output_samples
+from labpanel.engines.fuzzy.mf import evaluate_mf
+from labpanel.engines.fuzzy.model import FIS, MAMDANI, output_samples
 
 #: MATLAB ``type(x, params)`` -> the equivalent scikit-fuzzy call.
 SKFUZZY_CALLS = {

@@ -2,14 +2,14 @@
 
 Names are loaded on first use, so the diagram model can import the parameters without the solver.
 """
-from engines.sim.params import SOLVERS, SimulationParams
+from labpanel.engines.sim.params import SOLVERS, SimulationParams
 
 _RUN_NAMES = {"Chunk", "Result", "Simulation", "SimulationError", "InvalidModel", "Diverged", "simulate"}
 
 
 def __getattr__(name):
     if name in _RUN_NAMES:
-        from engines.sim import run
+        from labpanel.engines.sim import run
 
         return getattr(run, name)
     raise AttributeError(name)

@@ -23,8 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from engines.blocks import Emit
-from engines.diagram.validate import Analysis, Node
+from labpanel.engines.blocks import Emit
+from labpanel.engines.diagram.validate import Analysis, Node
 
 CODEGEN_VERSION = "6"
 KERNELS = ("auto", "compiled", "interpreted")
@@ -178,7 +178,7 @@ def _helper_imports(helpers: set[str]) -> str:
     by_module: dict[str, set[str]] = {}
     for entry in helpers:
         module, _, name = entry.rpartition(":")
-        by_module.setdefault(module or "engines.sim.kernel_lib", set()).add(name)
+        by_module.setdefault(module or "labpanel.engines.sim.kernel_lib", set()).add(name)
     return "".join(f"from {module} import {', '.join(sorted(names))}  # source {_source_hash(module)}\n"
                    for module, names in sorted(by_module.items()))
 
@@ -435,8 +435,8 @@ def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledMode
 
 def _tape_kernel(code: BlockCode, layout: Layout, record_slots: list[int], required: bool):
     """The model's tape on the interpreter, or None when its code is beyond the tape (numba then)."""
-    from engines.sim.interpreter import TapeKernel
-    from engines.sim.tape import TapeUnsupported, translate
+    from labpanel.engines.sim.interpreter import TapeKernel
+    from labpanel.engines.sim.tape import TapeUnsupported, translate
 
     try:
         tape = translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,

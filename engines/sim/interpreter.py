@@ -12,9 +12,9 @@ from types import ModuleType
 
 import numpy as np
 
-from engines.sim.tape import OP, OPCODES, Tape
+from labpanel.engines.sim.tape import OP, OPCODES, Tape
 
-HELPERS = ("interp1", "pulse_value", "round_half_away", "engines.fuzzy.compiled:evaluate_packed")
+HELPERS = ("interp1", "pulse_value", "round_half_away", "labpanel.engines.fuzzy.compiled:evaluate_packed")
 
 _OPCODE_CONSTANTS = "\n".join(f"{name} = {code}" for name, code in OP.items())
 
@@ -310,7 +310,7 @@ def evaluate(codes, t, tm, h, x, z, p, s, dx, reg, regions):
 
 def interpreter_source() -> str:
     """The interpreter module's source, with the helpers' hashes in its import lines."""
-    from engines.sim.compiler import CODEGEN_VERSION, _helper_imports
+    from labpanel.engines.sim.compiler import CODEGEN_VERSION, _helper_imports
 
     return (f"# LabPanel tape interpreter (codegen {CODEGEN_VERSION}, opcodes {len(OPCODES)}); do not edit.\n"
             "import math\n\nimport numpy as np\nfrom numba import njit\n\n"
@@ -318,7 +318,7 @@ def interpreter_source() -> str:
 
 
 def load_interpreter() -> ModuleType:
-    from engines.sim.compiler import load_kernel
+    from labpanel.engines.sim.compiler import load_kernel
 
     return load_kernel(interpreter_source())[1]
 

@@ -8,12 +8,12 @@ from __future__ import annotations
 import time
 from typing import Callable, Iterable
 
-from engines.diagram import VI, load
-from engines.examples import examples
+from labpanel.engines.diagram import VI, load
+from labpanel.engines.examples import examples
 
 
 def _short_run(vi: VI, **settings) -> None:
-    from engines.sim.run import Simulation
+    from labpanel.engines.sim.run import Simulation
 
     step = vi.simulation.step_size
     Simulation(vi, final_time=vi.simulation.initial_time + 2 * step, **settings).run()
@@ -23,7 +23,7 @@ def precompile(report: Callable[[str, float], None] = lambda name, seconds: None
                names: Iterable[str] | None = None) -> float:
     """Compile the interpreter (fixed and variable step) and each example's kernel for its own
     solver; `report(what, seconds)` after each. Returns the total seconds."""
-    from engines.sim.run import SimulationError
+    from labpanel.engines.sim.run import SimulationError
 
     total = time.perf_counter()
     chosen = [e for e in examples() if names is None or e.name in names]

@@ -20,10 +20,10 @@ from typing import Any, Iterator
 
 import numpy as np
 
-from engines.diagram import VI, DiagramError, Node, analyse, load
-from engines.sim.compiler import CompiledModel, compile_model
-from engines.sim.tape import TapeUnsupported
-from engines.sim.params import FIXED_STEP, SOLVERS, SimulationParams, canonical_solver
+from labpanel.engines.diagram import VI, DiagramError, Node, analyse, load
+from labpanel.engines.sim.compiler import CompiledModel, compile_model
+from labpanel.engines.sim.tape import TapeUnsupported
+from labpanel.engines.sim.params import FIXED_STEP, SOLVERS, SimulationParams, canonical_solver
 
 CHUNK_SECONDS = 0.025
 DEFAULT_MEMORY_BUDGET = int(os.environ.get("LABPANEL_MEMORY_BUDGET", 1 << 30))
@@ -169,7 +169,7 @@ class Simulation:
 
         Raises SimulationError when the change is invalid or would need a recompile.
         """
-        from engines.sim.compiler import generate, plan
+        from labpanel.engines.sim.compiler import generate, plan
 
         node = self.analysis.nodes.get(block_id)
         if node is None:
@@ -266,7 +266,7 @@ class Simulation:
         if self.params.fixed_step:
             yield from self._fixed_chunks()
         else:
-            from engines.sim.variable_step import variable_chunks
+            from labpanel.engines.sim.variable_step import variable_chunks
 
             yield from variable_chunks(self)
 

@@ -12,17 +12,17 @@ from typing import TYPE_CHECKING, Iterator
 import numpy as np
 from scipy.integrate import BDF, RK23, RK45
 
-from engines.sim.rosenbrock import Rosenbrock
+from labpanel.engines.sim.rosenbrock import Rosenbrock
 
 if TYPE_CHECKING:
-    from engines.sim.run import Chunk, Simulation
+    from labpanel.engines.sim.run import Chunk, Simulation
 
 METHODS = {"Runge-Kutta 23": RK23, "Runge-Kutta 45": RK45, "BDF": BDF, "Rosenbrock": Rosenbrock}
 HORIZON_STEPS = 10_000  # an Inf run restarts the solver every this many output steps
 
 
 def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
-    from engines.sim.run import CHUNK_SECONDS, STATE_LIMIT, Chunk, SimulationError
+    from labpanel.engines.sim.run import CHUNK_SECONDS, STATE_LIMIT, Chunk, SimulationError
 
     prm, model = sim.params, sim.model
     kernel = model.kernel

@@ -12,10 +12,10 @@ from typing import Any, Callable, Iterator
 
 import numpy as np
 
-from hardware.daqmx.errors import translate
-from hardware.device import ChannelKind, DeviceInfo, SampleMode, TerminalConfig
-from hardware.errors import HardwareError
-from hardware.taskconfig import TaskConfig
+from labpanel.hardware.daqmx.errors import translate
+from labpanel.hardware.device import ChannelKind, DeviceInfo, SampleMode, TerminalConfig
+from labpanel.hardware.errors import HardwareError
+from labpanel.hardware.taskconfig import TaskConfig
 
 NO_DRIVER_NOTE = ("NI-DAQmx driver not installed: real devices are unavailable, the simulated myDAQ1 is ready "
                   "(install NI-DAQmx from ni.com to use a real myDAQ)")

@@ -5,7 +5,7 @@ plain explanation and keeps the code, so a search for "-200279" still finds NI's
 """
 from __future__ import annotations
 
-from hardware.errors import DaqError
+from labpanel.hardware.errors import DaqError
 
 STUDENT_MESSAGES: dict[int, str] = {
     -200279: "samples were overwritten before they were read: the program reads too slowly for the sample rate. "

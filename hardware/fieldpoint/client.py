@@ -18,11 +18,11 @@ from typing import Any, Iterable
 from pymodbus.client import ModbusTcpClient
 from pymodbus.exceptions import ModbusException
 
-from hardware.errors import FieldPointConnectionError, FieldPointError
-from hardware.fieldpoint import address_map as amap
-from hardware.fieldpoint.modules import MODULES_BY_CODE, ModuleType
-from hardware.fieldpoint.points import Point, point_name, resolve_point
-from hardware.fieldpoint.server import DEFAULT_PORT
+from labpanel.hardware.errors import FieldPointConnectionError, FieldPointError
+from labpanel.hardware.fieldpoint import address_map as amap
+from labpanel.hardware.fieldpoint.modules import MODULES_BY_CODE, ModuleType
+from labpanel.hardware.fieldpoint.points import Point, point_name, resolve_point
+from labpanel.hardware.fieldpoint.server import DEFAULT_PORT
 
 MAX_REGISTERS_PER_READ = 125  # the Modbus limit for one read
 _EXCEPTIONS = {1: "function not supported", 2: "no such point (illegal address)", 3: "value not accepted (illegal value)",

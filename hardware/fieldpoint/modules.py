@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from hardware.errors import ConfigurationError
+from labpanel.hardware.errors import ConfigurationError
 
 
 @dataclass(frozen=True)
@@ -75,7 +75,7 @@ def module_type(name: str) -> ModuleType:
 
 def parse_modules(spec: str) -> dict[int, ModuleType]:
     """`"AI-110,AO-210"` fills slots 1, 2; `"1:AI-110,3:TC-120"` places modules in given slots."""
-    from hardware.fieldpoint.address_map import MAX_SLOTS
+    from labpanel.hardware.fieldpoint.address_map import MAX_SLOTS
 
     slots: dict[int, ModuleType] = {}
     next_slot = 1

@@ -4,8 +4,8 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from hardware.errors import FieldPointError
-from hardware.fieldpoint.modules import ModuleType
+from labpanel.hardware.errors import FieldPointError
+from labpanel.hardware.fieldpoint.modules import ModuleType
 
 _POINT = re.compile(r"^(?P<model>[A-Za-z0-9-]+)@(?P<slot>\d+)/ch(?P<channel>\d+)$")
 

@@ -18,10 +18,10 @@ from pymodbus.constants import ExcCodes
 from pymodbus.server import ModbusTcpServer
 from pymodbus.simulator import DataType, SimData, SimDevice
 
-from hardware.errors import FieldPointError
-from hardware.fieldpoint import address_map as amap
-from hardware.fieldpoint.modules import DEFAULT_SPEC, OVERRANGE_FRACTION, ModuleType, parse_modules
-from hardware.fieldpoint.points import Point, point_name, resolve_point
+from labpanel.hardware.errors import FieldPointError
+from labpanel.hardware.fieldpoint import address_map as amap
+from labpanel.hardware.fieldpoint.modules import DEFAULT_SPEC, OVERRANGE_FRACTION, ModuleType, parse_modules
+from labpanel.hardware.fieldpoint.points import Point, point_name, resolve_point
 
 DEFAULT_PORT = 5020  # 502 needs root; a real cFP-180x listens on 502
 

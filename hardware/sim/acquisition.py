@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from hardware.errors import SAMPLES_NO_LONGER_AVAILABLE, SAMPLES_NOT_YET_AVAILABLE, DaqError
+from labpanel.hardware.errors import SAMPLES_NO_LONGER_AVAILABLE, SAMPLES_NOT_YET_AVAILABLE, DaqError
 
 Producer = Callable[[int, int], np.ndarray]  # (first index, stop index) -> (channels, stop-first)
 

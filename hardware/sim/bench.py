@@ -13,7 +13,7 @@ from typing import Callable, Protocol
 
 import numpy as np
 
-from hardware.errors import ConfigurationError
+from labpanel.hardware.errors import ConfigurationError
 
 
 class Source(Protocol):

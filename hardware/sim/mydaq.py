@@ -12,9 +12,9 @@ import time
 
 import numpy as np
 
-from hardware.device import DeviceInfo, TerminalConfig
-from hardware.errors import DEVICE_CANNOT_BE_ACCESSED, RESOURCE_RESERVED, DaqError
-from hardware.sim.bench import VirtualBench
+from labpanel.hardware.device import DeviceInfo, TerminalConfig
+from labpanel.hardware.errors import DEVICE_CANNOT_BE_ACCESSED, RESOURCE_RESERVED, DaqError
+from labpanel.hardware.sim.bench import VirtualBench
 
 AI_RANGES = ((-10.0, 10.0), (-2.0, 2.0))
 AO_RANGES = ((-10.0, 10.0),)

@@ -7,12 +7,12 @@ from typing import Callable
 
 import numpy as np
 
-from hardware.channels import channel_index, line_index
-from hardware.device import ChannelKind, SampleMode, format_range
-from hardware.errors import DEVICE_CANNOT_BE_ACCESSED, DaqError
-from hardware.sim.acquisition import PacedAcquisition
-from hardware.sim.mydaq import AO_RANGES, SimulatedMyDAQ, quantise, unplugged_message
-from hardware.taskconfig import TaskConfig
+from labpanel.hardware.channels import channel_index, line_index
+from labpanel.hardware.device import ChannelKind, SampleMode, format_range
+from labpanel.hardware.errors import DEVICE_CANNOT_BE_ACCESSED, DaqError
+from labpanel.hardware.sim.acquisition import PacedAcquisition
+from labpanel.hardware.sim.mydaq import AO_RANGES, SimulatedMyDAQ, quantise, unplugged_message
+from labpanel.hardware.taskconfig import TaskConfig
 
 _SUBSYSTEM = {ChannelKind.AI: "analog inputs", ChannelKind.AO: "analog outputs",
               ChannelKind.DI: "digital lines (input)", ChannelKind.DO: "digital lines (output)"}
@@ -183,16 +183,16 @@ class SimBackend:
     name = "sim"
 
     def devices(self) -> list:
-        from hardware.sim.mydaq import simulated_devices
+        from labpanel.hardware.sim.mydaq import simulated_devices
 
         return [d.info for d in simulated_devices()]
 
     def owns(self, device_name: str) -> bool:
-        from hardware.sim.mydaq import simulated_devices
+        from labpanel.hardware.sim.mydaq import simulated_devices
 
         return any(d.name.casefold() == device_name.casefold() for d in simulated_devices())
 
     def open_session(self, config: TaskConfig) -> SimSession:
-        from hardware.sim.mydaq import simulated_device
+        from labpanel.hardware.sim.mydaq import simulated_device
 
         return SimSession(simulated_device(config.device.name), config)

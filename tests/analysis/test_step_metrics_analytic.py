@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from scipy import integrate, optimize, special
 
-from engines.analysis import StepMetrics, step_metrics
+from labpanel.engines.analysis import StepMetrics, step_metrics
 
 TAU = 0.02  # s, of the order of the lab motor's mechanical time constant
 

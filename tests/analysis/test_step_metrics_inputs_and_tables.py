@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engines.analysis import StepMetrics, format_table, metrics_table, step_metrics
+from labpanel.engines.analysis import StepMetrics, format_table, metrics_table, step_metrics
 
 TAU = 0.02
 T = np.linspace(0.0, 20 * TAU, 20_001)
@@ -153,6 +153,6 @@ def test_format_table_aligns_columns_and_lists_notes() -> None:
 
 
 def test_engines_analysis_does_not_import_qt() -> None:
-    code = "import sys, engines.analysis; print(any(m.split('.')[0] in ('PySide6', 'pyqtgraph') for m in sys.modules))"
+    code = "import sys, labpanel.engines.analysis; print(any(m.split('.')[0] in ('PySide6', 'pyqtgraph') for m in sys.modules))"
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.strip() == "False"

@@ -8,7 +8,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 import pytest
 from PySide6.QtCore import QSettings
 
-from engines.examples import FOLDER as EXAMPLES
+from labpanel.engines.examples import FOLDER as EXAMPLES
 
 
 @pytest.fixture(autouse=True)
@@ -24,7 +24,7 @@ def private_settings(tmp_path_factory):
 @pytest.fixture
 def open_vi(qtbot):
     """open_vi(path) -> a VIController with its windows shown; closed (runs stopped) at the end."""
-    from app.vi_window import VIController
+    from labpanel.app.vi_window import VIController
 
     opened = []
 

@@ -2,10 +2,10 @@
 import numpy as np
 from PySide6.QtCore import Qt
 
-from engines.analysis import metrics_table
-from engines.analysis.vi_metrics import result_metrics
-from engines.examples import FOLDER
-from engines.sim import simulate
+from labpanel.engines.analysis import metrics_table
+from labpanel.engines.analysis.vi_metrics import result_metrics
+from labpanel.engines.examples import FOLDER
+from labpanel.engines.sim import simulate
 
 
 def test_compare_from_the_operate_menu_equals_metrics_table(qtbot, open_vi):
@@ -34,7 +34,7 @@ def test_compare_from_the_operate_menu_equals_metrics_table(qtbot, open_vi):
 
 
 def test_compare_unchecked_vi_is_left_out(qtbot):
-    from app.compare_window import CompareWindow
+    from labpanel.app.compare_window import CompareWindow
 
     window = CompareWindow()
     qtbot.addWidget(window)
@@ -49,7 +49,7 @@ def test_compare_unchecked_vi_is_left_out(qtbot):
 
 
 def test_compare_before_a_run_shows_what_will_be_compared(qtbot):
-    from app.compare_window import CompareWindow
+    from labpanel.app.compare_window import CompareWindow
 
     window = CompareWindow()
     qtbot.addWidget(window)
@@ -66,7 +66,7 @@ def test_compare_before_a_run_shows_what_will_be_compared(qtbot):
 
 
 def test_compare_after_a_run_keeps_traces_off_the_frame_and_the_setpoint_visible(qtbot):
-    from app.compare_window import SETPOINT_COLOUR, CompareWindow
+    from labpanel.app.compare_window import SETPOINT_COLOUR, CompareWindow
 
     window = CompareWindow()
     qtbot.addWidget(window)

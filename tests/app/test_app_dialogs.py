@@ -6,10 +6,10 @@ from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QContextMenuEvent
 from PySide6.QtWidgets import QApplication, QDialogButtonBox, QInputDialog, QMessageBox, QToolBar
 
-from engines.diagram import load
-from widgets.diagram import DiagramView
-from engines.examples import example_path
-from engines.sim.params import SimulationParams
+from labpanel.engines.diagram import load
+from labpanel.widgets.diagram import DiagramView
+from labpanel.engines.examples import example_path
+from labpanel.engines.sim.params import SimulationParams
 
 
 def click_ok(qtbot, dialog) -> None:
@@ -161,7 +161,7 @@ def test_a_broken_vi_shows_the_broken_arrow_and_the_error_list_names_the_block(q
 
 
 def test_the_error_list_heading_agrees_with_its_count() -> None:
-    from widgets.dialogs.error_list import error_heading
+    from labpanel.widgets.dialogs.error_list import error_heading
 
     assert error_heading("broken.lpvi", 1) == "1 error keeps “broken.lpvi” from running:"
     assert error_heading("broken.lpvi", 2) == "2 errors keep “broken.lpvi” from running:"

@@ -2,13 +2,13 @@
 import numpy as np
 import pytest
 
-from engines.examples import example_path
-from engines.plants.dc_motor import MANUAL
+from labpanel.engines.examples import example_path
+from labpanel.engines.plants.dc_motor import MANUAL
 
 
 @pytest.fixture
 def bench():
-    from hardware.sim.mydaq import forget_simulated_devices, simulated_device
+    from labpanel.hardware.sim.mydaq import forget_simulated_devices, simulated_device
 
     forget_simulated_devices()
     yield simulated_device("myDAQ1").bench

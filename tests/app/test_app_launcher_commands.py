@@ -6,8 +6,8 @@ from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDropEvent, QImage
 from PySide6.QtWidgets import QMessageBox
 
-from app.cli import main as cli
-from app.launcher import COMING, Launcher
+from labpanel.app.cli import main as cli
+from labpanel.app.launcher import COMING, Launcher
 
 
 def test_launcher_groups_experiments_as_the_manual_and_opens_one(qtbot) -> None:
@@ -46,7 +46,7 @@ def test_a_bad_file_says_why_and_the_launcher_stays_usable_then_drop_opens_a_goo
 
 
 def test_recent_files_show_name_and_folder_once_each_newest_first(qtbot, tmp_path) -> None:
-    from app.vi_window import RECENT_KEY, settings
+    from labpanel.app.vi_window import RECENT_KEY, settings
 
     folders = [tmp_path / "week1", tmp_path / "week2"]
     for folder in folders:

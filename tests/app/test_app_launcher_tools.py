@@ -2,12 +2,12 @@
 import pytest
 from PySide6.QtCore import Qt, QTimer
 
-from app.launcher import Launcher
+from labpanel.app.launcher import Launcher
 
 
 @pytest.fixture
 def launcher(qtbot):
-    from hardware.sim.mydaq import forget_simulated_devices
+    from labpanel.hardware.sim.mydaq import forget_simulated_devices
 
     forget_simulated_devices()
     window = Launcher()
@@ -34,7 +34,7 @@ def _when(condition, then, tries=200):
 
 
 def test_acquire_a_voltage_with_the_daq_assistant_and_run_the_vi(qtbot, launcher):
-    from hardware.sim.mydaq import simulated_device
+    from labpanel.hardware.sim.mydaq import simulated_device
 
     simulated_device("myDAQ1").bench.power_supply.voltage = 2.5
 
@@ -64,7 +64,7 @@ def test_acquire_a_voltage_with_the_daq_assistant_and_run_the_vi(qtbot, launcher
 
 
 def test_fuzzy_designer_opens_and_lists_the_open_vis_as_export_targets(qtbot, launcher):
-    from engines.examples import example_path
+    from labpanel.engines.examples import example_path
 
     launcher.open_path(example_path("dc_motor_fuzzy"))
     launcher.tree.itemActivated.emit(launcher.experiment_items()["Fuzzy Logic Designer (steps 4-6, 10)"], 0)

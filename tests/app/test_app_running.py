@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from PySide6.QtCore import Qt
 
-from engines.examples import examples
-from engines.sim import simulate
+from labpanel.engines.examples import examples
+from labpanel.engines.sim import simulate
 
 def _runs_to_an_end(data) -> bool:
     return data["simulation"].get("final_time") != "Inf"
@@ -116,9 +116,9 @@ def test_a_diverging_run_keeps_its_charts_and_says_why(qtbot, open_vi, vi_copy) 
 def test_a_run_faster_than_the_charts_never_queues_more_than_the_chart_history(qtbot) -> None:
     # Final time Inf, not synchronised: the simulation outruns any drawing. While the GUI thread is
     # busy, chunks merge into the one waiting, cut to the longest chart history (50,000 here).
-    from app.run_worker import RunThread
-    from engines.diagram import load
-    from engines.examples import example_path
+    from labpanel.app.run_worker import RunThread
+    from labpanel.engines.diagram import load
+    from labpanel.engines.examples import example_path
 
     vi = load(example_path("dc_motor"))
     thread = RunThread(vi, final_time=math.inf, synchronize_to_timing_source=False)

@@ -3,8 +3,8 @@ import shutil
 
 from PySide6.QtCore import Qt
 
-from engines.diagram import load
-from engines.examples import FOLDER
+from labpanel.engines.diagram import load
+from labpanel.engines.examples import FOLDER
 
 
 def test_ctrl_s_in_the_block_diagram_window_saves(qtbot, open_vi, tmp_path):
@@ -24,7 +24,7 @@ def test_ctrl_s_in_the_block_diagram_window_saves(qtbot, open_vi, tmp_path):
 
 
 def test_a_long_run_shows_its_progress(qtbot, open_vi):
-    from engines.examples import example_path
+    from labpanel.engines.examples import example_path
 
     controller = open_vi(example_path("dc_motor"))
     controller.vi.simulation = controller.vi.simulation.with_changes(final_time=2.0, synchronize_to_timing_source=True,

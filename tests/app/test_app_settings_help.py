@@ -4,8 +4,8 @@ from PySide6.QtGui import QEnterEvent, QGuiApplication
 from PySide6.QtCore import QPointF
 from PySide6.QtWidgets import QApplication
 
-from engines.blocks import get_block_type
-from engines.examples import FOLDER
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.examples import FOLDER
 
 PID = FOLDER / "dc_motor_pid.lpvi"
 
@@ -28,10 +28,10 @@ def test_layout_is_remembered_across_close_and_reopen(qtbot, open_vi, private_se
 
 def test_a_screenshot_neither_reads_nor_changes_the_remembered_layout(qtbot, open_vi, private_settings,
                                                                       monkeypatch):
-    import app.settings
-    from app.commands.screenshot import render_vi
-    from app.settings import settings
-    from engines.diagram import load
+    from labpanel.app import settings as settings_module
+    from labpanel.app.commands.screenshot import render_vi
+    from labpanel.app.settings import settings
+    from labpanel.engines.diagram import load
 
     controller = open_vi(PID)
     controller.tuning.dock.hide()
@@ -42,7 +42,7 @@ def test_a_screenshot_neither_reads_nor_changes_the_remembered_layout(qtbot, ope
     def must_not_restore(_controller):
         raise AssertionError("a screenshot must show the window as it first opens")
 
-    monkeypatch.setattr(app.settings, "restore_layout", must_not_restore)
+    monkeypatch.setattr(settings_module, "restore_layout", must_not_restore)
     image = render_vi(load(PID), size=(1000, 760))
     assert image.width() == 1000
     assert {key: settings().value(key) for key in settings().allKeys()} == remembered

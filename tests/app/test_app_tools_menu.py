@@ -3,12 +3,12 @@ import numpy as np
 import pytest
 from PySide6.QtCore import Qt, QTimer
 
-from engines.examples import example_path
+from labpanel.engines.examples import example_path
 
 
 @pytest.fixture
 def mydaq():
-    from hardware.sim.mydaq import forget_simulated_devices, simulated_device
+    from labpanel.hardware.sim.mydaq import forget_simulated_devices, simulated_device
 
     forget_simulated_devices()
     yield simulated_device("myDAQ1")
@@ -52,7 +52,7 @@ def test_daq_assistant_from_the_diagram_adds_an_undoable_block(qtbot, open_vi, m
 def test_explorer_point_added_to_the_vi(qtbot, open_vi):
     import socket
 
-    from hardware.fieldpoint.server import FieldPointServer
+    from labpanel.hardware.fieldpoint.server import FieldPointServer
 
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))
@@ -84,7 +84,7 @@ def _walk(tree):
 
 
 def test_fuzzy_designer_opens_on_the_blocks_system_and_exports_back(qtbot, open_vi):
-    from engines.fuzzy.builtin import BUILDERS
+    from labpanel.engines.fuzzy.builtin import BUILDERS
 
     controller = open_vi(example_path("dc_motor_fuzzy"))
     _menu_action(controller.diagram_window, "Tools", "Fuzzy Logic Designer...").trigger()
@@ -104,7 +104,7 @@ def test_dragging_a_fieldpoint_channel_onto_the_diagram_places_a_block(qtbot, op
     from PySide6.QtGui import QDragEnterEvent, QDropEvent
     from PySide6.QtWidgets import QApplication
 
-    from hardware.fieldpoint.server import FieldPointServer
+    from labpanel.hardware.fieldpoint.server import FieldPointServer
 
     with socket.socket() as probe:
         probe.bind(("127.0.0.1", 0))

@@ -9,10 +9,10 @@ from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QLineEdit
 
-from engines.analysis import step_metrics
-from engines.analysis.metrics import _format_value
-from engines.examples import FOLDER
-from engines.sim import simulate
+from labpanel.engines.analysis import step_metrics
+from labpanel.engines.analysis.metrics import _format_value
+from labpanel.engines.examples import FOLDER
+from labpanel.engines.sim import simulate
 
 PID = FOLDER / "dc_motor_pid.lpvi"
 

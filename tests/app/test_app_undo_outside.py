@@ -2,7 +2,7 @@
 undoable edits too: a later undo never reverts them silently, and the dirty marker tells the truth."""
 from PySide6.QtWidgets import QMenu
 
-from engines.examples import FOLDER
+from labpanel.engines.examples import FOLDER
 
 PID = FOLDER / "dc_motor_pid.lpvi"
 
@@ -93,7 +93,7 @@ def test_opening_a_subsystem_twice_brings_its_window_forward_not_a_second_one(qt
 def test_a_subsystem_made_in_a_built_in_example_asks_for_a_copy_first(qtbot, open_vi, monkeypatch, tmp_path):
     from PySide6.QtWidgets import QFileDialog
 
-    from engines.examples import FOLDER as EXAMPLES
+    from labpanel.engines.examples import FOLDER as EXAMPLES
 
     shipped = sorted(p.name for p in EXAMPLES.iterdir())
     controller = open_vi(EXAMPLES / "electrical_subsystem.lpvi")
@@ -114,9 +114,9 @@ def test_a_subsystem_made_in_a_built_in_example_asks_for_a_copy_first(qtbot, ope
 
 
 def test_saving_a_new_vi_keeps_its_subsystems_found(qtbot, vi_copy, tmp_path, monkeypatch):
-    from app.launcher import blank_vi
-    from app.vi_window import VIController
-    from engines.diagram import edit, load
+    from labpanel.app.launcher import blank_vi
+    from labpanel.app.vi_window import VIController
+    from labpanel.engines.diagram import edit, load
 
     sub = vi_copy("electrical_subsystem")
     monkeypatch.chdir(sub.parent)  # an unsaved VI's relative paths start from the working folder
@@ -165,7 +165,7 @@ def test_undo_waits_while_the_vi_runs(qtbot, open_vi, vi_copy):
 
 
 def test_save_as_elsewhere_keeps_subsystems_and_fis_files_found_even_after_undo(qtbot, open_vi, vi_copy, tmp_path):
-    from engines.diagram import validate
+    from labpanel.engines.diagram import validate
 
     controller = open_vi(vi_copy("dc_motor_fuzzy_pid"))
     place_constant(controller)
@@ -180,7 +180,7 @@ def test_save_as_elsewhere_keeps_subsystems_and_fis_files_found_even_after_undo(
 def test_a_save_as_that_fails_changes_nothing(qtbot, open_vi, vi_copy, monkeypatch):
     from PySide6.QtWidgets import QMessageBox
 
-    from engines.diagram import validate
+    from labpanel.engines.diagram import validate
 
     monkeypatch.setattr(QMessageBox, "warning", lambda *a, **k: None)
     controller = open_vi(vi_copy("dc_motor_fuzzy_pid"))

@@ -4,10 +4,10 @@ import csv
 import numpy as np
 import pytest
 
-from app.cli import main
-from engines.datafiles import read_csv
-from engines.examples import example_path
-from engines.sim import simulate
+from labpanel.app.cli import main
+from labpanel.engines.datafiles import read_csv
+from labpanel.engines.examples import example_path
+from labpanel.engines.sim import simulate
 
 
 def run(args, capsys):
@@ -95,8 +95,8 @@ def test_examples_list_and_copy(tmp_path, capsys):
 
 
 def test_mydaq_vi_follows_the_bench_supply_and_warns_when_it_clips(tmp_path, capsys):
-    from engines.plants.dc_motor import MANUAL
-    from hardware.sim.mydaq import forget_simulated_devices
+    from labpanel.engines.plants.dc_motor import MANUAL
+    from labpanel.hardware.sim.mydaq import forget_simulated_devices
 
     out = tmp_path / "daq.csv"
     try:
@@ -158,9 +158,9 @@ def test_run_interpreted_writes_the_same_samples_and_a_bad_kernel_is_refused(tmp
 
 
 def test_precompile_fills_the_kernel_cache_for_every_example(capsys):
-    from engines.diagram import analyse, load
-    from engines.examples import examples
-    from engines.sim.compiler import cache_dir, compile_model
+    from labpanel.engines.diagram import analyse, load
+    from labpanel.engines.examples import examples
+    from labpanel.engines.sim.compiler import cache_dir, compile_model
 
     code, stdout, err = run(["precompile"], capsys)
     assert code == 0 and err == "" and stdout.rstrip().splitlines()[-1].startswith("done in")

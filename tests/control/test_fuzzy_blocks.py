@@ -6,11 +6,11 @@ import shutil
 import numpy as np
 import pytest
 
-from engines.diagram import load, validate
-from engines.examples import FOLDER
-from engines.examples.build import FUZZY_GDE, FUZZY_GE, FUZZY_GU
-from engines.fuzzy import read_fis
-from engines.sim.run import InvalidModel, Simulation
+from labpanel.engines.diagram import load, validate
+from labpanel.engines.examples import FOLDER
+from labpanel.engines.examples.build import FUZZY_GDE, FUZZY_GE, FUZZY_GU
+from labpanel.engines.fuzzy import read_fis
+from labpanel.engines.sim.run import InvalidModel, Simulation
 
 from tests.control.vis import example_with_probes, vi_of
 

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from engines.blocks import get_block_type
-from engines.blocks.pid import parallel_gains
-from engines.sim import simulate
-from engines.sim.run import Simulation
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.blocks.pid import parallel_gains
+from labpanel.engines.sim import simulate
+from labpanel.engines.sim.run import Simulation
 
 from tests.control.vis import vi_of
 
@@ -84,7 +84,7 @@ def test_vector_input_is_refused_with_how_to_fix():
     blocks = [("a", "Constant", {"value": 1.0}), ("mux", "Mux", {"inputs": 2}),
               ("pid", "PID", {"input_mode": "error"}), ("chart", "Chart", {"traces": ["u"]})]
     wires = [("a.out", "mux.in1"), ("a.out", "mux.in2"), ("mux.out", "pid.error"), ("pid.output", "chart.u")]
-    from engines.sim.run import InvalidModel
+    from labpanel.engines.sim.run import InvalidModel
 
     with pytest.raises(InvalidModel) as info:
         Simulation(vi_of(blocks, wires))

@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from engines.analysis import step_metrics
-from engines.examples import example_path
-from engines.examples.build import LOAD_TORQUE, PID_KP, PID_KI, SETPOINT
-from engines.plants.dc_motor import MANUAL
-from engines.sim.run import Simulation
+from labpanel.engines.analysis import step_metrics
+from labpanel.engines.examples import example_path
+from labpanel.engines.examples.build import LOAD_TORQUE, PID_KP, PID_KI, SETPOINT
+from labpanel.engines.plants.dc_motor import MANUAL
+from labpanel.engines.sim.run import Simulation
 
 
 def _run(values=None, **sim):

@@ -5,12 +5,12 @@ import csv
 import numpy as np
 import pytest
 
-from app.cli import main
-from engines.analysis.vi_metrics import load_step_time, result_metrics, result_metrics_table
-from engines.diagram import load
-from engines.examples import example_path
-from engines.examples.build import LOAD_TIME, SETPOINT, SUPPLY
-from engines.sim import simulate
+from labpanel.app.cli import main
+from labpanel.engines.analysis.vi_metrics import load_step_time, result_metrics, result_metrics_table
+from labpanel.engines.diagram import load
+from labpanel.engines.examples import example_path
+from labpanel.engines.examples.build import LOAD_TIME, SETPOINT, SUPPLY
+from labpanel.engines.sim import simulate
 
 SPEED_VIS = ["dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid"]
 
@@ -73,8 +73,8 @@ def test_compare_interpolates_runs_of_other_steps(tmp_path, capsys):
     # A copy of the PID example at a 2e-5 s step: t comes from the finer run, the coarse one interpolated.
     import shutil
 
-    from engines.diagram import dumps
-    from engines.examples import FOLDER
+    from labpanel.engines.diagram import dumps
+    from labpanel.engines.examples import FOLDER
 
     for name in ("electrical_subsystem_driven.lpvi", "mechanical_subsystem.lpvi"):
         shutil.copyfile(FOLDER / name, tmp_path / name)
@@ -104,12 +104,12 @@ def test_compare_user_errors_say_what_to_do(tmp_path, capsys, args, expect):
 
 
 def test_the_example_files_are_what_the_builders_make():
-    from engines.examples import FOLDER
-    from engines.examples.build import SPEED_CONTROL_BUILDERS, fis_texts, texts
+    from labpanel.engines.examples import FOLDER
+    from labpanel.engines.examples.build import SPEED_CONTROL_BUILDERS, fis_texts, texts
 
     made = texts()
     for name in SPEED_CONTROL_BUILDERS:
         assert (FOLDER / f"{name}.lpvi").read_text(encoding="utf-8") == made[name], \
-            f"{name}.lpvi is stale: run python -m engines.examples.build"
+            f"{name}.lpvi is stale: run python -m labpanel.engines.examples.build"
     for name, text in fis_texts().items():
-        assert (FOLDER / name).read_text(encoding="utf-8") == text, f"{name} is stale: run python -m engines.examples.build"
+        assert (FOLDER / name).read_text(encoding="utf-8") == text, f"{name} is stale: run python -m labpanel.engines.examples.build"

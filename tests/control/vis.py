@@ -1,9 +1,9 @@
 """Small VIs for the controller tests, and the speed-control examples with extra probes."""
 from __future__ import annotations
 
-from engines.diagram import VI, Block, Diagram, load
-from engines.examples import FOLDER, example_path
-from engines.sim.params import SimulationParams
+from labpanel.engines.diagram import VI, Block, Diagram, load
+from labpanel.engines.examples import FOLDER, example_path
+from labpanel.engines.sim.params import SimulationParams
 
 
 def vi_of(blocks: list[tuple], wires: list[tuple[str, str]], **sim) -> VI:

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from hardware.fieldpoint.server import FieldPointServer
-from hardware.sim.mydaq import SimulatedMyDAQ, forget_simulated_devices, simulated_device
+from labpanel.hardware.fieldpoint.server import FieldPointServer
+from labpanel.hardware.sim.mydaq import SimulatedMyDAQ, forget_simulated_devices, simulated_device
 
 
 @pytest.fixture

@@ -6,11 +6,11 @@ import threading
 import pytest
 from PySide6.QtCore import Qt
 
-from engines.diagram import VI, validate
-from engines.sim.params import SimulationParams
-from engines.sim.run import Simulation
-from hardware.hil import HardwareLoop
-from widgets.daq import DAQAssistant
+from labpanel.engines.diagram import VI, validate
+from labpanel.engines.sim.params import SimulationParams
+from labpanel.engines.sim.run import Simulation
+from labpanel.hardware.hil import HardwareLoop
+from labpanel.widgets.daq import DAQAssistant
 
 LSB_10V = 20.0 / 65536
 

@@ -5,11 +5,11 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication
 
-from engines.diagram import VI, validate
-from engines.sim.params import SimulationParams
-from engines.sim.run import Simulation
-from hardware.hil import HardwareLoop
-from widgets.explorer import POINT_MIME, ConfigurationExplorer, FieldPointAddressDialog, decode_point_mime
+from labpanel.engines.diagram import VI, validate
+from labpanel.engines.sim.params import SimulationParams
+from labpanel.engines.sim.run import Simulation
+from labpanel.hardware.hil import HardwareLoop
+from labpanel.widgets.explorer import POINT_MIME, ConfigurationExplorer, FieldPointAddressDialog, decode_point_mime
 
 
 def click(qtbot, tree, item):
@@ -30,7 +30,7 @@ def explorer(qtbot):
 
 
 def test_my_system_lists_the_simulated_mydaq_and_the_driver_note(explorer):
-    from hardware.discovery import driver_note
+    from labpanel.hardware.discovery import driver_note
 
     devices = explorer.find_item(["My System", "Devices and Interfaces"])
     assert any(devices.child(k).text(0).startswith("myDAQ1") for k in range(devices.childCount()))
@@ -135,8 +135,8 @@ def test_an_unreachable_address_says_so_in_one_line(qtbot, explorer):
 
 
 def test_a_fieldpoint_point_goes_onto_a_new_vi_that_has_no_loop_yet():
-    from app.launcher import blank_vi
-    from widgets.daq.placement import add_fieldpoint_block
+    from labpanel.app.launcher import blank_vi
+    from labpanel.widgets.daq.placement import add_fieldpoint_block
 
     vi = blank_vi()
     assert vi.diagram.loop_bounds is None

@@ -5,12 +5,12 @@ import math
 
 import pytest
 
-from engines.diagram import VI, Block, Diagram, load
-from engines.examples.build_mydaq import FOLDER, dc_motor_mydaq, text
-from engines.plants.dc_motor import MANUAL
-from engines.sim.params import SimulationParams
-from engines.sim.run import Simulation
-from hardware.hil import HardwareLoop, HilError, needs_hardware
+from labpanel.engines.diagram import VI, Block, Diagram, load
+from labpanel.engines.examples.build_mydaq import FOLDER, dc_motor_mydaq, text
+from labpanel.engines.plants.dc_motor import MANUAL
+from labpanel.engines.sim.params import SimulationParams
+from labpanel.engines.sim.run import Simulation
+from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
 
 LSB_10V = 20.0 / 65536
 FAST = dict(final_time=0.05, synchronize_to_timing_source=False)

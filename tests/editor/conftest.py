@@ -6,8 +6,8 @@ from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication, QLineEdit
 
-from engines.diagram import VI
-from widgets.diagram.editor import DiagramEditor
+from labpanel.engines.diagram import VI
+from labpanel.widgets.diagram.editor import DiagramEditor
 
 
 class Student:

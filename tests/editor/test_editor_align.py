@@ -7,9 +7,9 @@ from PySide6.QtCore import QPointF, Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMenu, QMessageBox
 
-from app.vi_window import VIController
-from engines.diagram import VI, dumps
-from engines.diagram.edit import EditError, aligned_positions, distributed_positions
+from labpanel.app.vi_window import VIController
+from labpanel.engines.diagram import VI, dumps
+from labpanel.engines.diagram.edit import EditError, aligned_positions, distributed_positions
 
 # three blocks of different sizes: (x, y, width, height)
 RECTS = {"a": (100.0, 50.0, 110.0, 46.0), "b": (300.0, 120.0, 200.0, 64.0), "c": (180.0, 260.0, 130.0, 46.0)}

@@ -10,10 +10,10 @@ from PySide6.QtGui import QGuiApplication
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QLabel, QMessageBox
 
-from app.cli import main as cli
-from app.vi_window import VIController
-from engines.diagram import VI, load, save, validate
-from engines.diagram import edit
+from labpanel.app.cli import main as cli
+from labpanel.app.vi_window import VIController
+from labpanel.engines.diagram import VI, load, save, validate
+from labpanel.engines.diagram import edit
 
 
 def put_on_clipboard(blocks: list[dict]) -> None:

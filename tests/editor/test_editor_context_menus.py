@@ -6,10 +6,10 @@ from __future__ import annotations
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtTest import QTest
 
-from engines.diagram import Endpoint, load, save
-from engines.examples.build import electrical_subsystem
-from widgets.diagram import BLOCK_HEIGHT, BLOCK_WIDTH
-from widgets.diagram.editor import DiagramEditor
+from labpanel.engines.diagram import Endpoint, load, save
+from labpanel.engines.examples.build import electrical_subsystem
+from labpanel.widgets.diagram import BLOCK_HEIGHT, BLOCK_WIDTH
+from labpanel.widgets.diagram.editor import DiagramEditor
 
 
 def centred_on(at: tuple[float, float]) -> tuple[float, float]:

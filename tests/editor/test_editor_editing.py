@@ -5,10 +5,10 @@ from PySide6.QtCore import QMimeData, QPointF, Qt
 from PySide6.QtGui import QGuiApplication
 from PySide6.QtTest import QTest
 
-from engines.diagram import dumps, validate
-from engines.diagram.edit import broken_wires
-from widgets.dialogs.block_params import BlockParamsDialog
-from engines.blocks import get_block_type
+from labpanel.engines.diagram import dumps, validate
+from labpanel.engines.diagram.edit import broken_wires
+from labpanel.widgets.dialogs.block_params import BlockParamsDialog
+from labpanel.engines.blocks import get_block_type
 
 
 def test_place_wire_and_configure_by_the_dialog(editor, student):

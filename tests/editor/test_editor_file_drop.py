@@ -9,9 +9,9 @@ from PySide6.QtGui import QDragEnterEvent, QDragMoveEvent, QDropEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
-from engines.diagram import dumps, save
-from engines.examples.build import electrical_subsystem
-from widgets.diagram import BLOCK_HEIGHT, BLOCK_WIDTH
+from labpanel.engines.diagram import dumps, save
+from labpanel.engines.examples.build import electrical_subsystem
+from labpanel.widgets.diagram import BLOCK_HEIGHT, BLOCK_WIDTH
 
 COPY, LEFT, NONE = Qt.DropAction.CopyAction, Qt.MouseButton.LeftButton, Qt.KeyboardModifier.NoModifier
 
@@ -126,8 +126,8 @@ def test_in_the_block_diagram_window_a_vi_file_drop_passes_the_fieldpoint_filter
     """The VI window filters its diagram's drops for FieldPoint channels; a VI file still gets through."""
     from PySide6.QtCore import QSettings
 
-    from app.vi_window import VIController
-    from engines.diagram import VI
+    from labpanel.app.vi_window import VIController
+    from labpanel.engines.diagram import VI
 
     settings = tmp_path_factory.mktemp("settings")  # recent files go here, not to the developer's own
     QSettings.setPath(QSettings.Format.NativeFormat, QSettings.Scope.UserScope, str(settings))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QPoint, QPointF
 
-from engines.diagram import save
+from labpanel.engines.diagram import save
 
 
 def test_pid_terminals_are_named_when_hovered(editor, student):
@@ -32,7 +32,7 @@ def test_the_status_line_names_the_terminal_only_while_the_mouse_is_over_it(edit
 
 
 def test_a_subsystem_block_names_its_ports(editor, student, tmp_path):
-    from engines.examples.build import electrical_subsystem
+    from labpanel.engines.examples.build import electrical_subsystem
 
     save(electrical_subsystem(), tmp_path / "electrical.lpvi")
     save(editor.vi, tmp_path / "parent.lpvi")

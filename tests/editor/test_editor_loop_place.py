@@ -1,8 +1,8 @@
 """Step 3: the Simulation Loop placed from the palette; a VI without one cannot run and says why."""
 import pytest
 
-from engines.diagram import VI, Diagram, load, save, validate
-from widgets.diagram.editor import DiagramEditor
+from labpanel.engines.diagram import VI, Diagram, load, save, validate
+from labpanel.widgets.diagram.editor import DiagramEditor
 
 
 @pytest.fixture
@@ -45,7 +45,7 @@ def test_a_loop_placed_after_the_blocks_encloses_them(blank, student):
 
 
 def test_no_loop_survives_save_and_load_and_the_command_line_refuses_to_run_it(blank, tmp_path, capsys):
-    from app.cli import main
+    from labpanel.app.cli import main
 
     path = tmp_path / "empty.lpvi"
     save(blank.vi, path)

@@ -6,8 +6,8 @@ import pytest
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtTest import QTest
 
-from engines.diagram import VI, dumps, load, save
-from engines.diagram.edit import MIN_LOOP_SIZE, EditError, clamped_loop_bounds, resize_loop
+from labpanel.engines.diagram import VI, dumps, load, save
+from labpanel.engines.diagram.edit import MIN_LOOP_SIZE, EditError, clamped_loop_bounds, resize_loop
 
 DEFAULT = (20.0, 20.0, 760.0, 420.0)  # a new VI's loop: right edge at x 780, bottom at y 440
 

@@ -8,12 +8,12 @@ from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QDialogButtonBox, QMessageBox
 
-from app.launcher import blank_vi
-from app.vi_window import VIController
-from engines.diagram import VI, load, validate
-from engines.examples import FOLDER
-from engines.sim import simulate
-from engines.sim.params import SimulationParams
+from labpanel.app.launcher import blank_vi
+from labpanel.app.vi_window import VIController
+from labpanel.engines.diagram import VI, load, validate
+from labpanel.engines.examples import FOLDER
+from labpanel.engines.sim import simulate
+from labpanel.engines.sim.params import SimulationParams
 
 EULER = SimulationParams(final_time=0.1, solver="Runge-Kutta 1 (Euler)", step_size=1e-5)
 

@@ -6,8 +6,8 @@ from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
-from engines.diagram import dumps, save
-from widgets.diagram import BLOCK_HEIGHT, BLOCK_WIDTH
+from labpanel.engines.diagram import dumps, save
+from labpanel.widgets.diagram import BLOCK_HEIGHT, BLOCK_WIDTH
 
 
 def centred_on(at: tuple[float, float]) -> tuple[float, float]:
@@ -59,7 +59,7 @@ def test_a_drop_while_an_entry_is_armed_places_only_the_dropped_block(editor, st
 
 
 def test_dropping_select_a_vi_asks_for_the_file_and_cancel_places_nothing(editor, student, tmp_path):
-    from engines.examples.build import electrical_subsystem
+    from labpanel.engines.examples.build import electrical_subsystem
 
     sub = electrical_subsystem()
     save(sub, tmp_path / "electrical.lpvi")

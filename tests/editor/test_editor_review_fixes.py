@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from PySide6.QtCore import QPointF
 
-from engines.diagram import VI, Endpoint, save
-from engines.diagram.edit import broken_wires
+from labpanel.engines.diagram import VI, Endpoint, save
+from labpanel.engines.diagram.edit import broken_wires
 
 
 def dangle(student, editor, block_id: str, port: str, to: tuple[float, float]) -> None:
@@ -83,7 +83,7 @@ def test_the_error_list_entry_of_a_dangling_wire_names_and_selects_its_block(qtb
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QMessageBox
 
-    from app.vi_window import VIController
+    from labpanel.app.vi_window import VIController
 
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Discard)
     c = VIController(VI("dangling"))
@@ -112,9 +112,9 @@ def test_a_subsystem_copied_into_a_vi_in_another_folder_still_finds_its_file(qtb
     from PySide6.QtCore import Qt
     from PySide6.QtTest import QTest
 
-    from engines.diagram import edit, load, validate
-    from engines.examples.build import electrical_subsystem
-    from widgets.diagram.editor import DiagramEditor
+    from labpanel.engines.diagram import edit, load, validate
+    from labpanel.engines.examples.build import electrical_subsystem
+    from labpanel.widgets.diagram.editor import DiagramEditor
 
     (tmp_path / "a").mkdir()
     (tmp_path / "b" / "deeper").mkdir(parents=True)
@@ -151,7 +151,7 @@ def test_wiring_the_same_two_terminals_twice_is_refused_with_a_message(editor, s
 
 
 def test_status_sentences_keep_block_ids_as_drawn():
-    from widgets.diagram.editor import sentence
+    from labpanel.widgets.diagram.editor import sentence
 
     assert sentence("const1.out is wired already") == "const1.out is wired already."
     assert sentence("select the blocks first") == "Select the blocks first."

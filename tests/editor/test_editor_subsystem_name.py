@@ -6,10 +6,10 @@ from pathlib import Path
 
 from PySide6.QtWidgets import QFileDialog
 
-from engines.diagram import dumps, load, save
-from engines.diagram.edit import subsystem_path_for
-from engines.examples.build import electrical_subsystem
-from widgets.diagram.editor import DiagramEditor
+from labpanel.engines.diagram import dumps, load, save
+from labpanel.engines.diagram.edit import subsystem_path_for
+from labpanel.engines.examples.build import electrical_subsystem
+from labpanel.widgets.diagram.editor import DiagramEditor
 
 
 def open_editor(qtbot, tmp_path) -> DiagramEditor:

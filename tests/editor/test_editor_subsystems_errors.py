@@ -10,12 +10,12 @@ from PySide6.QtCore import QPointF, Qt
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QMessageBox
 
-from app.vi_window import VIController
-from engines.diagram import VI, load, save, validate
-from engines.diagram.edit import broken_wires
-from engines.examples.build import dc_motor_load_step, electrical_subsystem
-from engines.sim import simulate
-from widgets.diagram.editor import DiagramEditor
+from labpanel.app.vi_window import VIController
+from labpanel.engines.diagram import VI, load, save, validate
+from labpanel.engines.diagram.edit import broken_wires
+from labpanel.engines.examples.build import dc_motor_load_step, electrical_subsystem
+from labpanel.engines.sim import simulate
+from labpanel.widgets.diagram.editor import DiagramEditor
 
 
 def short(vi):
@@ -157,7 +157,7 @@ def assert_model_and_scene_in_step(editor):
 @given(ops=OPS)
 @example(ops=BROKEN_WIRES_INTO_A_SUBSYSTEM)
 def test_random_edits_keep_model_and_scene_in_step(editor, tmp_path, ops):
-    from engines.diagram import Endpoint, edit
+    from labpanel.engines.diagram import Endpoint, edit
 
     editor.undo_stack.clear()
     editor.vi.diagram.blocks.clear()

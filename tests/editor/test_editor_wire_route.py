@@ -8,8 +8,8 @@ from PySide6.QtGui import QContextMenuEvent
 from PySide6.QtTest import QTest
 from PySide6.QtWidgets import QApplication
 
-from engines.diagram import dumps, load, save
-from engines.diagram.edit import moved_segment
+from labpanel.engines.diagram import dumps, load, save
+from labpanel.engines.diagram.edit import moved_segment
 
 
 def drawn(editor, index=0):

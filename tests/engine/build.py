@@ -1,8 +1,8 @@
 """Small VIs for tests, built as a student would wire them."""
 from __future__ import annotations
 
-from engines.diagram import VI, Block, Diagram
-from engines.sim.params import SimulationParams
+from labpanel.engines.diagram import VI, Block, Diagram
+from labpanel.engines.sim.params import SimulationParams
 
 
 def vi_of(blocks: list[tuple], wires: list[tuple[str, str]], **sim) -> VI:

@@ -1,6 +1,6 @@
 """The DC motor as one flat diagram of the same blocks as the two subsystems."""
-from engines.diagram import VI, load
-from engines.examples import example_path
+from labpanel.engines.diagram import VI, load
+from labpanel.engines.examples import example_path
 
 
 def flat_dc_motor() -> VI:

@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 
-from engines.blocks import block_types
-from engines.sim import simulate
+from labpanel.engines.blocks import block_types
+from labpanel.engines.sim import simulate
 from tests.engine.build import probe, vi_of
 
 # Every test here runs under both kernels: numba's compiled one and the interpreter.
@@ -17,7 +17,7 @@ def run_single(kind, params, sources, **sim):
     blocks = list(sources) + [("blk", kind, params)]
     inputs = {"Gain": ["in"], "Summation": None}.get(kind)
     wires = []
-    from engines.blocks import get_block_type
+    from labpanel.engines.blocks import get_block_type
 
     bt = get_block_type(kind)
     ports = bt.inputs(bt.resolved(params))
@@ -94,7 +94,7 @@ def test_transfer_function_with_feedthrough():
 
 
 def test_state_space_matches_the_dc_motor():
-    from engines.plants.dc_motor import MANUAL
+    from labpanel.engines.plants.dc_motor import MANUAL
 
     a, b = MANUAL.matrices()
     blocks = [const(6.0, "v"), const(0.0, "tl"), ("m", "Mux", {"inputs": 2}),

@@ -2,11 +2,11 @@
 import numpy as np
 import pytest
 
-from engines.diagram import load
-from engines.examples import example_path
-from engines.examples.build import LOAD_TIME, LOAD_TORQUE, VAPP
-from engines.plants.dc_motor import MANUAL
-from engines.sim import simulate
+from labpanel.engines.diagram import load
+from labpanel.engines.examples import example_path
+from labpanel.engines.examples.build import LOAD_TIME, LOAD_TORQUE, VAPP
+from labpanel.engines.plants.dc_motor import MANUAL
+from labpanel.engines.sim import simulate
 
 # Every test here runs under both kernels: numba's compiled one and the interpreter.
 pytestmark = pytest.mark.usefixtures("both_kernels")
@@ -79,7 +79,7 @@ def test_load_torque_step_drop_and_new_steady_state(solver):
 
 def test_step_edge_between_grid_points_is_not_stepped_over():
     """A load step at a time that is not a multiple of the step: RK4 still matches the exact solution."""
-    from engines.diagram import load as load_vi
+    from labpanel.engines.diagram import load as load_vi
 
     vi = load_vi(example_path("dc_motor_load_step"))
     edge = 0.05 + 3.7e-5  # inside the step from 0.05 to 0.0501

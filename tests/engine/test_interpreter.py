@@ -7,13 +7,13 @@ import pytest
 from hypothesis import HealthCheck, Phase, given, settings
 from hypothesis import strategies as st
 
-from engines.diagram import analyse, load
-from engines.examples import example_path
-from engines.sim import compiler, simulate
-from engines.sim.compiler import compile_model
-from engines.sim.interpreter import interpreter_source, load_interpreter
-from engines.sim.run import Diverged, Simulation, SimulationError
-from engines.sim.tape import TapeUnsupported, translate
+from labpanel.engines.diagram import analyse, load
+from labpanel.engines.examples import example_path
+from labpanel.engines.sim import compiler, simulate
+from labpanel.engines.sim.compiler import compile_model
+from labpanel.engines.sim.interpreter import interpreter_source, load_interpreter
+from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
+from labpanel.engines.sim.tape import TapeUnsupported, translate
 from tests.engine.build import vi_of
 
 SPEED_EXAMPLES = ["dc_motor", "dc_motor_load_step", "dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid"]
@@ -174,7 +174,7 @@ def test_auto_falls_back_to_numba_when_the_tape_cannot_express_a_model(monkeypat
     def refuse(*args, **kwargs):
         raise TapeUnsupported("a statement the tape lacks")
 
-    monkeypatch.setattr("engines.sim.tape.translate", refuse)
+    monkeypatch.setattr("labpanel.engines.sim.tape.translate", refuse)
     monkeypatch.setattr(compiler, "INTERPRET_ABOVE", 0)
     analysis = analyse(load(example_path("dc_motor")))
     assert not compile_model(analysis, "auto").interpreted
@@ -194,8 +194,8 @@ def test_the_interpreter_source_names_its_helpers_by_hash():
     # numba's disk cache checks only the interpreter's own file: the hashes make a changed helper
     # (the compiled FIS, kernel_lib) a new file, never stale machine code.
     source = interpreter_source()
-    assert "from engines.fuzzy.compiled import evaluate_packed  # source " in source
-    assert "from engines.sim.kernel_lib import interp1, pulse_value, round_half_away  # source " in source
+    assert "from labpanel.engines.fuzzy.compiled import evaluate_packed  # source " in source
+    assert "from labpanel.engines.sim.kernel_lib import interp1, pulse_value, round_half_away  # source " in source
 
 
 # -- large diagrams ---------------------------------------------------------------------------------------

@@ -6,12 +6,12 @@ import time
 import numpy as np
 import pytest
 
-from engines.diagram import load
-from engines.examples import example_path
-from engines.examples.build import VAPP
-from engines.plants.dc_motor import MANUAL
-from engines.sim import SOLVERS, simulate
-from engines.sim.run import Diverged, Simulation, SimulationError
+from labpanel.engines.diagram import load
+from labpanel.engines.examples import example_path
+from labpanel.engines.examples.build import VAPP
+from labpanel.engines.plants.dc_motor import MANUAL
+from labpanel.engines.sim import SOLVERS, simulate
+from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
 
 
 @pytest.mark.parametrize("solver", ["Runge-Kutta 23", "Runge-Kutta 45", "BDF", "Rosenbrock"])
@@ -120,8 +120,8 @@ def test_value_changed_mid_run_acts_from_then_on_without_recompiling():
 
 
 def test_structural_change_recompiles_and_value_change_does_not():
-    from engines.diagram import analyse
-    from engines.sim.compiler import compile_model
+    from labpanel.engines.diagram import analyse
+    from labpanel.engines.sim.compiler import compile_model
 
     vi = load(example_path("dc_motor_load_step"))
     first = compile_model(analyse(vi)).key
@@ -131,7 +131,7 @@ def test_structural_change_recompiles_and_value_change_does_not():
     assert compile_model(analyse(vi)).key == first
     sub_vi = load(example_path("electrical_subsystem"))
     sub_vi.diagram.block("sum").params["signs"] = "++-"
-    from engines.diagram import validate
+    from labpanel.engines.diagram import validate
 
     assert compile_model(analyse(sub_vi)).key != compile_model(analyse(load(example_path("electrical_subsystem")))).key
 

@@ -3,9 +3,9 @@ import json
 
 import pytest
 
-from engines.diagram import Block, load, save, validate
-from engines.examples import example_path
-from engines.sim.run import InvalidModel, simulate
+from labpanel.engines.diagram import Block, load, save, validate
+from labpanel.engines.examples import example_path
+from labpanel.engines.sim.run import InvalidModel, simulate
 from tests.engine.build import vi_of
 
 
@@ -112,7 +112,7 @@ def test_running_an_invalid_vi_is_refused_with_the_list():
 
 
 def test_safe_params_put_back_the_default_of_every_wrong_parameter():
-    from engines.blocks import get_block_type
+    from labpanel.engines.blocks import get_block_type
 
     control = get_block_type("Control")
     safe = control.safe_params({"value": "abc", "minimum": 5.0, "maximum": 1.0, "unit": 5, "bogus": 1})
@@ -123,7 +123,7 @@ def test_safe_params_put_back_the_default_of_every_wrong_parameter():
 
 
 def test_a_dangling_wire_is_reported_at_the_block_it_hangs_from():
-    from engines.diagram import VI, Block, Endpoint, Wire, validate
+    from labpanel.engines.diagram import VI, Block, Endpoint, Wire, validate
 
     vi = VI("dangling")
     vi.diagram.add(Block("g", "Gain", {}, (0.0, 0.0), label="Kp"))

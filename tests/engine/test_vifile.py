@@ -7,14 +7,14 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from engines.diagram import VIFormatError, dumps, from_json, load, loads, save, validate
-from engines.examples import FOLDER, example_path
-from engines.examples.build import texts
+from labpanel.engines.diagram import VIFormatError, dumps, from_json, load, loads, save, validate
+from labpanel.engines.examples import FOLDER, example_path
+from labpanel.engines.examples.build import texts
 
 
 def test_committed_examples_are_what_the_builder_makes():
     for name, text in texts().items():
-        assert (FOLDER / f"{name}.lpvi").read_text(encoding="utf-8") == text, f"run python -m engines.examples.build"
+        assert (FOLDER / f"{name}.lpvi").read_text(encoding="utf-8") == text, f"run python -m labpanel.engines.examples.build"
 
 
 @pytest.mark.parametrize("name", ["dc_motor", "electrical_subsystem", "mechanical_subsystem", "dc_motor_load_step"])
@@ -73,7 +73,7 @@ def test_failed_save_keeps_the_old_file(tmp_path, monkeypatch):
     save(vi, path)
     before = path.read_text()
     vi.name = "changed"
-    import engines.datafiles as datafiles
+    import labpanel.engines.datafiles as datafiles
 
     def broken_replace(src, dst):
         raise OSError(28, "No space left on device")

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import strategies as st
 
-from engines.fuzzy import FIS, MembershipFunction, Rule, Variable
-from engines.fuzzy.mf import MF_PARAMS
+from labpanel.engines.fuzzy import FIS, MembershipFunction, Rule, Variable
+from labpanel.engines.fuzzy.mf import MF_PARAMS
 
 MF_TYPES = sorted(MF_PARAMS)
 

@@ -4,8 +4,8 @@ from importlib import resources
 import numpy as np
 import pytest
 
-from engines.fuzzy import FISError, automf, format_fis, fuzzy_pid, load_builtin, read_fis, speed_controller
-from engines.fuzzy.builtin import BUILDERS, builtin_path, write_builtins
+from labpanel.engines.fuzzy import FISError, automf, format_fis, fuzzy_pid, load_builtin, read_fis, speed_controller
+from labpanel.engines.fuzzy.builtin import BUILDERS, builtin_path, write_builtins
 
 NAMES7 = ["NB", "NM", "NS", "ZE", "PS", "PM", "PB"]
 PID = ["NB", "NM", "NS", "ZO", "PS", "PM", "PB"]
@@ -33,7 +33,7 @@ def test_committed_files_match_the_builders(tmp_path):
         assert path.read_text() == format_fis(build()), f"{path} is stale: run engines.fuzzy.builtin.write_builtins()"
         assert load_builtin(name) == build()
     # found as package data
-    files = sorted(p.name for p in resources.files("engines.fuzzy.systems").iterdir() if p.name.endswith(".fis"))
+    files = sorted(p.name for p in resources.files("labpanel.engines.fuzzy.systems").iterdir() if p.name.endswith(".fis"))
     assert files == ["fuzzy_pid.fis", "speed_controller.fis"]
     assert [p.name for p in write_builtins(tmp_path)] == ["fuzzy_pid.fis", "speed_controller.fis"]
     with pytest.raises(FISError, match="no built-in fuzzy system 'pid'"):

@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from app.cli import main
+from labpanel.app.cli import main
 
 TIPPER = Path(__file__).with_name("data") / "tipper.fis"
 

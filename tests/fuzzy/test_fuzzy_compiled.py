@@ -6,8 +6,8 @@ from hypothesis import strategies as st
 from numba import njit
 from numba.core.runtime import _nrt_python, rtsys
 
-from engines.fuzzy import speed_controller, fuzzy_pid
-from engines.fuzzy.compiled import (
+from labpanel.engines.fuzzy import speed_controller, fuzzy_pid
+from labpanel.engines.fuzzy.compiled import (
     CompiledFIS, LookupTableFIS, evaluate_packed, evaluate_packed_batch, evaluate_table, pack, packed_flags, work_size,
 )
 from fuzzy_strategies import input_batches, systems

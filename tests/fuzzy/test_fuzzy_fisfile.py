@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable, format_fis, parse_fis_text, read_fis, write_fis
+from labpanel.engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable, format_fis, parse_fis_text, read_fis, write_fis
 from fuzzy_strategies import systems
 
 DATA = Path(__file__).with_name("data")
@@ -56,12 +56,12 @@ def test_write_is_atomic(tmp_path, monkeypatch):
         write_fis(read_fis(TIPPER), tmp_path / "missing" / "x.fis")
     # a failure at the last step leaves the old file whole and no temporary behind
     before = target.read_text()
-    import engines.datafiles
+    from labpanel.engines import datafiles
 
     def refuse(src, dst):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(engines.datafiles.os, "replace", refuse)
+    monkeypatch.setattr(datafiles.os, "replace", refuse)
     with pytest.raises(FISError, match="No space left"):
         write_fis(read_fis(TIPPER).replace(name="other"), target)
     assert target.read_text() == before

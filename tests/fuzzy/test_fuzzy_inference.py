@@ -9,7 +9,7 @@ import skfuzzy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable, defuzz, evaluate_mf, read_fis
+from labpanel.engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable, defuzz, evaluate_mf, read_fis
 from fuzzy_strategies import input_batches, systems
 
 TIPPER = Path(__file__).with_name("data") / "tipper.fis"

@@ -7,10 +7,10 @@ import skfuzzy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from engines import fuzzy
-from engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable
-from engines.fuzzy.mf import MF_PARAMS
-from engines.fuzzy.skfuzzy_ref import skfuzzy_mf
+from labpanel.engines import fuzzy
+from labpanel.engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable
+from labpanel.engines.fuzzy.mf import MF_PARAMS
+from labpanel.engines.fuzzy.skfuzzy_ref import skfuzzy_mf
 from fuzzy_strategies import mf_params
 
 X = np.linspace(-12.0, 12.0, 2401)

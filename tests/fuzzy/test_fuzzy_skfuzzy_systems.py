@@ -10,8 +10,8 @@ import pytest
 from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
-from engines.fuzzy import read_fis, speed_controller, fuzzy_pid
-from engines.fuzzy.skfuzzy_ref import skfuzzy_evaluate, to_skfuzzy
+from labpanel.engines.fuzzy import read_fis, speed_controller, fuzzy_pid
+from labpanel.engines.fuzzy.skfuzzy_ref import skfuzzy_evaluate, to_skfuzzy
 from fuzzy_strategies import input_batches, systems
 from test_fuzzy_inference import TIPPER
 
@@ -68,7 +68,7 @@ def test_skfuzzy_control_refines_the_output_universe_at_cut_points():
     # where the set crosses the cut (y = 0.7 and y = 7.2) to the universe before integrating.
     import skfuzzy
 
-    from engines.fuzzy import FIS, MembershipFunction, Rule, Variable, defuzz, evaluate_mf
+    from labpanel.engines.fuzzy import FIS, MembershipFunction, Rule, Variable, defuzz, evaluate_mf
 
     fis = FIS("cut", inputs=[Variable("x", (0, 1), [MembershipFunction("up", "trimf", (0, 1, 1))])],
               outputs=[Variable("y", (0, 10), [MembershipFunction("tri", "trimf", (0, 2, 10))])],

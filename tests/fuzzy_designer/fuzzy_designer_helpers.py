@@ -7,7 +7,7 @@ from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QMouseEvent
 from PySide6.QtWidgets import QApplication, QMessageBox
 
-from widgets.fuzzy import FuzzyDesigner
+from labpanel.widgets.fuzzy import FuzzyDesigner
 
 MOVE_GAP = 0.012
 

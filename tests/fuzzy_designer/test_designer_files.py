@@ -7,12 +7,12 @@ import shutil
 import numpy as np
 from PySide6.QtWidgets import QMessageBox
 
-from app.cli import main as cli_main
-from engines.diagram import load
-from engines.examples import __file__ as examples_init
-from engines.fuzzy import automf, read_fis
-from engines.sim import simulate
-from engines.sim.run import Simulation
+from labpanel.app.cli import main as cli_main
+from labpanel.engines.diagram import load
+from labpanel.engines.examples import __file__ as examples_init
+from labpanel.engines.fuzzy import automf, read_fis
+from labpanel.engines.sim import simulate
+from labpanel.engines.sim.run import Simulation
 from fuzzy_designer_helpers import mouse_drag, open_designer
 from pathlib import Path
 
@@ -107,7 +107,7 @@ def test_export_to_a_block_changes_its_response(qtbot, monkeypatch, tmp_path):
     assert result is not None and result.mode == "vi"
     block = vi.diagram.block("flc")
     assert block.params["fis_source"] == "embedded"
-    from engines.fuzzy import parse_fis_text
+    from labpanel.engines.fuzzy import parse_fis_text
 
     assert parse_fis_text(block.params["fis_text"]) == d.fis
     after = simulate(vi, final_time=0.04).signals["omega"]
@@ -153,7 +153,7 @@ def test_cli_screenshot(tmp_path, capsys):
 
 
 def test_export_dialog_lists_the_fuzzy_blocks_of_a_vi_file(qtbot, tmp_path):
-    from widgets.fuzzy.export_dialog import ExportDialog
+    from labpanel.widgets.fuzzy.export_dialog import ExportDialog
 
     vi = _vi(tmp_path)
     dialog = ExportDialog([("open VI", vi, None)])

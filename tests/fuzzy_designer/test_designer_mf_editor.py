@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import Qt
 
-from engines.fuzzy import speed_controller
+from labpanel.engines.fuzzy import speed_controller
 from fuzzy_designer_helpers import mouse_drag, open_designer
 
 

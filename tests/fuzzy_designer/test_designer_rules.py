@@ -3,10 +3,10 @@ from __future__ import annotations
 
 from PySide6.QtCore import Qt
 
-from engines.fuzzy import Rule, read_fis
-from engines.fuzzy.builtin import DKD, DKI, DKP, builtin_path
+from labpanel.engines.fuzzy import Rule, read_fis
+from labpanel.engines.fuzzy.builtin import DKD, DKI, DKP, builtin_path
 from fuzzy_designer_helpers import open_designer
-from widgets.fuzzy.rule_editor import EMPTY
+from labpanel.widgets.fuzzy.rule_editor import EMPTY
 
 
 def shown_table(grid):

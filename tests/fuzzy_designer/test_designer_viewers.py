@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import Qt
 
-from engines.fuzzy import load_builtin, speed_controller
+from labpanel.engines.fuzzy import load_builtin, speed_controller
 from fuzzy_designer_helpers import mouse_drag, open_designer
 
 
@@ -40,7 +40,7 @@ def test_rule_viewer_output_equals_evaluate_as_sliders_move(qtbot, monkeypatch):
 
 
 def test_rule_viewer_rule_numbers_do_not_overlap_and_fired_ones_show(qtbot, monkeypatch):
-    from widgets.fuzzy.rule_viewer import LABEL_PX, ROW
+    from labpanel.widgets.fuzzy.rule_viewer import LABEL_PX, ROW
 
     d = open_designer(qtbot, monkeypatch, load_builtin("speed_controller"))
     d.tabs.setCurrentWidget(d.rule_viewer)
@@ -107,7 +107,7 @@ def test_surface_equals_a_batch_evaluation_and_follows_a_drag(qtbot, monkeypatch
 
 
 def test_surface_of_a_three_input_system_holds_the_other_input(qtbot, monkeypatch):
-    from widgets.fuzzy.document import add_variable
+    from labpanel.widgets.fuzzy.document import add_variable
 
     fis = add_variable(speed_controller(), "input")
     d = open_designer(qtbot, monkeypatch, fis)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import pytest
 
-from hardware.sim.mydaq import SimulatedMyDAQ, forget_simulated_devices, simulated_device
+from labpanel.hardware.sim.mydaq import SimulatedMyDAQ, forget_simulated_devices, simulated_device
 
 
 @pytest.fixture

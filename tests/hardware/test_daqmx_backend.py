@@ -14,11 +14,11 @@ import nidaqmx.errors as ni_errors
 import numpy as np
 import pytest
 
-from hardware.daqmx.backend import NO_DRIVER_NOTE, NO_PACKAGE_NOTE
-from hardware.daqmx.errors import STUDENT_MESSAGES, explain
-from hardware.discovery import driver_note, list_devices
-from hardware.errors import DaqError
-from hardware.task import Task
+from labpanel.hardware.daqmx.backend import NO_DRIVER_NOTE, NO_PACKAGE_NOTE
+from labpanel.hardware.daqmx.errors import STUDENT_MESSAGES, explain
+from labpanel.hardware.discovery import driver_note, list_devices
+from labpanel.hardware.errors import DaqError
+from labpanel.hardware.task import Task
 
 
 class FakeChannels:

@@ -7,11 +7,11 @@ import time
 import pytest
 from pymodbus.client import ModbusTcpClient
 
-from hardware.errors import ConfigurationError, FieldPointConnectionError, FieldPointError
-from hardware.fieldpoint import address_map as amap
-from hardware.fieldpoint.client import FieldPointClient
-from hardware.fieldpoint.modules import parse_modules
-from hardware.fieldpoint.server import FieldPointServer
+from labpanel.hardware.errors import ConfigurationError, FieldPointConnectionError, FieldPointError
+from labpanel.hardware.fieldpoint import address_map as amap
+from labpanel.hardware.fieldpoint.client import FieldPointClient
+from labpanel.hardware.fieldpoint.modules import parse_modules
+from labpanel.hardware.fieldpoint.server import FieldPointServer
 
 
 @pytest.fixture

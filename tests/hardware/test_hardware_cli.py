@@ -8,8 +8,8 @@ import sys
 import time
 from pathlib import Path
 
-from app.cli import main
-from hardware.fieldpoint.client import FieldPointClient
+from labpanel.app.cli import main
+from labpanel.hardware.fieldpoint.client import FieldPointClient
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -34,7 +34,7 @@ def test_serve_refuses_unknown_modules(capsys):
 
 def test_serve_listens_prints_its_map_and_stops_on_ctrl_c():
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    proc = subprocess.Popen([sys.executable, "-m", "app", "fieldpoint", "serve", "--port", "0", "--modules", "AI-110,DO-400"],
+    proc = subprocess.Popen([sys.executable, "-m", "labpanel", "fieldpoint", "serve", "--port", "0", "--modules", "AI-110,DO-400"],
                             cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     try:
         first = proc.stdout.readline()

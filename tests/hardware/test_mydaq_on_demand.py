@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import pytest
 
-from hardware.errors import ConfigurationError, DaqError
-from hardware.task import Task
+from labpanel.hardware.errors import ConfigurationError, DaqError
+from labpanel.hardware.task import Task
 
 LSB_10V = 20.0 / 65536
 LSB_2V = 4.0 / 65536

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from nptdms import TdmsFile
 
-from hardware.errors import DaqError
-from hardware.task import Task
+from labpanel.hardware.errors import DaqError
+from labpanel.hardware.task import Task
 
 LSB_10V = 20.0 / 65536
 
@@ -190,7 +190,7 @@ def test_ao_waveform_loops_back_sample_exact(mydaq):
 
 
 def test_stream_folder_must_exist(mydaq, tmp_path):
-    from hardware.errors import ConfigurationError
+    from labpanel.hardware.errors import ConfigurationError
 
     with continuous_ai(1000.0) as task, pytest.raises(ConfigurationError, match="does not exist"):
         task.stream_to(tmp_path / "missing" / "run.tdms")

@@ -6,8 +6,8 @@ import threading
 import numpy as np
 import pytest
 
-from hardware.errors import ConfigurationError
-from hardware.sim.bench import FunctionGenerator, RegulatedPowerSupply
+from labpanel.hardware.errors import ConfigurationError
+from labpanel.hardware.sim.bench import FunctionGenerator, RegulatedPowerSupply
 
 
 class ManualClock:

@@ -6,8 +6,8 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 import numpy as np
 from PySide6.QtWidgets import QApplication
 
-from widgets.charts import WaveformChart
-from widgets.charts.base import DECIMATE_ABOVE, decimate
+from labpanel.widgets.charts import WaveformChart
+from labpanel.widgets.charts.base import DECIMATE_ABOVE, decimate
 
 
 def test_decimate_keeps_each_columns_min_and_max_and_gaps():

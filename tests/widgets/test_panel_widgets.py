@@ -7,7 +7,7 @@ import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QLineEdit, QToolButton, QVBoxLayout, QWidget
 
-from widgets.panel import (
+from labpanel.widgets.panel import (
     LED,
     BooleanControl,
     KnobControl,

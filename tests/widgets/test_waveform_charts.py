@@ -10,9 +10,9 @@ from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QGuiApplication, QImage
 from PySide6.QtWidgets import QFileDialog, QInputDialog, QMenu, QMessageBox
 
-from engines.datafiles import read_csv, read_lvm, read_tdms
-from widgets.charts import ChartConfigError, WaveformChart, WaveformGraph, XYGraph, render_charts_png
-from widgets.charts.history import TraceHistory
+from labpanel.engines.datafiles import read_csv, read_lvm, read_tdms
+from labpanel.widgets.charts import ChartConfigError, WaveformChart, WaveformGraph, XYGraph, render_charts_png
+from labpanel.widgets.charts.history import TraceHistory
 
 STEP8 = dict(label="i(t)", traces=["i(t)"], history_length=50000, x_range=(0.0, 0.1), y_range=(0.0, 5.0),
              autoscale_x=False, autoscale_y=False, update_mode="strip", x_label="Time", y_label="Current",

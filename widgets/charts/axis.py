@@ -16,7 +16,7 @@ from PySide6.QtCore import QPointF, QRect, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QFocusEvent, QKeyEvent, QPen
 from PySide6.QtWidgets import QLineEdit, QWidget
 
-from widgets.panel.numeric import format_number, parse_number
+from labpanel.widgets.panel.numeric import format_number, parse_number
 
 END_LABEL_ROOM_PX = {"bottom": 56, "left": 22}  # keep inner tick labels this far from the ends
 

@@ -18,11 +18,11 @@ from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, QRect, Qt, QTimer, 
 from PySide6.QtGui import QColor, QContextMenuEvent, QMouseEvent
 from PySide6.QtWidgets import QFileDialog, QLabel, QMenu, QMessageBox, QSizePolicy, QVBoxLayout, QWidget
 
-from engines.datafiles import DataFileError
-from widgets.charts import export
-from widgets.charts.axis import AxisLimitEditor, ScaleAxis
-from widgets.charts.config import ChartConfigError, normalise_config
-from widgets.style import CHART_AXIS_TEXT, CHART_BACKGROUND, CHART_CURSOR, PANEL_GREY, plot_colour
+from labpanel.engines.datafiles import DataFileError
+from labpanel.widgets.charts import export
+from labpanel.widgets.charts.axis import AxisLimitEditor, ScaleAxis
+from labpanel.widgets.charts.config import ChartConfigError, normalise_config
+from labpanel.widgets.style import CHART_AXIS_TEXT, CHART_BACKGROUND, CHART_CURSOR, PANEL_GREY, plot_colour
 
 GHOST_ALPHA = 80  # a faded copy of an earlier response (PID Tuning's previous run), behind the traces
 GHOST_WIDTH = 2

@@ -16,8 +16,8 @@ from PySide6.QtCore import QMimeData, QRectF
 from PySide6.QtGui import QGuiApplication, QImage, QPainter
 from PySide6.QtSvg import QSvgGenerator
 
-from engines import datafiles
-from engines.datafiles import DataFileError
+from labpanel.engines import datafiles
+from labpanel.engines.datafiles import DataFileError
 
 DATA_FORMATS = {"csv": datafiles.write_csv, "lvm": datafiles.write_lvm, "tdms": datafiles.write_tdms}
 IMAGE_FORMATS = ("png", "svg")

@@ -6,8 +6,8 @@ from typing import Any
 import numpy as np
 from PySide6.QtWidgets import QWidget
 
-from widgets.charts.base import ChartBase
-from widgets.charts.config import GRAPH_DEFAULTS
+from labpanel.widgets.charts.base import ChartBase
+from labpanel.widgets.charts.config import GRAPH_DEFAULTS
 
 
 class _ReplacedData(ChartBase):

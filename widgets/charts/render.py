@@ -9,10 +9,10 @@ import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QVBoxLayout, QWidget
 
-from engines.datafiles import DataFileError, atomic_target
-from widgets.charts.config import ChartConfigError
-from widgets.charts.waveform_chart import WaveformChart
-from widgets.style import PANEL_GREY
+from labpanel.engines.datafiles import DataFileError, atomic_target
+from labpanel.widgets.charts.config import ChartConfigError
+from labpanel.widgets.charts.waveform_chart import WaveformChart
+from labpanel.widgets.style import PANEL_GREY
 
 _application: QApplication | None = None  # kept alive for the process when we had to create it
 

@@ -9,10 +9,10 @@ import pyqtgraph as pg
 from PySide6.QtGui import QActionGroup
 from PySide6.QtWidgets import QInputDialog, QMenu, QWidget
 
-from widgets.charts.base import ChartBase, ConfigAttribute
-from widgets.charts.config import CHART_DEFAULTS, MAX_HISTORY_LENGTH
-from widgets.charts.history import TraceHistory
-from widgets.style import CHART_CURSOR
+from labpanel.widgets.charts.base import ChartBase, ConfigAttribute
+from labpanel.widgets.charts.config import CHART_DEFAULTS, MAX_HISTORY_LENGTH
+from labpanel.widgets.charts.history import TraceHistory
+from labpanel.widgets.style import CHART_CURSOR
 
 MODE_TITLES = {"strip": "Strip Chart", "scope": "Scope Chart", "sweep": "Sweep Chart"}
 PAGE_TOLERANCE = 1e-9  # a sample within this fraction of a page of its end still belongs to the page

@@ -5,10 +5,10 @@
 - `add_daq_block(vi, config)`, `add_fieldpoint_block(vi, ...)`: the placement, without Qt.
 - `Poller`, `run_in_thread`: device I/O off the GUI thread, results through a queue.
 """
-from widgets.daq.assistant import DAQAssistant
-from widgets.daq.placement import DaqConfig, Placed, add_daq_block, add_fieldpoint_block, check_config, open_task
-from widgets.daq.poller import Poller, run_in_thread
-from widgets.daq.test_panel import DaqTestPanel
+from labpanel.widgets.daq.assistant import DAQAssistant
+from labpanel.widgets.daq.placement import DaqConfig, Placed, add_daq_block, add_fieldpoint_block, check_config, open_task
+from labpanel.widgets.daq.poller import Poller, run_in_thread
+from labpanel.widgets.daq.test_panel import DaqTestPanel
 
 __all__ = ["DAQAssistant", "DaqConfig", "DaqTestPanel", "Placed", "Poller", "add_daq_block", "add_fieldpoint_block",
            "check_config", "open_task", "run_in_thread"]

@@ -16,11 +16,11 @@ from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDoubleSpin
                                QHBoxLayout, QLabel, QLineEdit, QListWidget, QListWidgetItem, QPushButton,
                                QSpinBox, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget)
 
-from engines.diagram import VI
-from widgets.daq.placement import DaqConfig, Placed, add_daq_block, check_config
-from widgets.daq.poller import run_in_thread
-from widgets.daq.test_panel import DaqTestPanel
-from widgets.panel import parse_number
+from labpanel.engines.diagram import VI
+from labpanel.widgets.daq.placement import DaqConfig, Placed, add_daq_block, check_config
+from labpanel.widgets.daq.poller import run_in_thread
+from labpanel.widgets.daq.test_panel import DaqTestPanel
+from labpanel.widgets.panel import parse_number
 
 _SUFFIX = {"k": 1e3, "M": 1e6}
 
@@ -45,7 +45,7 @@ SIGNAL_PATHS = {
 
 
 def _devices():
-    from hardware.discovery import driver_note, list_devices
+    from labpanel.hardware.discovery import driver_note, list_devices
 
     return list_devices(), driver_note()
 

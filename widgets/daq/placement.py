@@ -13,10 +13,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from engines.diagram import VI, Block, PanelItem
-from engines.diagram.edit import unique_label
-from hardware.errors import HardwareError
-from hardware.task import Task
+from labpanel.engines.diagram import VI, Block, PanelItem
+from labpanel.engines.diagram.edit import unique_label
+from labpanel.hardware.errors import HardwareError
+from labpanel.hardware.task import Task
 
 SIGNALS = ("Analog Input", "Digital Input", "Analog Output", "Digital Output")
 

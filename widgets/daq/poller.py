@@ -21,7 +21,7 @@ DRAIN_MS = 30
 
 def error_text(exc: BaseException) -> str:
     """One line for a dialog: the hardware layer's message, or the exception's type and text."""
-    from hardware.errors import HardwareError
+    from labpanel.hardware.errors import HardwareError
 
     if isinstance(exc, (HardwareError, ValueError, ConnectionError, TimeoutError)):
         return str(exc) or type(exc).__name__

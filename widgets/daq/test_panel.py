@@ -13,11 +13,11 @@ import time
 import numpy as np
 from PySide6.QtWidgets import QDialog, QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWidget
 
-from widgets.charts import WaveformChart
-from widgets.daq.placement import DaqConfig, open_task
-from widgets.daq.poller import Poller
-from widgets.panel import LED, NumericControl, NumericIndicator, ToggleButton
-from widgets.style import apply_panel_style
+from labpanel.widgets.charts import WaveformChart
+from labpanel.widgets.daq.placement import DaqConfig, open_task
+from labpanel.widgets.daq.poller import Poller
+from labpanel.widgets.panel import LED, NumericControl, NumericIndicator, ToggleButton
+from labpanel.widgets.style import apply_panel_style
 
 PERIOD = 0.05  # s between reads of an on-demand channel
 

@@ -3,9 +3,9 @@
 The read-only diagram window shows them; the diagram editor (a later issue) builds on the same
 items, so they keep no application state: each item draws one model object and knows its ports.
 """
-from widgets.diagram.items import (BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, LoopFrameItem, WireItem,
+from labpanel.widgets.diagram.items import (BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, LoopFrameItem, WireItem,
                                    block_ports)
-from widgets.diagram.view import DiagramView
+from labpanel.widgets.diagram.view import DiagramView
 
 __all__ = ["BLOCK_HEIGHT", "BLOCK_WIDTH", "BlockItem", "DiagramScene", "DiagramView", "LoopFrameItem", "WireItem",
            "block_ports"]

@@ -11,7 +11,7 @@ from typing import Any, Callable
 
 from PySide6.QtGui import QUndoCommand
 
-from engines.diagram.edit import restore
+from labpanel.engines.diagram.edit import restore
 
 
 class EditCommand(QUndoCommand):

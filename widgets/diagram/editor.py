@@ -31,14 +31,14 @@ from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QMouseEvent, Q
 from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QLabel, QMenu, QSplitter, QToolTip,
                                QVBoxLayout, QWidget)
 
-from engines.blocks import get_block_type
-from engines.diagram import VI, Endpoint, VIFormatError, load, save
-from engines.diagram import edit
-from widgets.diagram.commands import EditCommand
-from widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
-from widgets.diagram.palette import LOOP_ENTRY, SELECT_VI, Palette, palette_entry
-from widgets.diagram.view import DiagramView
-from widgets.dialogs.block_params import BlockParamsDialog
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.diagram import VI, Endpoint, VIFormatError, load, save
+from labpanel.engines.diagram import edit
+from labpanel.widgets.diagram.commands import EditCommand
+from labpanel.widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
+from labpanel.widgets.diagram.palette import LOOP_ENTRY, SELECT_VI, Palette, palette_entry
+from labpanel.widgets.diagram.view import DiagramView
+from labpanel.widgets.dialogs.block_params import BlockParamsDialog
 
 LOOP_CURSORS = {"corner": Qt.CursorShape.SizeFDiagCursor, "right": Qt.CursorShape.SizeHorCursor,
                 "bottom": Qt.CursorShape.SizeVerCursor}

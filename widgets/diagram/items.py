@@ -14,11 +14,11 @@ from PySide6.QtGui import QBrush, QColor, QFont, QFontMetricsF, QPainter, QPaint
 from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsPathItem, QGraphicsScene, QMenu, QStyle,
                                QStyleOptionGraphicsItem, QWidget)
 
-from engines.blocks import get_block_type
-from engines.diagram import VI, Block, Wire
-from engines.diagram.edit import WIRE_STUB
-from engines.diagram.flatten import resolve_subsystem, subsystem_ports
-from widgets.diagram import routing
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.diagram import VI, Block, Wire
+from labpanel.engines.diagram.edit import WIRE_STUB
+from labpanel.engines.diagram.flatten import resolve_subsystem, subsystem_ports
+from labpanel.widgets.diagram import routing
 
 BLOCK_WIDTH = 110.0  # the narrowest block; a block is widened to show its icon text in full
 MAX_BLOCK_WIDTH = 260.0
@@ -310,7 +310,7 @@ class WireItem(QGraphicsPathItem):
 def loop_node_text(prm) -> str:
     """The Simulation Loop's input node, as LabVIEW's: the solver, then each setting that differs
     from the Configure Simulation Parameters dialog's defaults (the step only where it is used)."""
-    from engines.sim.params import SimulationParams
+    from labpanel.engines.sim.params import SimulationParams
 
     default = SimulationParams()
     shown = [prm.solver]
@@ -423,7 +423,7 @@ class DiagramScene(QGraphicsScene):
         self.rebuild(broken_blocks)
 
     def rebuild(self, broken_blocks: set[str] | frozenset[str] = frozenset()) -> None:
-        from engines.diagram.edit import broken_wires
+        from labpanel.engines.diagram.edit import broken_wires
 
         selected = {i.block.id for i in self.selectedItems() if isinstance(i, BlockItem)}
         self.clear()

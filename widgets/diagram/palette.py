@@ -14,7 +14,7 @@ from PySide6.QtCore import QMimeData, QPoint, QRect, Qt, Signal
 from PySide6.QtGui import QColor, QDrag, QFontMetrics, QPainter, QPixmap
 from PySide6.QtWidgets import QLabel, QLineEdit, QTreeWidget, QTreeWidgetItem, QVBoxLayout, QWidget
 
-from engines.blocks import block_types
+from labpanel.engines.blocks import block_types
 
 CATEGORIES = ("Structures", "Continuous Linear Systems", "Signal Arithmetic", "Signal Generation", "Nonlinear", "Controllers",
               "Graph Utilities", "Utilities", "Subsystems", "Measurement I/O")

@@ -14,7 +14,7 @@ import heapq
 from bisect import bisect_left, bisect_right
 from dataclasses import dataclass, field
 
-from engines.diagram.edit import tidy_polyline
+from labpanel.engines.diagram.edit import tidy_polyline
 
 Rect = tuple[float, float, float, float]  # x0, y0, x1, y1
 Point = tuple[float, float]

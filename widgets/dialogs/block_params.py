@@ -9,7 +9,7 @@ from typing import Any
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QFormLayout, QHBoxLayout, QLabel,
                                QLineEdit, QVBoxLayout, QWidget)
 
-from engines.blocks import BlockType
+from labpanel.engines.blocks import BlockType
 
 
 def format_value(param, value: Any) -> str:

@@ -5,7 +5,7 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QLabel, QListWidget, QListWidgetItem, QPushButton,
                                QTextEdit, QVBoxLayout, QWidget)
 
-from engines.diagram import DiagramError
+from labpanel.engines.diagram import DiagramError
 
 
 def error_title(error: DiagramError, labels: dict[str, str]) -> str:

@@ -13,7 +13,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, QFormLayout, QHBoxLayout, QLabel,
                                QLineEdit, QTabWidget, QVBoxLayout, QWidget)
 
-from engines.sim.params import SOLVERS, SimulationParams
+from labpanel.engines.sim.params import SOLVERS, SimulationParams
 
 FLOAT_FIELDS = {
     "initial_time": "Initial time (s)",

@@ -23,10 +23,10 @@ from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFormLayout, QHBoxLayo
                                QPushButton, QSpinBox, QSplitter, QStackedWidget, QTextBrowser, QTreeWidget,
                                QTreeWidgetItem, QVBoxLayout, QWidget)
 
-from engines.diagram import VI
-from widgets.daq.placement import Placed, add_fieldpoint_block
-from widgets.daq.poller import Poller, run_in_thread
-from widgets.panel import LED, NumericIndicator, ToggleButton, parse_number
+from labpanel.engines.diagram import VI
+from labpanel.widgets.daq.placement import Placed, add_fieldpoint_block
+from labpanel.widgets.daq.poller import Poller, run_in_thread
+from labpanel.widgets.panel import LED, NumericIndicator, ToggleButton, parse_number
 
 POINT_MIME = "application/x-labpanel-fieldpoint-point"
 ROLE = Qt.ItemDataRole.UserRole
@@ -81,7 +81,7 @@ class RemoteSystem:
     """One FieldPoint controller in the tree: its client and what it reported."""
 
     def __init__(self, host: str, port: int) -> None:
-        from hardware.fieldpoint.client import FieldPointClient
+        from labpanel.hardware.fieldpoint.client import FieldPointClient
 
         self.host, self.port = host, port
         self.client = FieldPointClient(host, port)
@@ -267,7 +267,7 @@ class ConfigurationExplorer(QWidget):
     # -- My System ------------------------------------------------------------------------------
     @staticmethod
     def _list_devices():
-        from hardware.discovery import driver_note, list_devices
+        from labpanel.hardware.discovery import driver_note, list_devices
 
         return list_devices(), driver_note()
 

@@ -1,6 +1,6 @@
 """The Fuzzy Logic Designer window (MATLAB's ``fuzzy``): FIS, MFs, rules, rule viewer, surface.
 
-    from widgets.fuzzy import FuzzyDesigner
+    from labpanel.widgets.fuzzy import FuzzyDesigner
     designer = FuzzyDesigner("speed_controller.fis")    # or FuzzyDesigner() for a new system
     designer.show()
     designer.export_to_block(vi, "flc", simulation)      # hand the system over to a block
@@ -17,15 +17,15 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QFileDialog, QMainWindow, QMessageBox, QTabWidget
 
-from engines.fuzzy import FIS, FISError
-from widgets.fuzzy.document import FISDocument
-from widgets.fuzzy.fis_editor import FISEditor
-from widgets.fuzzy.handover import HandOver, HandOverError, hand_over
-from widgets.fuzzy.mf_editor import MFEditor
-from widgets.fuzzy.rule_editor import RuleEditor
-from widgets.fuzzy.rule_viewer import RuleViewer
-from widgets.fuzzy.surface_viewer import SurfaceViewer
-from widgets.style import apply_panel_style
+from labpanel.engines.fuzzy import FIS, FISError
+from labpanel.widgets.fuzzy.document import FISDocument
+from labpanel.widgets.fuzzy.fis_editor import FISEditor
+from labpanel.widgets.fuzzy.handover import HandOver, HandOverError, hand_over
+from labpanel.widgets.fuzzy.mf_editor import MFEditor
+from labpanel.widgets.fuzzy.rule_editor import RuleEditor
+from labpanel.widgets.fuzzy.rule_viewer import RuleViewer
+from labpanel.widgets.fuzzy.surface_viewer import SurfaceViewer
+from labpanel.widgets.style import apply_panel_style
 
 TABS = ("FIS", "Membership functions", "Rules", "Rule viewer", "Surface")
 
@@ -220,7 +220,7 @@ class FuzzyDesigner(QMainWindow):
         return result
 
     def ask_export(self) -> None:
-        from widgets.fuzzy.export_dialog import ExportDialog
+        from labpanel.widgets.fuzzy.export_dialog import ExportDialog
 
         dialog = ExportDialog(self.export_targets(), self)
         if dialog.exec() != ExportDialog.DialogCode.Accepted:  # codegen-ok: Qt event loop, not Python exec
@@ -228,7 +228,7 @@ class FuzzyDesigner(QMainWindow):
         vi, block_id, sim, from_file = dialog.choice()
         result = self.export_to_block(vi, block_id, sim)
         if result is not None and from_file and vi.path is not None:
-            from engines.diagram import save
+            from labpanel.engines.diagram import save
 
             try:
                 save(vi, vi.path)

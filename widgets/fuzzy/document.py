@@ -12,7 +12,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, Signal
 
-from engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable, automf, read_fis, write_fis
+from labpanel.engines.fuzzy import FIS, FISError, MembershipFunction, Rule, Variable, automf, read_fis, write_fis
 
 MAX_UNDO = 200
 

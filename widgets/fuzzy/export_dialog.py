@@ -5,7 +5,7 @@ from PySide6.QtWidgets import (
     QComboBox, QDialog, QDialogButtonBox, QFileDialog, QFormLayout, QHBoxLayout, QLabel, QPushButton, QVBoxLayout,
 )
 
-from widgets.fuzzy.handover import fuzzy_blocks
+from labpanel.widgets.fuzzy.handover import fuzzy_blocks
 
 
 class ExportDialog(QDialog):
@@ -48,7 +48,7 @@ class ExportDialog(QDialog):
         self._fill_blocks()
 
     def add_vi_file(self, path: str) -> None:
-        from engines.diagram import load
+        from labpanel.engines.diagram import load
 
         vi = load(path)
         self.targets.append((f"{vi.name} ({path})", vi, None))

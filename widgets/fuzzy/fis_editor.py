@@ -9,9 +9,9 @@ from PySide6.QtWidgets import (
     QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget,
 )
 
-from engines.fuzzy import FISError
-from engines.fuzzy.model import AGG_METHODS, AND_METHODS, IMP_METHODS, MAMDANI_DEFUZZ, OR_METHODS, SUGENO_DEFUZZ
-from widgets.fuzzy.document import FISDocument, add_variable, remove_variable, replace_variable, set_type
+from labpanel.engines.fuzzy import FISError
+from labpanel.engines.fuzzy.model import AGG_METHODS, AND_METHODS, IMP_METHODS, MAMDANI_DEFUZZ, OR_METHODS, SUGENO_DEFUZZ
+from labpanel.widgets.fuzzy.document import FISDocument, add_variable, remove_variable, replace_variable, set_type
 
 METHODS = (("And method", "and_method", AND_METHODS), ("Or method", "or_method", OR_METHODS),
            ("Implication", "imp_method", IMP_METHODS), ("Aggregation", "agg_method", AGG_METHODS))

@@ -13,8 +13,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from engines.blocks.fuzzy_controller import EMBEDDED
-from engines.fuzzy import FIS, format_fis
+from labpanel.engines.blocks.fuzzy_controller import EMBEDDED
+from labpanel.engines.fuzzy import FIS, format_fis
 
 FUZZY_BLOCK_TYPES = ("Fuzzy Logic Controller", "Fuzzy PID")
 
@@ -64,7 +64,7 @@ def attach_to_vi(vi, block_id: str, fis: FIS) -> None:
 
 def _check_width(vi, block_id: str, fis: FIS) -> None:
     """A Fuzzy Logic Controller's input must have one element per FIS input."""
-    from engines.diagram import analyse
+    from labpanel.engines.diagram import analyse
 
     try:
         node = analyse(vi).nodes.get(block_id)
@@ -79,7 +79,7 @@ def _check_width(vi, block_id: str, fis: FIS) -> None:
 
 def same_structure(old: FIS, new: FIS) -> bool:
     """Whether a kernel generated for ``old`` runs ``new`` unchanged (same packed length and scratch)."""
-    from engines.fuzzy.compiled import pack, work_size
+    from labpanel.engines.fuzzy.compiled import pack, work_size
 
     return (old.n_inputs == new.n_inputs and old.n_outputs == new.n_outputs
             and len(pack(old)) == len(pack(new)) and work_size(old) == work_size(new))
@@ -90,14 +90,14 @@ def hand_over(fis: FIS, vi, block_id: str, simulation=None) -> HandOver:
     attach_to_vi(vi, block_id, fis)
     if simulation is None:
         return HandOver(block_id, "vi", None, f"'{fis.name}' is now embedded in block '{block_id}'")
-    from engines.blocks.fuzzy_controller import load_block_fis
+    from labpanel.engines.blocks.fuzzy_controller import load_block_fis
 
     node = simulation.analysis.nodes.get(block_id)
     if node is None:
         raise HandOverError(f"the running model has no block '{block_id}'")
     old = load_block_fis(node.params)
     if same_structure(old, fis):
-        from engines.sim.run import SimulationError
+        from labpanel.engines.sim.run import SimulationError
 
         try:
             simulation.replace_params(block_id, fis_params(fis))
@@ -106,7 +106,7 @@ def hand_over(fis: FIS, vi, block_id: str, simulation=None) -> HandOver:
         return HandOver(block_id, "in place", simulation,
                         f"'{fis.name}' replaced the FIS of '{block_id}' in the running model (same structure, "
                         "no recompile); it takes effect from the next chunk")
-    from engines.sim.run import Simulation
+    from labpanel.engines.sim.run import Simulation
 
     import dataclasses
 

@@ -18,10 +18,10 @@ from PySide6.QtWidgets import (
     QComboBox, QFormLayout, QHBoxLayout, QLabel, QLineEdit, QListWidget, QPushButton, QVBoxLayout, QWidget,
 )
 
-from engines.fuzzy import FISError, MF_PARAMS, MembershipFunction, Variable, automf, evaluate_mf
-from engines.fuzzy.builtin import DEFAULT_NAMES
-from widgets.fuzzy.document import FISDocument, remove_mf, replace_mf, replace_variable
-from widgets.style import plot_colour
+from labpanel.engines.fuzzy import FISError, MF_PARAMS, MembershipFunction, Variable, automf, evaluate_mf
+from labpanel.engines.fuzzy.builtin import DEFAULT_NAMES
+from labpanel.widgets.fuzzy.document import FISDocument, remove_mf, replace_mf, replace_variable
+from labpanel.widgets.style import plot_colour
 
 GAUSS_HALF = math.exp(-0.5)
 N_POINTS = 401

@@ -19,8 +19,8 @@ from PySide6.QtWidgets import (
     QPushButton, QRadioButton, QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget,
 )
 
-from engines.fuzzy import FIS, FISError, Rule
-from widgets.fuzzy.document import FISDocument
+from labpanel.engines.fuzzy import FIS, FISError, Rule
+from labpanel.widgets.fuzzy.document import FISDocument
 
 EMPTY = "—"
 

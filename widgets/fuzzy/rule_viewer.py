@@ -12,9 +12,9 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QPainterPath
 from PySide6.QtWidgets import QGraphicsPathItem, QGridLayout, QLabel, QLineEdit, QSlider, QVBoxLayout, QWidget
 
-from engines.fuzzy import FISError, evaluate_mf
-from engines.fuzzy.model import Inference
-from widgets.fuzzy.document import FISDocument
+from labpanel.engines.fuzzy import FISError, evaluate_mf
+from labpanel.engines.fuzzy.model import Inference
+from labpanel.widgets.fuzzy.document import FISDocument
 
 STEPS = 1000
 ROW = 1.25          # vertical spacing of stacked rules

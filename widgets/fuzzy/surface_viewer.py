@@ -14,9 +14,9 @@ import pyqtgraph as pg
 from PySide6.QtCore import QObject, QRectF, QRunnable, QThreadPool, QTimer, Signal
 from PySide6.QtWidgets import QComboBox, QDoubleSpinBox, QHBoxLayout, QLabel, QSpinBox, QVBoxLayout, QWidget
 
-from engines.fuzzy import FIS
-from engines.fuzzy.compiled import CompiledFIS
-from widgets.fuzzy.document import FISDocument
+from labpanel.engines.fuzzy import FIS
+from labpanel.engines.fuzzy.compiled import CompiledFIS
+from labpanel.widgets.fuzzy.document import FISDocument
 
 SYNC_LIMIT = 0.015
 

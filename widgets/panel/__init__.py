@@ -1,8 +1,8 @@
 """Front-panel controls and indicators in LabVIEW's manner; each has objectName == its label."""
-from widgets.panel.boolean import LED, BooleanControl, MechanicalAction, PushButton, ToggleButton
-from widgets.panel.labelled import LabelledWidget
-from widgets.panel.numeric import DataRange, NumericControl, NumericIndicator, format_number, parse_number
-from widgets.panel.ranged import KnobControl, SliderControl
+from labpanel.widgets.panel.boolean import LED, BooleanControl, MechanicalAction, PushButton, ToggleButton
+from labpanel.widgets.panel.labelled import LabelledWidget
+from labpanel.widgets.panel.numeric import DataRange, NumericControl, NumericIndicator, format_number, parse_number
+from labpanel.widgets.panel.ranged import KnobControl, SliderControl
 
 __all__ = [
     "LED",

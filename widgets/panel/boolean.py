@@ -7,8 +7,8 @@ from PySide6.QtCore import QRectF, QSize, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPaintEvent, QPen, QRadialGradient
 from PySide6.QtWidgets import QPushButton, QWidget
 
-from widgets.panel.labelled import LabelledWidget
-from widgets.style import LED_OFF, LED_ON, refresh_style
+from labpanel.widgets.panel.labelled import LabelledWidget
+from labpanel.widgets.style import LED_OFF, LED_ON, refresh_style
 
 
 class MechanicalAction(str, Enum):

@@ -4,7 +4,7 @@ from __future__ import annotations
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QBoxLayout, QHBoxLayout, QLabel, QSizePolicy, QVBoxLayout, QWidget
 
-from widgets.style import apply_panel_style
+from labpanel.widgets.style import apply_panel_style
 
 
 class LabelledWidget(QWidget):

@@ -9,7 +9,7 @@ from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QFocusEvent, QKeyEvent, QWheelEvent
 from PySide6.QtWidgets import QHBoxLayout, QLineEdit, QToolButton, QVBoxLayout, QWidget
 
-from widgets.panel.labelled import LabelledWidget
+from labpanel.widgets.panel.labelled import LabelledWidget
 
 OutOfRange = Literal["Ignore", "Coerce"]
 

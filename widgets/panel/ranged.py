@@ -18,8 +18,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from widgets.panel.labelled import LabelledWidget
-from widgets.panel.numeric import DataRange, NumericControl, format_number
+from labpanel.widgets.panel.labelled import LabelledWidget
+from labpanel.widgets.panel.numeric import DataRange, NumericControl, format_number
 
 MAX_POSITIONS = 10_000  # a Qt slider works in integers; beyond this the increment is coarsened
 
