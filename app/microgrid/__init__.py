@@ -1,0 +1,1 @@
+"""The hybrid microgrid bench window: wiring panel, charger, battery, PV curves, wind chain."""

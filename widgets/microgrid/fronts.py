@@ -1,0 +1,183 @@
+"""The battery charger's front and the battery bank's meter, drawn as the rig's panels are.
+
+Both are views: the charger front says what the student pressed (signals) and shows what the
+bench reports (``show_*`` methods); it keeps no state of its own beyond what it was last told.
+Holding Duty up or Duty down repeats the press, ten a second after half a second, as the rig's
+keys do (spec G14).
+"""
+from __future__ import annotations
+
+from PySide6.QtCore import Qt, Signal
+from PySide6.QtWidgets import (QGridLayout, QGroupBox, QHBoxLayout, QLabel, QProgressBar, QPushButton, QVBoxLayout,
+                               QWidget)
+
+from labpanel.widgets.panel import LED, NumericIndicator, ToggleButton
+from labpanel.widgets.style import apply_panel_style, refresh_style
+
+REPEAT_DELAY_MS = 500
+REPEAT_INTERVAL_MS = 100
+PROTECTION_ON = "#ff3020"
+PROTECTION_OFF = "#4a0b0b"
+
+MCB_STYLE = """
+QPushButton[role="mcb"] { min-width: 64px; min-height: 44px; border: 2px outset #f0f0f0; border-radius: 3px;
+                          background: #e8e8e8; font-weight: bold; }
+QPushButton[role="mcb"][state="on"] { background: #40a040; color: white; border-style: inset; }
+QPushButton[role="mcb"][state="tripped"] { background: #f0c020; color: black; }
+"""
+
+
+class BreakerHandle(QPushButton):
+    """A DC MCB's handle: ON, OFF, or TRIPPED (sitting between the two, as a trip-free breaker does).
+
+    A click asks to move it (``switchRequested(True)`` to close, ``False`` to open); a tripped
+    handle asks to go to OFF first, as a student resets a real one."""
+
+    switchRequested = Signal(bool)  # noqa: N815 (Qt signal naming)
+
+    def __init__(self, name: str, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName(name)
+        self.setProperty("role", "mcb")
+        self.setStyleSheet(MCB_STYLE)
+        self._state = "off"
+        self.clicked.connect(lambda: self.switchRequested.emit(self._state == "off"))
+        self.show_state("off")
+
+    def state(self) -> str:
+        return self._state
+
+    def show_state(self, state: str) -> None:
+        if state not in ("on", "off", "tripped"):
+            raise ValueError(f"an MCB is on, off or tripped, not {state!r}")
+        self._state = state
+        self.setText({"on": "I  ON", "off": "O  OFF", "tripped": "TRIPPED"}[state])
+        self.setToolTip({"on": "Closed: click to switch it off",
+                         "off": "Open: click to switch it on",
+                         "tripped": "Tripped: click to push the handle to OFF, then click again for ON"}[state])
+        self.setProperty("state", state)
+        refresh_style(self)
+
+
+class ChargerFront(QGroupBox):
+    """The hybrid power controller (battery charger) with its dsPIC PWM generator."""
+
+    powerToggled = Signal(bool)  # noqa: N815 (Qt signal naming)
+    resetPressed = Signal()  # noqa: N815
+    mcbRequested = Signal(bool)  # noqa: N815
+    pwmToggled = Signal(bool)  # noqa: N815
+    mpptToggled = Signal(bool)  # noqa: N815
+    dutyStepped = Signal(int)  # noqa: N815: +1 per Duty up press, -1 per Duty down press
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__("Battery charger (hybrid power controller)", parent)
+        self.setObjectName("charger front")
+        apply_panel_style(self)
+        self.power = ToggleButton("Charger power", tooltip="The charger's mains switch (step 3: switch on)")
+        self.protection = LED("Protection", on_colour=PROTECTION_ON, off_colour=PROTECTION_OFF,
+                              tooltip="Lit when a protection circuit has tripped; press Reset")
+        self.reset = QPushButton("Reset")
+        self.reset.setObjectName("Reset protection")
+        self.reset.setToolTip("Reset the protection circuit (it stays tripped while the fault is still there)")
+        self.protection_reason = QLabel("")
+        self.protection_reason.setObjectName("protection reason")
+        self.protection_reason.setWordWrap(True)
+        self.mcb = BreakerHandle("Charger MCB")
+        self.pwm = ToggleButton("PWM generator", tooltip="The dsPIC PWM generator (step 4: switch on)")
+        self.mppt = ToggleButton("MPPT", on_text="AUTO", off_text="MANUAL",
+                                 tooltip="AUTO: perturb and observe moves the duty by itself; MANUAL: the Duty keys")
+        self.duty = NumericIndicator("Duty ratio", 0.0, "%", digits=3)
+        self.duty_up = self._key("Duty up", "▲ Duty", +1)
+        self.duty_down = self._key("Duty down", "▼ Duty", -1)
+        self.dc_rail = NumericIndicator("DC rail voltage", 0.0, "V", digits=4,
+                                        tooltip="The charger's input bus: the array's voltage (spec G18)")
+        self.ammeter = NumericIndicator("Charging current", 0.0, "A", digits=3,
+                                        tooltip="The ammeter in the lead from the charger to the battery bank")
+        self.power.valueChanged.connect(self.powerToggled)
+        self.pwm.valueChanged.connect(self.pwmToggled)
+        self.mppt.valueChanged.connect(self.mpptToggled)
+        self.reset.clicked.connect(self.resetPressed)
+        self.mcb.switchRequested.connect(self.mcbRequested)
+
+        grid = QGridLayout(self)
+        grid.addWidget(self.power, 0, 0)
+        protection = QHBoxLayout()
+        protection.addWidget(self.protection)
+        protection.addWidget(self.reset, 0, Qt.AlignmentFlag.AlignBottom)
+        grid.addLayout(protection, 0, 1)
+        mcb_box = QVBoxLayout()
+        mcb_box.addWidget(QLabel("Charger MCB"))
+        mcb_box.addWidget(self.mcb)
+        grid.addLayout(mcb_box, 0, 2)
+        grid.addWidget(self.protection_reason, 1, 0, 1, 3)
+        grid.addWidget(self.pwm, 2, 0)
+        grid.addWidget(self.mppt, 2, 1)
+        keys = QHBoxLayout()
+        keys.addWidget(self.duty_down)
+        keys.addWidget(self.duty_up)
+        grid.addWidget(self.duty, 3, 0)
+        grid.addLayout(keys, 3, 1, 1, 2)
+        grid.addWidget(self.dc_rail, 4, 0)
+        grid.addWidget(self.ammeter, 4, 1)
+
+    def _key(self, name: str, text: str, step: int) -> QPushButton:
+        key = QPushButton(text)
+        key.setObjectName(name)
+        key.setAutoRepeat(True)
+        key.setAutoRepeatDelay(REPEAT_DELAY_MS)
+        key.setAutoRepeatInterval(REPEAT_INTERVAL_MS)
+        key.setToolTip(f"{name} by 1 % (hold to repeat)")
+        key.clicked.connect(lambda: self.dutyStepped.emit(step))
+        return key
+
+    # -- what the bench reports --------------------------------------------------------------------
+    def show_switches(self, power: bool, pwm: bool, mppt: bool) -> None:
+        for toggle, value in ((self.power, power), (self.pwm, pwm), (self.mppt, mppt)):
+            toggle.blockSignals(True)  # showing the bench's state is not a student's press
+            toggle.setValue(value)
+            toggle.blockSignals(False)
+
+    def show_protection(self, tripped: bool, reason: str = "") -> None:
+        self.protection.setValue(tripped)
+        self.protection_reason.setText(f"Protection: {reason}" if tripped and reason else "")
+
+    def show_readings(self, duty: float, dc_rail_V: float, current_A: float) -> None:  # noqa: N803 (units)
+        self.duty.setValue(round(100 * duty, 1))
+        self.dc_rail.setValue(round(dc_rail_V, 1))
+        self.ammeter.setValue(round(current_A, 2))
+
+
+class BatteryFront(QGroupBox):
+    """The battery bank's meter: voltage, current (+ = charging), state of charge, charging stage."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__("Battery bank 300 V, 42 Ah (25 × 12 V)", parent)
+        self.setObjectName("battery front")
+        apply_panel_style(self)
+        self.voltage = NumericIndicator("Bank voltage", 0.0, "V", digits=4)
+        self.current = NumericIndicator("Bank current", 0.0, "A", digits=3,
+                                        tooltip="Into the bank: positive while it takes charge")
+        self.soc = NumericIndicator("State of charge", 0.0, "%", digits=3)
+        self.soc_bar = QProgressBar()
+        self.soc_bar.setObjectName("State of charge bar")
+        self.soc_bar.setRange(0, 1000)
+        self.soc_bar.setTextVisible(False)
+        self.stage = QLabel("")
+        self.stage.setObjectName("charging stage")
+        self.disconnect = LED("Low-voltage disconnect", on_colour=PROTECTION_ON, off_colour=PROTECTION_OFF)
+        layout = QGridLayout(self)
+        layout.addWidget(self.voltage, 0, 0)
+        layout.addWidget(self.current, 0, 1)
+        layout.addWidget(self.soc, 0, 2)
+        layout.addWidget(self.soc_bar, 1, 0, 1, 3)
+        layout.addWidget(self.stage, 2, 0, 1, 2)
+        layout.addWidget(self.disconnect, 2, 2)
+
+    def show_readings(self, voltage_V: float, current_A: float, soc: float, stage: str = "",  # noqa: N803
+                      disconnected: bool = False) -> None:
+        self.voltage.setValue(round(voltage_V, 1))
+        self.current.setValue(round(current_A, 2))
+        self.soc.setValue(round(100 * soc, 1))
+        self.soc_bar.setValue(int(round(1000 * min(max(soc, 0.0), 1.0))))
+        self.stage.setText(f"Charging stage: {stage}" if stage else "")
+        self.disconnect.setValue(disconnected)

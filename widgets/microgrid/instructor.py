@@ -1,0 +1,92 @@
+"""The instructor's page: the sky and the bank the student's bench starts from.
+
+Irradiance and ambient temperature set the PV array (the cell temperature follows by NOCT), the
+starting state of charge sets the bank; presets give the spec's conditions (STC, rooftop noon).
+Values change nothing until Apply, so a half-typed number never reaches the bench.
+"""
+from __future__ import annotations
+
+from PySide6.QtCore import Signal
+from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout, QGroupBox, QPushButton,
+                               QWidget)
+
+from labpanel.widgets.style import apply_panel_style
+
+# (name, irradiance W/m², ambient °C): STC is a cell at 25 °C, so its ambient is the one that
+# gives 25 °C in the cell only at zero irradiance; the bench's cell model takes the ambient.
+PRESETS = (
+    ("Rooftop noon (800 W/m², 30 °C)", 800.0, 30.0),
+    ("Bright (1000 W/m², 25 °C)", 1000.0, 25.0),
+    ("Cloudy (400 W/m², 25 °C)", 400.0, 25.0),
+)
+
+
+class InstructorSettings(QGroupBox):
+    applied = Signal(dict)  # {"irradiance": W/m², "ambient_C": °C, "soc": 0..1, "furling": bool}
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__("Instructor settings", parent)
+        self.setObjectName("instructor settings")
+        apply_panel_style(self)
+        self.preset = QComboBox()
+        self.preset.setObjectName("Preset")
+        self.preset.addItem("(custom)")
+        for name, _g, _t in PRESETS:
+            self.preset.addItem(name)
+        self.irradiance = self._spin("Irradiance", 0.0, 1200.0, 1000.0, 50.0, " W/m²", 0)
+        self.ambient = self._spin("Ambient temperature", -20.0, 50.0, 25.0, 1.0, " °C", 1)
+        self.soc = self._spin("Starting state of charge", 0.0, 100.0, 50.0, 5.0, " %", 1)
+        self.furling = QCheckBox("Furl the wind turbine above 13 m/s")
+        self.furling.setObjectName("Furling")
+        self.apply_button = QPushButton("Apply")
+        self.apply_button.setObjectName("Apply settings")
+        self.apply_button.setToolTip("Set the sky and reset the bank to the starting state of charge")
+        self.preset.currentIndexChanged.connect(self._preset_chosen)
+        self.apply_button.clicked.connect(lambda: self.applied.emit(self.values()))
+        form = QFormLayout(self)
+        form.addRow("Preset", self.preset)
+        form.addRow("Irradiance", self.irradiance)
+        form.addRow("Ambient temperature", self.ambient)
+        form.addRow("Starting state of charge", self.soc)
+        form.addRow(self.furling)
+        form.addRow(self.apply_button)
+
+    def _spin(self, name: str, lo: float, hi: float, value: float, step: float, suffix: str,
+              decimals: int) -> QDoubleSpinBox:
+        spin = QDoubleSpinBox()
+        spin.setObjectName(name)
+        spin.setRange(lo, hi)  # the bench refuses what is outside; the box cannot even hold it
+        spin.setDecimals(decimals)
+        spin.setSingleStep(step)
+        spin.setSuffix(suffix)
+        spin.setValue(value)
+        spin.setToolTip(f"{name}: {lo:g} to {hi:g}{suffix}")
+        spin.valueChanged.connect(lambda _v: self.preset.setCurrentIndex(0) if not self._presetting else None)
+        return spin
+
+    _presetting = False
+
+    def _preset_chosen(self, index: int) -> None:
+        if index <= 0:
+            return
+        _name, irradiance, ambient = PRESETS[index - 1]
+        self._presetting = True
+        try:
+            self.irradiance.setValue(irradiance)
+            self.ambient.setValue(ambient)
+        finally:
+            self._presetting = False
+
+    def values(self) -> dict:
+        return {"irradiance": self.irradiance.value(), "ambient_C": self.ambient.value(),
+                "soc": self.soc.value() / 100.0, "furling": self.furling.isChecked()}
+
+    def show_values(self, irradiance: float, ambient_C: float, soc: float, furling: bool) -> None:  # noqa: N803
+        self._presetting = True
+        try:
+            self.irradiance.setValue(irradiance)
+            self.ambient.setValue(ambient_C)
+            self.soc.setValue(100.0 * soc)
+            self.furling.setChecked(furling)
+        finally:
+            self._presetting = False
