@@ -64,7 +64,8 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
     ("FACTS and hybrid microgrid", [
         Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC)."),
         Experiment("Reactive power compensation with STATCOM", "Solar-panel based STATCOM at the line's midpoint."),
-        Experiment("Hybrid microgrid setup", "Solar and wind sources, battery bank, inverter and DC bus."),
+        Experiment("Hybrid microgrid setup", "Solar and wind sources, battery bank, inverter and DC bus; "
+                   "procedure: Battery charging.", tool="microgrid"),
     ]),
 ]
 COMING = "coming in a later release"
@@ -232,6 +233,8 @@ class Launcher(QMainWindow):
             self.open_explorer()
         elif tool == "fuzzy_designer":
             self.open_fuzzy_designer()
+        elif tool == "microgrid":
+            self.open_microgrid()
         elif path := item.data(0, ROLE_PATH):
             self.open_path(path)
 
@@ -262,6 +265,14 @@ class Launcher(QMainWindow):
         self.fuzzy_designer = FuzzyDesigner(source, export_targets=self.export_targets)
         self.fuzzy_designer.show()
         return self.fuzzy_designer
+
+    def open_microgrid(self):
+        """The hybrid microgrid bench, its procedure "Battery charging" (spec 9)."""
+        from labpanel.app.microgrid.window import MicrogridWindow
+
+        self.microgrid_window = MicrogridWindow()
+        self.microgrid_window.show()
+        return self.microgrid_window
 
     def export_targets(self) -> list[tuple]:
         """(title, VI, running Simulation or None) of every open VI, for the designer's Export."""
