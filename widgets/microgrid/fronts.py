@@ -148,7 +148,10 @@ class ChargerFront(QGroupBox):
 
 
 class BatteryFront(QGroupBox):
-    """The battery bank's meter: voltage, current (+ = charging), state of charge, charging stage."""
+    """The battery bank's meter: voltage, current (+ = charging), state of charge, charging stage,
+    and its rating plate (procedure step 1: "Check the voltage rating")."""
+
+    ratingShown = Signal()  # noqa: N815 (Qt signal naming)
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__("Battery bank 300 V, 42 Ah (25 × 12 V)", parent)
@@ -165,6 +168,13 @@ class BatteryFront(QGroupBox):
         self.stage = QLabel("")
         self.stage.setObjectName("charging stage")
         self.disconnect = LED("Low-voltage disconnect", on_colour=PROTECTION_ON, off_colour=PROTECTION_OFF)
+        self.rating_button = QPushButton("Rating plate")
+        self.rating_button.setObjectName("Rating plate")
+        self.rating_button.setToolTip("Read the bank's rating plate")
+        self.rating = QLabel("")
+        self.rating.setObjectName("rating plate")
+        self.rating.setWordWrap(True)
+        self.rating_button.clicked.connect(self._show_rating)
         layout = QGridLayout(self)
         layout.addWidget(self.voltage, 0, 0)
         layout.addWidget(self.current, 0, 1)
@@ -172,6 +182,13 @@ class BatteryFront(QGroupBox):
         layout.addWidget(self.soc_bar, 1, 0, 1, 3)
         layout.addWidget(self.stage, 2, 0, 1, 2)
         layout.addWidget(self.disconnect, 2, 2)
+        layout.addWidget(self.rating_button, 3, 0)
+        layout.addWidget(self.rating, 3, 1, 1, 2)
+
+    def _show_rating(self) -> None:
+        self.rating.setText("25 × 12 V / 42 Ah lead-acid blocks in series: <b>300 V, 42 Ah</b> "
+                            "(charge to 360 V = 14.4 V per block; float 341 V)")
+        self.ratingShown.emit()
 
     def show_readings(self, voltage_V: float, current_A: float, soc: float, stage: str = "",  # noqa: N803
                       disconnected: bool = False) -> None:

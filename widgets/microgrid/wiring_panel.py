@@ -380,25 +380,54 @@ class WiringPanelView(QGraphicsView):
         self.fitInView(self.sceneRect(), Qt.AspectRatioMode.KeepAspectRatio)
 
 
-def board_layout(panel_count: int = 5, with_wind: bool = True) -> tuple[list[Block], list[Post]]:
-    """The board as the rig has it: the 90-V panels in a row, the wind chain's DC output beside
-    them, and the output to the charger below. Posts are named ``P1+``..``P5-``, ``W+``/``W-``
-    and ``OUT+``/``OUT-``."""
+BLOCK_HEIGHT = 110.0
+POST_Y = 40.0  # posts sit this far below a block's top
+# The bench's lower row, left to right: the charger (input, then output), the ammeter, the bank.
+LOWER_ROW = (
+    ("charger", "Battery charger", (("CHG IN+", "IN +"), ("CHG IN-", "IN -"), ("CHG OUT+", "OUT +"),
+                                    ("CHG OUT-", "OUT -"))),
+    ("ammeter", "DC ammeter", (("A+", "+"), ("A-", "-"))),
+    ("battery bank", "Battery bank 300 V", (("BAT+", "+"), ("BAT-", "-"))),
+)
+
+
+def board_layout(terminals) -> tuple[list[Block], list[Post]]:
+    """Where to draw the bench's terminals (objects with ``name``, ``group`` and ``polarity`` > 0 for
+    +): the solar-wind wiring panel's posts in a row (a block per 90-V panel, the wind chain's boost
+    output, the panel's output posts), and below them the charger, the ammeter and the bank, as the
+    leads run from the roof's terminals to the battery."""
+    names = {t.name: t for t in terminals}
     blocks, posts = [], []
-    width, gap, top = 90.0, 18.0, 0.0
-    for k in range(1, panel_count + 1):
-        x = (k - 1) * (width + gap)
-        blocks.append(Block(f"Panel {k} (90 V)", x, top, width, 110))
-        posts.append(Post(f"P{k}+", "+", "+", x + 25, top + 40))
-        posts.append(Post(f"P{k}-", "-", "-", x + width - 25, top + 40))
-    x = panel_count * (width + gap) + 20
-    if with_wind:
-        blocks.append(Block("Wind (boost out)", x, top, width + 30, 110))
-        posts.append(Post("W+", "+", "+", x + 30, top + 40))
-        posts.append(Post("W-", "-", "-", x + width, top + 40))
-    total = x + (width + 30 if with_wind else 0)
-    out_x = total / 2 - 80
-    blocks.append(Block("To charger input", out_x, top + 200, 160, 100))
-    posts.append(Post("OUT+", "+", "+", out_x + 45, top + 235))
-    posts.append(Post("OUT-", "-", "-", out_x + 115, top + 235))
+    x = 0.0
+
+    def block(caption: str, members: list[tuple[str, str]], width: float, top: float) -> None:
+        nonlocal x
+        blocks.append(Block(caption, x, top, width, BLOCK_HEIGHT))
+        spacing = width / len(members)
+        for k, (name, caption_text) in enumerate(members):
+            polarity = "+" if names[name].polarity > 0 else "-"
+            posts.append(Post(name, caption_text, polarity, x + spacing * (k + 0.5), top + POST_Y))
+        x += width + 18.0
+
+    panels = sorted({int(n[1:-1]) for n in names if n.startswith("P") and n[1:-1].isdigit()})
+    for k in panels:
+        block(f"Panel {k} (90 V)", [(f"P{k}+", "+"), (f"P{k}-", "-")], 90.0, 0.0)
+    if "W+" in names:
+        block("Wind (boost out)", [("W+", "+"), ("W-", "-")], 110.0, 0.0)
+    if "OUT+" in names:
+        block("Panel output", [("OUT+", "+"), ("OUT-", "-")], 110.0, 0.0)
+    top_width = x
+    placed = {p.name for p in posts}
+    lower = [(caption, [(n, c) for n, c in members if n in names])
+             for _group, caption, members in LOWER_ROW]
+    lower = [(caption, members) for caption, members in lower if members]
+    widths = [max(120.0, 60.0 * len(members)) for _caption, members in lower]
+    x = max(0.0, (top_width - sum(widths) - 18.0 * (len(widths) - 1)) / 2)
+    for (caption, members), width in zip(lower, widths):
+        block(caption, members, width, 200.0)
+    placed |= {n for _c, members in lower for n, _ in members}
+    others = [n for n in names if n not in placed]
+    if others:  # terminals this layout does not know: shown on a row of their own, never hidden
+        x = 0.0
+        block("Other terminals", [(n, n) for n in others], 60.0 * len(others), 400.0)
     return blocks, posts

@@ -1,0 +1,96 @@
+"""Bench states reached as a student reaches them, for pictures and benchmarks.
+
+Each scene presses the window's own controls in the procedure's order (the same signals a click
+or a drag sends), so a screenshot of "charging" shows exactly what a student who did steps 1-4 sees.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+SERIES_4 = [("P1-", "P2+"), ("P2-", "P3+"), ("P3-", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-")]
+
+
+def _patch(window, leads) -> None:
+    for a, b in leads:
+        window.wiring.leadRequested.emit(a, b)
+
+
+def _switch_on(window) -> None:
+    window.battery.rating_button.click()
+    window.charger.power.button().click()
+    window.charger.reset.click()
+    window.draw_frame()  # the DC rail is read before the MCB closes
+    window.charger.mcb.click()
+    window.charger.pwm.button().click()
+
+
+def _raise_duty_to_mpp(window, limit: int = 95) -> None:
+    """Duty up one press at a time while the array's power still rises, as the student watches it."""
+    best = -1.0
+    for _ in range(limit):
+        window.charger.duty_up.click()
+        power = window.binding.read()["pv_P"]
+        if power < best:
+            window.charger.duty_down.click()
+            break
+        best = power
+
+
+def wired(window) -> None:
+    window.battery.rating_button.click()
+    _patch(window, SERIES_4)
+
+
+def charging(window) -> None:
+    _patch(window, SERIES_4)
+    _switch_on(window)
+    _raise_duty_to_mpp(window)
+
+
+def charging_hours(window) -> None:
+    charging(window)
+    window.speed.setCurrentIndex(2)
+    window.pacer.step_now(3 * 3600.0)
+    window.draw_frame()
+    window.tabs.setCurrentWidget(window.charge_chart)
+
+
+def reversed_panel(window) -> None:
+    _patch(window, [("P1-", "P2+"), ("P2-", "P3-"), ("P3+", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-")])
+    window.charger.power.button().click()
+
+
+def wind(window) -> None:
+    _patch(window, [("W+", "OUT+"), ("W-", "OUT-")])
+    window.wind.running.button().click()
+    window.wind.knob.setValue(10.6)
+    window.pacer.step_now(120.0)
+    window.tabs.setCurrentWidget(window.wind)
+
+
+def table(window) -> None:
+    _patch(window, SERIES_4)
+    _switch_on(window)
+    for _ in range(5):
+        for _ in range(4):
+            window.charger.duty_up.click()
+        window.table.note_button.click()
+    _raise_duty_to_mpp(window)
+    window.table.note_button.click()
+    window.tabs.setCurrentWidget(window.table)
+
+
+SCENES: dict[str, Callable] = {
+    "start": lambda window: None,
+    "wired": wired,
+    "charging": charging,
+    "charging-hours": charging_hours,
+    "reversed-panel": reversed_panel,
+    "wind": wind,
+    "table": table,
+}
+
+
+def build_scene(window, name: str) -> None:
+    SCENES[name](window)
+    window.draw_frame()

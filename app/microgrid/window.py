@@ -1,0 +1,285 @@
+"""The "Hybrid microgrid setup" window: the solar-wind wiring panel, the charger and the battery bank,
+the patched array's curves, the charge over time, the wind chain and the instructor's settings.
+
+The simulated bench (``hardware.sim.microgrid_bench``) is the truth; this window only shows it and
+passes the student's presses to it. A :class:`BenchPacer` thread steps it at the speed factor; a
+frame timer (30 per second) takes the latest readings and redraws what changed. The I-V curve is
+recomputed only when the patched array or the sky changes, so a held duty key costs a marker move.
+"""
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QListWidget, QListWidgetItem, QMainWindow,
+                               QSplitter, QTabWidget, QToolBar, QVBoxLayout, QWidget)
+
+from labpanel.app.microgrid.binding import BenchBinding
+from labpanel.app.microgrid.pacer import BenchPacer
+from labpanel.app.microgrid.procedure import PROCEDURES, Procedure
+from labpanel.widgets.microgrid.charge_chart import ChargeChart
+from labpanel.widgets.microgrid.fronts import BatteryFront, ChargerFront
+from labpanel.widgets.microgrid.instructor import InstructorSettings
+from labpanel.widgets.microgrid.observation_table import ObservationTable
+from labpanel.widgets.microgrid.pv_curves import PVCurves
+from labpanel.widgets.microgrid.wind_panel import WindPanel
+from labpanel.widgets.microgrid.wiring_panel import Fault, WiringPanelView
+
+FRAME_MS = 33  # about 30 frames a second
+SPEEDS = (("1×", 1.0), ("60×", 60.0), ("600×", 600.0))
+CHECK, OPEN = "✔", "•"
+
+
+class MicrogridWindow(QMainWindow):
+    frameDrawn = Signal()  # noqa: N815 (Qt signal naming): after each frame's redraw (tests, benchmark)
+
+    def __init__(self, bench=None, start_clock: bool = True, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("Hybrid microgrid setup")
+        self.setWindowTitle("Hybrid microgrid setup - LabPanel")
+        self.binding = BenchBinding(bench)
+        self.pacer = BenchPacer(self.binding.advance, self.binding.read, step_s=self.binding.step_s)
+        self._array_key = None  # what the drawn I-V curve is of
+        self._leads_drawn = None
+        self._faults_drawn = None
+        self._build()
+        self._connect()
+        self.frame_timer = QTimer(self)
+        self.frame_timer.setInterval(FRAME_MS)
+        self.frame_timer.timeout.connect(self.draw_frame)
+        self.resize(1500, 960)
+        self.set_procedure(PROCEDURES[0])
+        self.draw_frame()
+        if start_clock:
+            self.start_clock()
+
+    # -- building -----------------------------------------------------------------------------------
+    def _build(self) -> None:
+        blocks, posts = self.binding.board_layout()
+        self.wiring = WiringPanelView(blocks, posts)
+        self.mistakes = QListWidget()
+        self.mistakes.setObjectName("wiring mistakes")
+        self.mistakes.setMaximumHeight(90)
+        self.mistakes.setWordWrap(True)
+        self.mistakes.setToolTip("What is wrong with the patching, numbered as the red rings on the panel")
+        self.patched = QLabel("")
+        self.patched.setObjectName("patched array")
+        self.charger = ChargerFront()
+        self.battery = BatteryFront()
+        self.curves = PVCurves()
+        self.charge_chart = ChargeChart()
+        self.wind = WindPanel()
+        self.instructor = InstructorSettings()
+        self.table = ObservationTable()
+        self.procedure_choice = QComboBox()
+        self.procedure_choice.setObjectName("Procedure")
+        for procedure in PROCEDURES:
+            self.procedure_choice.addItem(procedure.title)
+        self.steps = QListWidget()
+        self.steps.setObjectName("procedure steps")
+        self.steps.setWordWrap(True)
+
+        wiring_box = QWidget()
+        wiring_layout = QVBoxLayout(wiring_box)
+        wiring_layout.setContentsMargins(0, 0, 0, 0)
+        wiring_layout.addWidget(QLabel("<b>Solar-wind wiring panel</b>: drag a lead from post to post "
+                                       "(or arrows + Enter); click a lead and press Delete to remove it."))
+        wiring_layout.addWidget(self.wiring, 1)
+        wiring_layout.addWidget(self.patched)
+        wiring_layout.addWidget(self.mistakes)
+
+        fronts = QWidget()
+        fronts_layout = QVBoxLayout(fronts)
+        fronts_layout.setContentsMargins(0, 0, 0, 0)
+        fronts_layout.addWidget(self.charger)
+        fronts_layout.addWidget(self.battery)
+        fronts_layout.addStretch(1)
+
+        top = QSplitter(Qt.Orientation.Horizontal)
+        top.addWidget(wiring_box)
+        top.addWidget(fronts)
+        top.setStretchFactor(0, 3)
+        top.setStretchFactor(1, 2)
+
+        self.tabs = QTabWidget()
+        self.tabs.setObjectName("bench tabs")
+        self.tabs.addTab(self.curves, "PV curves")
+        self.tabs.addTab(self.charge_chart, "Charge over time")
+        self.tabs.addTab(self.wind, "Wind chain")
+        self.tabs.addTab(self.table, "Observation table")
+        self.tabs.addTab(self.instructor, "Instructor")
+
+        centre = QSplitter(Qt.Orientation.Vertical)
+        centre.addWidget(top)
+        centre.addWidget(self.tabs)
+        centre.setStretchFactor(0, 3)
+        centre.setStretchFactor(1, 2)
+
+        side = QWidget()
+        side_layout = QVBoxLayout(side)
+        side_layout.addWidget(QLabel("<b>Procedure</b>"))
+        side_layout.addWidget(self.procedure_choice)
+        side_layout.addWidget(self.steps, 1)
+        side.setMaximumWidth(330)
+
+        body = QWidget()
+        layout = QHBoxLayout(body)
+        layout.addWidget(side)
+        layout.addWidget(centre, 1)
+        self.setCentralWidget(body)
+
+        toolbar = QToolBar("Clock")
+        toolbar.setObjectName("clock toolbar")
+        self.addToolBar(toolbar)
+        self.run_action = QAction("Pause", self)
+        self.run_action.setObjectName("Pause")
+        self.run_action.setCheckable(True)
+        self.run_action.setShortcut(QKeySequence("Ctrl+P"))
+        toolbar.addAction(self.run_action)
+        toolbar.addWidget(QLabel("  Speed "))
+        self.speed = QComboBox()
+        self.speed.setObjectName("Speed factor")
+        self.speed.setToolTip("Simulated time per wall-clock time: a charge takes hours")
+        for text, _factor in SPEEDS:
+            self.speed.addItem(text)
+        toolbar.addWidget(self.speed)
+        self.clock = QLabel("t = 0:00:00")
+        self.clock.setObjectName("simulated time")
+        toolbar.addWidget(QLabel("  "))
+        toolbar.addWidget(self.clock)
+        self.statusBar()
+
+    def _connect(self) -> None:
+        b = self.binding
+        self.wiring.leadRequested.connect(lambda a, c: self._do(b.connect_lead, a, c))
+        self.wiring.leadRemoveRequested.connect(lambda a, c: self._do(b.remove_lead, a, c))
+        self.charger.powerToggled.connect(lambda on: self._do(b.set_charger_power, on))
+        self.charger.resetPressed.connect(lambda: self._do(b.reset_protection))
+        self.charger.mcbRequested.connect(lambda on: self._do(b.set_mcb, on))
+        self.charger.pwmToggled.connect(lambda on: self._do(b.set_pwm, on))
+        self.charger.mpptToggled.connect(lambda on: self._do(b.set_mppt, on))
+        self.charger.dutyStepped.connect(lambda step: self._do(b.step_duty, step))
+        self.wind.windSpeedChanged.connect(lambda v: self._do(b.set_wind_speed, v))
+        self.wind.connectedChanged.connect(lambda on: self._do(b.set_wind_running, on))
+        self.instructor.applied.connect(self._apply_settings)
+        self.table.noteRequested.connect(lambda: self._do(b.note_down))
+        self.table.clearRequested.connect(lambda: self._do(b.clear_table))
+        self.table.exportRequested.connect(self.export_table)
+        self.procedure_choice.currentIndexChanged.connect(lambda k: self.set_procedure(PROCEDURES[k]))
+        self.speed.currentIndexChanged.connect(lambda k: self.pacer.set_speed(SPEEDS[k][1]))
+        self.run_action.toggled.connect(self._pause_toggled)
+
+    # -- the student's presses ------------------------------------------------------------------------
+    def _do(self, action, *args) -> None:
+        """Pass a press to the bench; what it refuses is said in the status line, and the frame follows."""
+        message = self.pacer.command(action, *args)
+        if message:
+            self.statusBar().showMessage(message, 10000)
+        self.draw_frame()
+
+    def _apply_settings(self, values: dict) -> None:
+        self._do(self.binding.apply_settings, values)
+        self.charge_chart.clear()
+        self.pacer.reset_time()
+
+    def _pause_toggled(self, paused: bool) -> None:
+        (self.pacer.pause if paused else self.pacer.resume)()
+        self.run_action.setText("Run" if paused else "Pause")
+
+    def export_table(self, path: str) -> None:
+        message = self.binding.export_table(path)
+        self.statusBar().showMessage(message, 10000)
+
+    # -- clock and frames -----------------------------------------------------------------------------
+    def start_clock(self) -> None:
+        self.pacer.start()
+        self.frame_timer.start()
+
+    def stop_clock(self) -> None:
+        self.frame_timer.stop()
+        self.pacer.stop()
+
+    def draw_frame(self) -> None:
+        readings, samples = self.pacer.take()
+        if readings is None:
+            readings = self.pacer.read_now()
+        if self.pacer.error is not None:
+            self.statusBar().showMessage(f"The bench stopped: {self.pacer.error}", 0)
+            self.frame_timer.stop()
+        self.show_readings(readings)
+        if samples:
+            self.charge_chart.append(*self.binding.chart_columns(samples))
+        self.clock.setText(f"t = {_clock_text(self.pacer.sim_time)}" + ("  (behind)" if self.pacer.behind else ""))
+        self._mark_steps(readings)
+        self.frameDrawn.emit()
+
+    def show_readings(self, r: dict) -> None:
+        if r["leads"] != self._leads_drawn:
+            self.wiring.set_leads(r["leads"])
+            self._leads_drawn = r["leads"]
+        if r["faults"] != self._faults_drawn:
+            faults = [Fault(tuple(posts), message) for posts, message in r["faults"]]
+            self.wiring.set_faults(faults)
+            self.mistakes.clear()
+            for number, fault in enumerate(faults, start=1):
+                item = QListWidgetItem(f"{number}. {fault.message}")
+                item.setForeground(Qt.GlobalColor.darkRed)
+                self.mistakes.addItem(item)
+            self.mistakes.setVisible(bool(faults))
+            self._faults_drawn = r["faults"]
+        self.patched.setText(r["patched_text"])
+        if r["array_key"] != self._array_key:
+            self._array_key = r["array_key"]
+            voltage, current, mpp = self.binding.curve()
+            self.curves.set_curve(voltage, current, mpp)
+        self.curves.set_operating_point(r["pv_V"], r["pv_I"])
+        c = self.charger
+        c.show_switches(r["power"], r["pwm"], r["mppt"])
+        c.show_protection(r["protection"], r["protection_reason"])
+        c.mcb.show_state(r["mcb"])
+        c.show_readings(r["duty"], r["dc_rail_V"], r["ammeter_A"])
+        self.battery.show_readings(r["bank_V"], r["bank_I"], r["soc"], r["stage"], r["disconnected"])
+        w = r["wind"]
+        self.wind.show_readings(w["rotor_rpm"], w["tip_speed_ratio"], w["Cp"], w["P_aero_W"], w["V_dc"],
+                                w["boost_duty"], w["P_dc_W"])
+        headers, rows = r["table"]
+        if self.table.row_count() != len(rows):
+            self.table.show_rows(headers, rows)
+
+    # -- the procedure --------------------------------------------------------------------------------
+    def set_procedure(self, procedure: Procedure) -> None:
+        self.procedure = procedure
+        self.steps.clear()
+        for step in procedure.steps:
+            item = QListWidgetItem(f"{OPEN} {step.number}. {step.text}")
+            item.setToolTip(step.hint)
+            self.steps.addItem(item)
+        self._steps_done: list[bool] = [False] * len(procedure.steps)
+        self._mark_steps(self.pacer.read_now())
+
+    def _mark_steps(self, readings: dict) -> None:
+        done = self.procedure.progress(readings)
+        if done == self._steps_done:
+            return
+        self._steps_done = done
+        current = next((k for k, ok in enumerate(done) if not ok), None)
+        for k, (step, ok) in enumerate(zip(self.procedure.steps, done)):
+            item = self.steps.item(k)
+            item.setText(f"{CHECK if ok else OPEN} {step.number}. {step.text}")
+            font = item.font()
+            font.setBold(k == current)
+            item.setFont(font)
+            item.setForeground(Qt.GlobalColor.darkGreen if ok else Qt.GlobalColor.black)
+
+    def steps_done(self) -> list[bool]:
+        return list(self._steps_done)
+
+    def closeEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        self.stop_clock()
+        super().closeEvent(event)
+
+
+def _clock_text(seconds: float) -> str:
+    seconds = int(math.floor(seconds))
+    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
