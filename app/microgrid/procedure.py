@@ -40,16 +40,17 @@ def rating_checked(r: dict) -> bool:
 
 
 def array_to_charger(r: dict) -> bool:
-    return r["panels_in_series"] > 0 and r["output_patched"] and not r["faults"]
+    return r["panels_in_series"] > 0 and r["output_patched"] and not r["blocking"]
 
 
 def series_for_bank(r: dict) -> bool:
     """10-20 % above the 300 V bank: 4 panels of 90 V = 360 V (spec G1)."""
-    return 1.10 <= r["patched_rated_V"] / r["bank_rated_V"] <= 1.20 and not r["faults"]
+    return 1.10 <= r["patched_rated_V"] / r["bank_rated_V"] <= 1.20 and not r["blocking"]
 
 
 def charger_ready(r: dict) -> bool:
-    return r["power"] and not r["protection"] and r["reset_done"] and r["rail_checked"] and r["mcb"] == "on"
+    """On, protection reset (the bench latches it at switch-on), the rail read, the MCB closed."""
+    return r["power"] and not r["protection"] and r["rail_checked"] and r["mcb"] == "on"
 
 
 def at_mpp(r: dict) -> bool:

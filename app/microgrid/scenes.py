@@ -7,7 +7,10 @@ from __future__ import annotations
 
 from typing import Callable
 
-SERIES_4 = [("P1-", "P2+"), ("P2-", "P3+"), ("P3-", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-")]
+# Step 2 of rig 2 (and of rig 1): four panels in series to the panel's output posts, then the
+# output to the charger's input and the charger's output to the bank through the ammeter.
+CHARGER_LEADS = [("OUT+", "CHG IN+"), ("OUT-", "CHG IN-"), ("CHG OUT+", "A+"), ("A-", "BAT+"), ("CHG OUT-", "BAT-")]
+SERIES_4 = [("P1-", "P2+"), ("P2-", "P3+"), ("P3-", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-"), *CHARGER_LEADS]
 
 
 def _patch(window, leads) -> None:
@@ -24,14 +27,19 @@ def _switch_on(window) -> None:
     window.charger.pwm.button().click()
 
 
+SETTLE_S = 0.5  # simulated seconds the student watches the meters after a press
+
+
 def _raise_duty_to_mpp(window, limit: int = 95) -> None:
     """Duty up one press at a time while the array's power still rises, as the student watches it."""
     best = -1.0
     for _ in range(limit):
         window.charger.duty_up.click()
+        window.advance(SETTLE_S)
         power = window.binding.read()["pv_P"]
         if power < best:
             window.charger.duty_down.click()
+            window.advance(SETTLE_S)
             break
         best = power
 
@@ -50,21 +58,21 @@ def charging(window) -> None:
 def charging_hours(window) -> None:
     charging(window)
     window.speed.setCurrentIndex(2)
-    window.pacer.step_now(3 * 3600.0)
-    window.draw_frame()
+    window.advance(3 * 3600.0, samples=180)
     window.tabs.setCurrentWidget(window.charge_chart)
 
 
 def reversed_panel(window) -> None:
-    _patch(window, [("P1-", "P2+"), ("P2-", "P3-"), ("P3+", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-")])
+    _patch(window, [("P1-", "P2+"), ("P2-", "P3-"), ("P3+", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-"),
+                    *CHARGER_LEADS])
     window.charger.power.button().click()
 
 
 def wind(window) -> None:
-    _patch(window, [("W+", "OUT+"), ("W-", "OUT-")])
-    window.wind.running.button().click()
+    _patch(window, [("W+", "OUT+"), ("W-", "OUT-"), *CHARGER_LEADS])
+    _switch_on(window)
     window.wind.knob.setValue(10.6)
-    window.pacer.step_now(120.0)
+    window.advance(120.0, samples=12)
     window.tabs.setCurrentWidget(window.wind)
 
 
@@ -72,8 +80,9 @@ def table(window) -> None:
     _patch(window, SERIES_4)
     _switch_on(window)
     for _ in range(5):
-        for _ in range(4):
+        for _ in range(9):
             window.charger.duty_up.click()
+        window.advance(SETTLE_S)
         window.table.note_button.click()
     _raise_duty_to_mpp(window)
     window.table.note_button.click()

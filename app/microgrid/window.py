@@ -2,24 +2,22 @@
 the patched array's curves, the charge over time, the wind chain and the instructor's settings.
 
 The simulated bench (``hardware.sim.microgrid_bench``) is the truth; this window only shows it and
-passes the student's presses to it. A :class:`BenchPacer` thread steps it at the speed factor; a
-frame timer (30 per second) takes the latest readings and redraws what changed. The I-V curve is
-recomputed only when the patched array or the sky changes, so a held duty key costs a marker move.
+passes the student's presses to it. The bench's own clock thread steps it at the speed factor
+(1x, 60x, 600x); a frame timer (30 per second) reads its snapshot and redraws what changed. The I-V
+curve is recomputed only when the patched array or the sky changes, so a held duty key costs a
+marker move, never a stall.
 """
 from __future__ import annotations
-
-import math
 
 from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QListWidget, QListWidgetItem, QMainWindow,
                                QSplitter, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
-from labpanel.app.microgrid.binding import BenchBinding
-from labpanel.app.microgrid.pacer import BenchPacer
+from labpanel.app.microgrid.binding import BenchBinding, clock_text, cp_curve
 from labpanel.app.microgrid.procedure import PROCEDURES, Procedure
 from labpanel.widgets.microgrid.charge_chart import ChargeChart
-from labpanel.widgets.microgrid.fronts import BatteryFront, ChargerFront
+from labpanel.widgets.microgrid.fronts import BatteryFront, ChargerFront, DCBusPanel
 from labpanel.widgets.microgrid.instructor import InstructorSettings
 from labpanel.widgets.microgrid.observation_table import ObservationTable
 from labpanel.widgets.microgrid.pv_curves import PVCurves
@@ -39,7 +37,9 @@ class MicrogridWindow(QMainWindow):
         self.setObjectName("Hybrid microgrid setup")
         self.setWindowTitle("Hybrid microgrid setup - LabPanel")
         self.binding = BenchBinding(bench)
-        self.pacer = BenchPacer(self.binding.advance, self.binding.read, step_s=self.binding.step_s)
+        self.bench = self.binding.bench
+        self._paused = False
+        self._last_t = None  # the bench time of the last chart sample
         self._array_key = None  # what the drawn I-V curve is of
         self._leads_drawn = None
         self._faults_drawn = None
@@ -67,10 +67,13 @@ class MicrogridWindow(QMainWindow):
         self.patched.setObjectName("patched array")
         self.charger = ChargerFront()
         self.battery = BatteryFront()
+        self.dc_bus = DCBusPanel()
         self.curves = PVCurves()
         self.charge_chart = ChargeChart()
         self.wind = WindPanel()
+        self.wind.set_cp_curve(*cp_curve())
         self.instructor = InstructorSettings()
+        self.instructor.show_values(**self.binding.settings())
         self.table = ObservationTable()
         self.procedure_choice = QComboBox()
         self.procedure_choice.setObjectName("Procedure")
@@ -94,6 +97,7 @@ class MicrogridWindow(QMainWindow):
         fronts_layout.setContentsMargins(0, 0, 0, 0)
         fronts_layout.addWidget(self.charger)
         fronts_layout.addWidget(self.battery)
+        fronts_layout.addWidget(self.dc_bus)
         fronts_layout.addStretch(1)
 
         top = QSplitter(Qt.Orientation.Horizontal)
@@ -161,19 +165,20 @@ class MicrogridWindow(QMainWindow):
         self.charger.mpptToggled.connect(lambda on: self._do(b.set_mppt, on))
         self.charger.dutyStepped.connect(lambda step: self._do(b.step_duty, step))
         self.wind.windSpeedChanged.connect(lambda v: self._do(b.set_wind_speed, v))
-        self.wind.connectedChanged.connect(lambda on: self._do(b.set_wind_running, on))
+        self.battery.ratingShown.connect(lambda: self._do(b.check_rating))
+        self.dc_bus.loadToggled.connect(lambda k, on: self._do(b.set_dc_load, k, on))
         self.instructor.applied.connect(self._apply_settings)
         self.table.noteRequested.connect(lambda: self._do(b.note_down))
         self.table.clearRequested.connect(lambda: self._do(b.clear_table))
         self.table.exportRequested.connect(self.export_table)
         self.procedure_choice.currentIndexChanged.connect(lambda k: self.set_procedure(PROCEDURES[k]))
-        self.speed.currentIndexChanged.connect(lambda k: self.pacer.set_speed(SPEEDS[k][1]))
+        self.speed.currentIndexChanged.connect(lambda k: self.bench.set_speed(SPEEDS[k][1]))
         self.run_action.toggled.connect(self._pause_toggled)
 
     # -- the student's presses ------------------------------------------------------------------------
     def _do(self, action, *args) -> None:
         """Pass a press to the bench; what it refuses is said in the status line, and the frame follows."""
-        message = self.pacer.command(action, *args)
+        message = action(*args)
         if message:
             self.statusBar().showMessage(message, 10000)
         self.draw_frame()
@@ -181,11 +186,21 @@ class MicrogridWindow(QMainWindow):
     def _apply_settings(self, values: dict) -> None:
         self._do(self.binding.apply_settings, values)
         self.charge_chart.clear()
-        self.pacer.reset_time()
+        self._last_t = None
 
     def _pause_toggled(self, paused: bool) -> None:
-        (self.pacer.pause if paused else self.pacer.resume)()
+        self._paused = paused
+        if paused:
+            self.bench.stop()
+        elif self.frame_timer.isActive():
+            self.bench.start()
         self.run_action.setText("Run" if paused else "Pause")
+
+    def advance(self, seconds: float, samples: int = 1) -> None:
+        """Step the bench by ``seconds`` from here (a paused bench, a scene), charting ``samples`` points."""
+        for _ in range(max(1, samples)):
+            self.binding.step(seconds / max(1, samples))
+            self.draw_frame()
 
     def export_table(self, path: str) -> None:
         message = self.binding.export_table(path)
@@ -193,24 +208,26 @@ class MicrogridWindow(QMainWindow):
 
     # -- clock and frames -----------------------------------------------------------------------------
     def start_clock(self) -> None:
-        self.pacer.start()
+        if not self._paused:
+            self.bench.start()
         self.frame_timer.start()
 
     def stop_clock(self) -> None:
         self.frame_timer.stop()
-        self.pacer.stop()
+        self.bench.stop()
 
     def draw_frame(self) -> None:
-        readings, samples = self.pacer.take()
-        if readings is None:
-            readings = self.pacer.read_now()
-        if self.pacer.error is not None:
-            self.statusBar().showMessage(f"The bench stopped: {self.pacer.error}", 0)
-            self.frame_timer.stop()
+        readings = self.binding.read()
+        if self.frame_timer.isActive() and not self._paused and not self.bench.running:
+            self.statusBar().showMessage("The bench's clock stopped; press Run to start it again.", 0)
+            self.run_action.setChecked(True)
         self.show_readings(readings)
-        if samples:
-            self.charge_chart.append(*self.binding.chart_columns(samples))
-        self.clock.setText(f"t = {_clock_text(self.pacer.sim_time)}" + ("  (behind)" if self.pacer.behind else ""))
+        t = readings["t"]
+        if self._last_t is None or t > self._last_t:
+            sample = self.binding.chart_sample(readings)
+            self.charge_chart.append([t / 3600.0], {name: [value] for name, value in sample.items()})
+            self._last_t = t
+        self.clock.setText(f"t = {clock_text(t)}")
         self._mark_steps(readings)
         self.frameDrawn.emit()
 
@@ -240,12 +257,10 @@ class MicrogridWindow(QMainWindow):
         c.mcb.show_state(r["mcb"])
         c.show_readings(r["duty"], r["dc_rail_V"], r["ammeter_A"])
         self.battery.show_readings(r["bank_V"], r["bank_I"], r["soc"], r["stage"], r["disconnected"])
+        self.dc_bus.show_readings(r["dc_loads"], r["load_W"], r["bank_V"], r["disconnected"])
         w = r["wind"]
         self.wind.show_readings(w["rotor_rpm"], w["tip_speed_ratio"], w["Cp"], w["P_aero_W"], w["V_dc"],
-                                w["boost_duty"], w["P_dc_W"])
-        headers, rows = r["table"]
-        if self.table.row_count() != len(rows):
-            self.table.show_rows(headers, rows)
+                                w["I_dc"], w["P_dc_W"])
 
     # -- the procedure --------------------------------------------------------------------------------
     def set_procedure(self, procedure: Procedure) -> None:
@@ -256,7 +271,7 @@ class MicrogridWindow(QMainWindow):
             item.setToolTip(step.hint)
             self.steps.addItem(item)
         self._steps_done: list[bool] = [False] * len(procedure.steps)
-        self._mark_steps(self.pacer.read_now())
+        self._mark_steps(self.binding.read())
 
     def _mark_steps(self, readings: dict) -> None:
         done = self.procedure.progress(readings)
@@ -279,7 +294,3 @@ class MicrogridWindow(QMainWindow):
         self.stop_clock()
         super().closeEvent(event)
 
-
-def _clock_text(seconds: float) -> str:
-    seconds = int(math.floor(seconds))
-    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"

@@ -198,3 +198,32 @@ class BatteryFront(QGroupBox):
         self.soc_bar.setValue(int(round(1000 * min(max(soc, 0.0), 1.0))))
         self.stage.setText(f"Charging stage: {stage}" if stage else "")
         self.disconnect.setValue(disconnected)
+
+
+class DCBusPanel(QGroupBox):
+    """The 300 V DC bus: five 100 W resistive loads (rated at 300 V) and what they take."""
+
+    loadToggled = Signal(int, bool)  # noqa: N815 (Qt signal naming): switch index 0-4, on
+
+    def __init__(self, switches: int = 5, parent: QWidget | None = None) -> None:
+        super().__init__("300 V DC bus: DC loads", parent)
+        self.setObjectName("DC bus")
+        apply_panel_style(self)
+        self.switches = []
+        layout = QHBoxLayout(self)
+        for k in range(switches):
+            toggle = ToggleButton(f"DC load {k + 1}", tooltip="A 100 W resistive load (at 300 V) on the DC bus")
+            toggle.valueChanged.connect(lambda on, k=k: self.loadToggled.emit(k, on))
+            self.switches.append(toggle)
+            layout.addWidget(toggle)
+        self.power = NumericIndicator("DC load power", 0.0, "W", digits=4)
+        layout.addWidget(self.power)
+
+    def show_readings(self, switches: list[bool], load_W: float, bus_V: float,  # noqa: N803
+                      disconnected: bool) -> None:
+        for toggle, on in zip(self.switches, switches):
+            toggle.blockSignals(True)
+            toggle.setValue(on)
+            toggle.blockSignals(False)
+        self.power.setValue(round(load_W))
+        self.setTitle(f"300 V DC bus at {bus_V:.0f} V: DC loads" + (" (disconnected: bank low)" if disconnected else ""))

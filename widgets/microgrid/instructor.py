@@ -12,17 +12,19 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDoubleSpinBox, QFormLayout
 
 from labpanel.widgets.style import apply_panel_style
 
-# (name, irradiance W/m², ambient °C): STC is a cell at 25 °C, so its ambient is the one that
-# gives 25 °C in the cell only at zero irradiance; the bench's cell model takes the ambient.
+# (shown, bench preset name or None, irradiance W/m², ambient °C). The bench's presets fix what the
+# cell temperature is (STC: cells at 25 °C); the others set the sky and the NOCT rule gives the cells'.
 PRESETS = (
-    ("Rooftop noon (800 W/m², 30 °C)", 800.0, 30.0),
-    ("Bright (1000 W/m², 25 °C)", 1000.0, 25.0),
-    ("Cloudy (400 W/m², 25 °C)", 400.0, 25.0),
+    ("STC (1000 W/m², cells at 25 °C)", "STC", 1000.0, 25.0),
+    ("Rooftop noon (800 W/m², 30 °C air)", "rooftop noon", 800.0, 30.0),
+    ("Cloudy (400 W/m², 25 °C air)", None, 400.0, 25.0),
 )
 
 
 class InstructorSettings(QGroupBox):
-    applied = Signal(dict)  # {"irradiance": W/m², "ambient_C": °C, "soc": 0..1, "furling": bool}
+    # {"preset": bench preset or None, "irradiance": W/m², "ambient_C": °C, "soc": 0..1, "furling": bool,
+    #  "charger_limits": bool}
+    applied = Signal(dict)
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__("Instructor settings", parent)
@@ -31,13 +33,16 @@ class InstructorSettings(QGroupBox):
         self.preset = QComboBox()
         self.preset.setObjectName("Preset")
         self.preset.addItem("(custom)")
-        for name, _g, _t in PRESETS:
+        for name, _preset, _g, _t in PRESETS:
             self.preset.addItem(name)
         self.irradiance = self._spin("Irradiance", 0.0, 1200.0, 1000.0, 50.0, " W/m²", 0)
         self.ambient = self._spin("Ambient temperature", -20.0, 50.0, 25.0, 1.0, " °C", 1)
         self.soc = self._spin("Starting state of charge", 0.0, 100.0, 50.0, 5.0, " %", 1)
         self.furling = QCheckBox("Furl the wind turbine above 13 m/s")
         self.furling.setObjectName("Furling")
+        self.limits = QCheckBox("Charger's current and voltage limits (on in the rig)")
+        self.limits.setObjectName("Charger limits")
+        self.limits.setChecked(True)
         self.apply_button = QPushButton("Apply")
         self.apply_button.setObjectName("Apply settings")
         self.apply_button.setToolTip("Set the sky and reset the bank to the starting state of charge")
@@ -49,6 +54,7 @@ class InstructorSettings(QGroupBox):
         form.addRow("Ambient temperature", self.ambient)
         form.addRow("Starting state of charge", self.soc)
         form.addRow(self.furling)
+        form.addRow(self.limits)
         form.addRow(self.apply_button)
 
     def _spin(self, name: str, lo: float, hi: float, value: float, step: float, suffix: str,
@@ -69,7 +75,7 @@ class InstructorSettings(QGroupBox):
     def _preset_chosen(self, index: int) -> None:
         if index <= 0:
             return
-        _name, irradiance, ambient = PRESETS[index - 1]
+        _name, _preset, irradiance, ambient = PRESETS[index - 1]
         self._presetting = True
         try:
             self.irradiance.setValue(irradiance)
@@ -78,15 +84,20 @@ class InstructorSettings(QGroupBox):
             self._presetting = False
 
     def values(self) -> dict:
-        return {"irradiance": self.irradiance.value(), "ambient_C": self.ambient.value(),
-                "soc": self.soc.value() / 100.0, "furling": self.furling.isChecked()}
+        index = self.preset.currentIndex()
+        return {"preset": PRESETS[index - 1][1] if index > 0 else None,
+                "irradiance": self.irradiance.value(), "ambient_C": self.ambient.value(),
+                "soc": self.soc.value() / 100.0, "furling": self.furling.isChecked(),
+                "charger_limits": self.limits.isChecked()}
 
-    def show_values(self, irradiance: float, ambient_C: float, soc: float, furling: bool) -> None:  # noqa: N803
+    def show_values(self, irradiance: float, ambient_C: float, soc: float, furling: bool,  # noqa: N803
+                    charger_limits: bool = True) -> None:
         self._presetting = True
         try:
             self.irradiance.setValue(irradiance)
             self.ambient.setValue(ambient_C)
             self.soc.setValue(100.0 * soc)
             self.furling.setChecked(furling)
+            self.limits.setChecked(charger_limits)
         finally:
             self._presetting = False

@@ -35,13 +35,15 @@ class _CurveGraph(XYGraph):
         super().__init__(parent, label=label, traces=[y_label], x_label="Array voltage", y_label=y_label,
                          units={"t": "V", y_label: y_unit}, autoscale_x=False, autoscale_y=False,
                          x_range=(0.0, 500.0), y_range=(0.0, 3.0))
-        self.mpp_marker = pg.ScatterPlotItem(size=16, symbol="star", brush=pg.mkBrush(MPP_COLOUR),
+        self.mpp_marker = pg.ScatterPlotItem(size=20, symbol="star", brush=pg.mkBrush(MPP_COLOUR),
                                              pen=pg.mkPen("#000000"))
-        self.operating_marker = pg.ScatterPlotItem(size=13, symbol="o", brush=pg.mkBrush(OPERATING_COLOUR),
+        self.operating_marker = pg.ScatterPlotItem(size=11, symbol="o", brush=pg.mkBrush(OPERATING_COLOUR),
                                                    pen=pg.mkPen("#ffffff", width=1.5))
         self.mpp_text = pg.TextItem(color=MPP_COLOUR, anchor=(0.5, 1.3))
-        for item in (self.mpp_marker, self.operating_marker, self.mpp_text):
-            item.setZValue(10)
+        self.operating_text = pg.TextItem(color=OPERATING_COLOUR, anchor=(1.05, -0.4))
+        # The star over the circle: at the maximum the student still sees which point is the target.
+        for z, item in enumerate((self.operating_marker, self.mpp_marker, self.mpp_text, self.operating_text)):
+            item.setZValue(10 + z)
             self.plot_item.addItem(item, ignoreBounds=True)
 
     def mark(self, marker: pg.ScatterPlotItem, x: float | None, y: float | None) -> None:
@@ -94,10 +96,13 @@ class PVCurves(QWidget):
             self._operating = None
             self.iv.mark(self.iv.operating_marker, None, None)
             self.pv.mark(self.pv.operating_marker, None, None)
+            self.pv.operating_text.setText("")
             return
         self._operating = (float(voltage), float(current))
         self.iv.mark(self.iv.operating_marker, voltage, current)
         self.pv.mark(self.pv.operating_marker, voltage, voltage * current)
+        self.pv.operating_text.setText(f"now {voltage:.0f} V, {current:.2f} A, {voltage * current:.0f} W")
+        self.pv.operating_text.setPos(voltage, voltage * current)
 
     def operating_point(self) -> tuple[float, float] | None:
         return self._operating

@@ -1,6 +1,7 @@
 """The wind chain: the wind simulator's knob, the turbine's rotor and the power at each stage.
 
-Wind simulator → rotor (Cp(λ)) → PMSG → diode rectifier → boost converter → charger input.
+Wind simulator → rotor (Cp(λ)) → PMSG → diode rectifier → boost converter → W+/W- on the wiring
+panel, which the student patches across the charger input (in parallel with the array).
 The Cp-λ curve carries the rotor's operating point, so the student sees the boost's MPPT hold
 the tip-speed ratio at the top of the curve (and fall off it below 6.7 m/s, where the boost's
 duty is at its limit; spec G20).
@@ -13,7 +14,7 @@ from PySide6.QtCore import Signal
 from PySide6.QtWidgets import QGridLayout, QGroupBox, QWidget
 
 from labpanel.widgets.charts import XYGraph
-from labpanel.widgets.panel import KnobControl, NumericIndicator, ToggleButton
+from labpanel.widgets.panel import KnobControl, NumericIndicator
 from labpanel.widgets.style import apply_panel_style
 
 WIND_MAX = 14.0  # the wind simulator's knob, m/s (spec 5.3)
@@ -21,7 +22,6 @@ WIND_MAX = 14.0  # the wind simulator's knob, m/s (spec 5.3)
 
 class WindPanel(QGroupBox):
     windSpeedChanged = Signal(float)  # noqa: N815 (Qt signal naming)
-    connectedChanged = Signal(bool)  # noqa: N815
 
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__("Wind simulator and turbine (1 kW, 24 V L-L PMSG)", parent)
@@ -29,13 +29,12 @@ class WindPanel(QGroupBox):
         apply_panel_style(self)
         self.knob = KnobControl("Wind speed", 0.0, "m/s", 0.0, WIND_MAX, 0.1,
                                 tooltip="The wind simulator's fan speed")
-        self.running = ToggleButton("Wind simulator", tooltip="Start the fan that drives the turbine")
         self.rotor = NumericIndicator("Rotor speed", 0.0, "rpm", digits=4)
         self.tsr = NumericIndicator("Tip-speed ratio", 0.0, "", digits=3)
         self.cp = NumericIndicator("Cp", 0.0, "", digits=3)
         self.p_aero = NumericIndicator("Rotor power", 0.0, "W", digits=4)
         self.v_dc = NumericIndicator("Rectifier DC voltage", 0.0, "V", digits=3)
-        self.boost_duty = NumericIndicator("Boost duty", 0.0, "%", digits=3)
+        self.i_dc = NumericIndicator("Rectifier DC current", 0.0, "A", digits=3)
         self.p_dc = NumericIndicator("Wind DC power", 0.0, "W", digits=4)
         self.cp_graph = XYGraph(self, label="Cp(λ) of the rotor", traces=["Cp"], x_label="Tip-speed ratio λ",
                                 y_label="Cp", autoscale_x=False, autoscale_y=False, x_range=(0.0, 14.0),
@@ -46,13 +45,11 @@ class WindPanel(QGroupBox):
         self.cp_marker.setZValue(10)
         self.cp_graph.plot_item.addItem(self.cp_marker, ignoreBounds=True)
         self.knob.valueChanged.connect(self.windSpeedChanged)
-        self.running.valueChanged.connect(self.connectedChanged)
         grid = QGridLayout(self)
-        grid.addWidget(self.knob, 0, 0, 3, 1)
-        grid.addWidget(self.running, 3, 0)
+        grid.addWidget(self.knob, 0, 0, 4, 1)
         for k, indicator in enumerate((self.rotor, self.tsr, self.cp, self.p_aero)):
             grid.addWidget(indicator, k, 1)
-        for k, indicator in enumerate((self.v_dc, self.boost_duty, self.p_dc)):
+        for k, indicator in enumerate((self.v_dc, self.i_dc, self.p_dc)):
             grid.addWidget(indicator, k, 2)
         grid.addWidget(self.cp_graph, 0, 3, 4, 1)
         grid.setColumnStretch(3, 1)
@@ -61,12 +58,12 @@ class WindPanel(QGroupBox):
         self.cp_graph.set_data(np.asarray(tsr, float), np.asarray(cp, float))
 
     def show_readings(self, rotor_rpm: float, tip_speed_ratio: float, cp: float, p_aero_W: float,  # noqa: N803
-                      v_dc: float, boost_duty: float, p_dc_W: float) -> None:  # noqa: N803
+                      v_dc: float, i_dc: float, p_dc_W: float) -> None:  # noqa: N803
         self.rotor.setValue(round(rotor_rpm))
         self.tsr.setValue(round(tip_speed_ratio, 2))
         self.cp.setValue(round(cp, 3))
         self.p_aero.setValue(round(p_aero_W))
         self.v_dc.setValue(round(v_dc, 1))
-        self.boost_duty.setValue(round(100 * boost_duty, 1))
+        self.i_dc.setValue(round(i_dc, 2))
         self.p_dc.setValue(round(p_dc_W))
         self.cp_marker.setData([tip_speed_ratio], [cp])

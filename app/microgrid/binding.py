@@ -1,0 +1,218 @@
+"""What the microgrid window asks of the simulated bench, in the window's words.
+
+One place turns the bench's snapshot (`MicrogridBench.readings()`) into what the panels show, and
+the student's presses into bench calls. A press the bench refuses (``ConfigurationError``: PWM with
+the charger off, a second lead between the same posts) comes back as the sentence to show in the
+status line; nothing is raised into Qt.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from labpanel.engines.plants.microgrid import WIND, power_coefficient
+from labpanel.hardware.errors import ConfigurationError
+from labpanel.hardware.sim.microgrid_bench import MicrogridBench
+from labpanel.widgets.microgrid.wiring_panel import board_layout
+
+PANEL_RATED_V = 90.0  # each panel's voltage rating on the wiring panel (manual, S-bc step 2)
+BANK_RATED_V = 300.0  # 25 x 12 V
+CURVE_POINTS = 200
+SEVERITY_MARK = {"error": "✖", "warning": "⚠", "note": "ℹ"}
+
+
+class BenchBinding:
+    def __init__(self, bench: MicrogridBench | None = None) -> None:
+        self.bench = bench if bench is not None else MicrogridBench()
+        self.rating_checked = False  # procedure step 1: the student read the bank's rating plate
+        self.rail_checked = False  # the DC rail was read with the charger on (before or after the MCB)
+        self._table = None  # the observation table model, made on the first note
+
+    # -- time ---------------------------------------------------------------------------------------
+    def step(self, seconds: float) -> None:
+        self.bench.step(seconds)
+
+    # -- presses (each returns a sentence for the status line, or "") ------------------------------
+    def _call(self, action, *args) -> str:
+        try:
+            action(*args)
+        except ConfigurationError as exc:
+            return _sentence(str(exc))
+        except ValueError as exc:  # the wiring panel's refusals (no such post, a lead already there)
+            return _sentence(str(exc))
+        return ""
+
+    def connect_lead(self, a: str, b: str) -> str:
+        return self._call(self.bench.wiring.connect, a, b)
+
+    def remove_lead(self, a: str, b: str) -> str:
+        return self._call(self.bench.wiring.disconnect, a, b)
+
+    def set_charger_power(self, on: bool) -> str:
+        charger = self.bench.charger
+        return self._call(charger.switch_on if on else charger.switch_off)
+
+    def reset_protection(self) -> str:
+        if not self.bench.charger.is_on:
+            return "The charger is off: switch it on first; its protection lamp lights until you press Reset."
+        return self._call(self.bench.charger.reset_protection)
+
+    def set_mcb(self, on: bool) -> str:
+        mcb = self.bench.charger.mcb
+        return self._call(mcb.switch_on if on else mcb.switch_off)
+
+    def set_pwm(self, on: bool) -> str:
+        return self._call(self.bench.charger.set_pwm, on)
+
+    def set_mppt(self, on: bool) -> str:
+        return self._call(self.bench.charger.set_mppt, on)
+
+    def step_duty(self, presses: int) -> str:
+        charger = self.bench.charger
+        return self._call(charger.duty_up if presses > 0 else charger.duty_down, abs(presses))
+
+    def set_wind_speed(self, speed: float) -> str:
+        return self._call(self.bench.wind_simulator.set_wind_speed, speed)
+
+    def set_dc_load(self, index: int, on: bool) -> str:
+        return self._call(self.bench.dc_loads.set, index, on)
+
+    def check_rating(self) -> str:
+        self.rating_checked = True
+        return ""
+
+    def apply_settings(self, values: dict) -> str:
+        instructor = self.bench.instructor
+        for action, args in ((instructor.preset, (values["preset"],)) if values.get("preset") else
+                             (instructor.set_conditions, (values["irradiance"], values["ambient_C"])),
+                             (instructor.set_soc, (values["soc"],)),
+                             (instructor.set_furling, (values["furling"],)),
+                             (instructor.set_charger_limits, (values["charger_limits"],))):
+            message = self._call(action, *args)
+            if message:
+                return message
+        return "Instructor settings applied."
+
+    def settings(self) -> dict:
+        instructor = self.bench.instructor
+        return {"irradiance": instructor.irradiance, "ambient_C": instructor.ambient,
+                "soc": self.bench.bank_meter.soc(), "furling": self.bench._model.furling,
+                "charger_limits": self.bench._model.stage_control}
+
+    # -- the board ----------------------------------------------------------------------------------
+    def board_layout(self):
+        return board_layout(self.bench.wiring.terminals())
+
+    def curve(self) -> tuple[np.ndarray, np.ndarray, tuple[float, float] | None]:
+        """The patched array's I-V curve and its maximum power point (V, I); empty when nothing is patched."""
+        array = self.bench.patched_array()
+        if array is None:
+            return np.zeros(0), np.zeros(0), None
+        voltage, current = array.iv_curve(CURVE_POINTS)
+        mpp = array.mpp()
+        return voltage, np.maximum(current, 0.0), (mpp.v, mpp.i)
+
+    # -- readings -----------------------------------------------------------------------------------
+    def read(self) -> dict:
+        r = self.bench.readings()
+        m, report = r.model, r.wiring
+        array = self.bench.patched_array()
+        mpp_w = array.mpp().p if array is not None else 0.0
+        if r.charger_on and r.dc_rail_voltage != 0.0:
+            self.rail_checked = True
+        series = report.panels_in_series
+        strings = report.strings
+        if strings:
+            shape = (f"{series} panel{'s' if series != 1 else ''} in series" if len(strings) == 1 else
+                     f"{len(strings)} strings in parallel ({' + '.join(str(len(s.panels)) for s in strings)} panels)")
+            patched = (f"Patched: {shape}, rated {PANEL_RATED_V * series:.0f} V "
+                       f"(open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)")
+        elif report.wind_polarity:
+            patched = "Patched: the wind chain's boost output on the charger input"
+        else:
+            patched = "Patched: nothing on the charger input yet"
+        faults = [((f.terminals if f.severity != "note" else ()), f"{SEVERITY_MARK[f.severity]} {_sentence(f.message)}")
+                  for f in report.findings]
+        speed = r.wind_speed
+        tsr = m.rotor_speed * WIND.radius / speed if speed > 0 else 0.0
+        cp = max(power_coefficient(tsr, WIND.pitch_deg), 0.0) if speed > 0 and tsr > 0 else 0.0
+        pv_on = array is not None and m.pv_voltage > 0
+        readings = {
+            "leads": sorted(tuple(lead) for lead in self.bench.wiring.leads()),
+            "faults": faults,
+            "patched_text": patched,
+            "array_key": array,
+            "panels_in_series": series if report.input_polarity > 0 else 0,
+            "patched_rated_V": PANEL_RATED_V * series if report.input_polarity > 0 else 0.0,
+            "bank_rated_V": BANK_RATED_V,
+            "output_patched": report.output_path == "ammeter" and report.input_polarity > 0,
+            # Mistakes that stop the procedure (errors and warnings; a note, such as an ammeter patched
+            # the wrong way round, lets the charge go on).
+            "blocking": [f.message for f in report.findings if f.severity in ("error", "warning")],
+            "pv_V": m.pv_voltage if pv_on else None,
+            "pv_I": m.pv_current if pv_on else None,
+            "pv_P": m.pv_power if pv_on else 0.0,
+            "mpp_W": mpp_w,
+            "power": r.charger_on,
+            "pwm": r.pwm_on,
+            "mppt": r.mppt,
+            "protection": r.protection.value != 0,
+            "protection_reason": r.protection.message,
+            "mcb": r.mcb_state,
+            "duty": (m.duty if r.mppt else r.duty_percent / 100.0),
+            "dc_rail_V": r.dc_rail_voltage,
+            "ammeter_A": r.ammeter,
+            "bank_V": r.bank_voltage,
+            "bank_I": r.bank_current,
+            "soc": r.soc,
+            "stage": m.stage.label if r.charger_on and r.pwm_on else "",
+            "disconnected": m.loads_disconnected,
+            "load_W": m.load_power,
+            "dc_loads": self.bench.dc_loads.switches(),
+            "t": m.t,
+            "rating_checked": self.rating_checked,
+            "rail_checked": self.rail_checked,
+            "wind": {"speed": speed, "rotor_rpm": m.rotor_rpm, "tip_speed_ratio": tsr, "Cp": cp,
+                     "P_aero_W": m.aero_power, "V_dc": m.wind_dc_voltage, "I_dc": m.wind_dc_current,
+                     "P_dc_W": m.wind_power},
+        }
+        return readings
+
+    # -- the observation table (spec G26) -----------------------------------------------------------
+    def note_down(self) -> str:
+        return "The observation table is not available yet."
+
+    def clear_table(self) -> str:
+        return ""
+
+    def export_table(self, path: str) -> str:
+        return "The observation table is not available yet."
+
+    def table_rows(self) -> tuple[list[str], list[list[str]]]:
+        return [], []
+
+    @staticmethod
+    def chart_sample(readings: dict) -> dict[str, float]:
+        return {"Bank voltage": readings["bank_V"], "Charging current": readings["ammeter_A"],
+                "PV power": readings["pv_P"], "State of charge": 100.0 * readings["soc"]}
+
+
+def cp_curve(points: int = 141) -> tuple[np.ndarray, np.ndarray]:
+    """The rotor's Cp(λ) at its fixed pitch, 0 to 14, for the wind chain's graph (negative Cp shown as 0)."""
+    tsr = np.linspace(0.05, 14.0, points)
+    cp = np.array([max(power_coefficient(x, WIND.pitch_deg), 0.0) for x in tsr])
+    return tsr, cp
+
+
+def _sentence(text: str) -> str:
+    text = text.strip()
+    if not text:
+        return text
+    text = text[0].upper() + text[1:]
+    return text if text.endswith((".", "!", "?")) else text + "."
+
+
+def clock_text(seconds: float) -> str:
+    seconds = int(math.floor(seconds))
+    return f"{seconds // 3600}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
