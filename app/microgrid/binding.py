@@ -115,17 +115,22 @@ class BenchBinding:
 
     # -- readings -----------------------------------------------------------------------------------
     def read(self) -> dict:
+        # The wiring first: the bench re-analyses the leads when asked for the array, and its
+        # snapshot then carries the new report (readings() alone reuses the last one).
+        array = self.bench.patched_array()
         r = self.bench.readings()
         m, report = r.model, r.wiring
-        array = self.bench.patched_array()
         mpp_w = array.mpp().p if array is not None else 0.0
         if r.charger_on and r.dc_rail_voltage != 0.0:
             self.rail_checked = True
         series = report.panels_in_series
         strings = report.strings
         if strings:
+            backwards = sum(sum(s.reversed) for s in strings)
             shape = (f"{series} panel{'s' if series != 1 else ''} in series" if len(strings) == 1 else
                      f"{len(strings)} strings in parallel ({' + '.join(str(len(s.panels)) for s in strings)} panels)")
+            if backwards:
+                shape += f", {backwards} of them the wrong way round"
             patched = (f"Patched: {shape}, rated {PANEL_RATED_V * series:.0f} V "
                        f"(open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)")
         elif report.wind_polarity:

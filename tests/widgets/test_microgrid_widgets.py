@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, Qt
 
+from labpanel.hardware.sim.microgrid_wiring import WiringPanel
 from labpanel.widgets.microgrid.fronts import REPEAT_DELAY_MS, REPEAT_INTERVAL_MS, BatteryFront, ChargerFront
 from labpanel.widgets.microgrid.observation_table import NOT_IN_MANUAL, ObservationTable
 from labpanel.widgets.microgrid.pv_curves import PVCurves, nice_ceiling
@@ -11,7 +12,7 @@ from labpanel.widgets.microgrid.wiring_panel import Fault, WiringPanelView, boar
 
 @pytest.fixture
 def board(qtbot):
-    view = WiringPanelView(*board_layout())
+    view = WiringPanelView(*board_layout(WiringPanel().terminals()))
     qtbot.addWidget(view)
     view.resize(900, 500)
     view.show()
@@ -59,8 +60,8 @@ def test_a_lead_is_plugged_with_the_keyboard(qtbot, board):
     assert board.focused_post() == "P2+"
     qtbot.keyClick(board, Qt.Key.Key_Return)
     assert requested == [("P1-", "P2+")]
-    qtbot.keyClick(board, Qt.Key.Key_Down)  # down from panel 2 reaches the charger output posts
-    assert board.focused_post() in ("OUT+", "OUT-")
+    qtbot.keyClick(board, Qt.Key.Key_Down)  # down from panel 2 reaches the charger's posts below
+    assert board.focused_post().startswith("CHG")
     qtbot.keyClick(board, Qt.Key.Key_Space)
     qtbot.keyClick(board, Qt.Key.Key_Escape)
     assert board.carrying_from() is None and requested == [("P1-", "P2+")]
@@ -158,3 +159,10 @@ def test_observation_table_says_it_is_not_in_the_manual(qtbot):
     assert table.row_count() == 1 and table.cell(0, "DC rail voltage (V)") == "360.0"
     with qtbot.waitSignal(table.noteRequested):
         qtbot.mouseClick(table.note_button, Qt.MouseButton.LeftButton)
+
+
+def test_every_bench_terminal_has_a_post_on_the_board():
+    terminals = WiringPanel(panel_count=6).terminals()
+    _blocks, posts = board_layout(terminals)
+    assert sorted(p.name for p in posts) == sorted(t.name for t in terminals)
+    assert len({(p.x, p.y) for p in posts}) == len(posts)  # no two posts drawn on top of each other

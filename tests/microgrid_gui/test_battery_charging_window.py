@@ -1,0 +1,196 @@
+"""Both "For Battery Charging" procedures done through the microgrid window as a student clicks.
+
+Numbers are spec 6.8's (4 panels in series at STC: MPP 360 V, 800 W, Voc 432 V; D_mpp =
+V_bat / (V_bat + V_mp)), read off the window's own meters and markers.
+"""
+import pytest
+from PySide6.QtCore import Qt
+
+from labpanel.app.microgrid.procedure import RIG_1, RIG_2
+from labpanel.hardware.sim.microgrid_bench import MicrogridBench
+from tests.microgrid_gui.conftest import click, drag_lead
+
+SERIES_LINKS = [("P1-", "P2+"), ("P2-", "P3+"), ("P3-", "P4+")]
+STRING_ENDS = [("P1+", "OUT+"), ("P4-", "OUT-")]
+TO_CHARGER = [("OUT+", "CHG IN+"), ("OUT-", "CHG IN-")]
+TO_BANK = [("CHG OUT+", "A+"), ("A-", "BAT+"), ("CHG OUT-", "BAT-")]
+WATCH_S = 0.5  # simulated seconds the student watches the meters after a press
+
+
+def patch(qtbot, window, leads):
+    for a, b in leads:
+        drag_lead(qtbot, window, a, b)
+
+
+def switch_on_and_reset(qtbot, window):
+    charger = window.charger
+    click(qtbot, charger.power.button())
+    assert charger.protection.value(), "the protection lamp lights at switch-on, as the manual expects"
+    assert "reset" in charger.protection_reason.text()
+    click(qtbot, charger.reset)
+    assert not charger.protection.value()
+    rail = charger.dc_rail.value()
+    click(qtbot, charger.mcb)
+    assert charger.mcb.state() == "on"
+    return rail
+
+
+def raise_duty_to_mpp(qtbot, window):
+    """Duty up press by press, watching the P-V curve's operating point; returns [(duty %, P W)]."""
+    charger = window.charger
+    click(qtbot, charger.pwm.button())
+    seen = []
+    for _ in range(95):
+        click(qtbot, charger.duty_up)
+        window.advance(WATCH_S)
+        v, i = window.curves.operating_point()
+        seen.append((charger.duty.value(), v * i))
+        if len(seen) > 3 and seen[-1][1] < seen[-2][1] < seen[-3][1]:
+            break  # past the maximum: the power falls with every press
+    best = max(range(len(seen)), key=lambda k: seen[k][1])
+    for _ in range(len(seen) - 1 - best):
+        click(qtbot, charger.duty_down)
+    window.advance(WATCH_S)
+    return seen
+
+
+def test_rig_1_steps_1_to_4(qtbot, make_window):
+    window = make_window()
+    assert window.procedure is RIG_1
+    # Step 1: check the bank's rating.
+    click(qtbot, window.battery.rating_button)
+    assert "300 V, 42 Ah" in window.battery.rating.text()
+    assert window.steps_done() == [True, False, False, False]
+    # Step 2: the panels in series to the wiring panel's output, that to the charger, the charger through
+    # the ammeter to the bank.
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER + TO_BANK)
+    assert len(window.wiring.leads()) == 10
+    assert "4 panels in series" in window.patched.text()
+    assert window.steps_done() == [True, True, False, False]
+    v_mpp, i_mpp = window.curves.mpp()
+    assert v_mpp * i_mpp == pytest.approx(800.0, abs=2.0) and v_mpp == pytest.approx(360.0, abs=1.0)
+    # Step 3: charger on, protection reset, DC rail read (the array's Voc before the MCB closes), MCB on.
+    rail = switch_on_and_reset(qtbot, window)
+    assert rail == pytest.approx(432.0, abs=1.0)
+    assert window.steps_done() == [True, True, True, False]
+    # Step 4: PWM on, duty up until the maximum power point.
+    bank_before = window.battery.soc.value()
+    seen = raise_duty_to_mpp(qtbot, window)
+    powers = [p for _d, p in seen]
+    peak = powers.index(max(powers))
+    assert peak > 5 and all(b >= a for a, b in zip(powers[:peak], powers[1:peak + 1])), \
+        "the operating point climbs the P-V curve press by press up to the maximum"
+    assert max(powers) == pytest.approx(800.0, rel=0.02)
+    v_bat = window.battery.voltage.value()
+    assert window.charger.duty.value() == pytest.approx(100 * v_bat / (v_bat + v_mpp), abs=1.0)
+    assert window.charger.ammeter.value() > 2.0 and window.battery.current.value() > 2.0  # the bank takes charge
+    assert window.steps_done() == [True, True, True, True]
+    window.advance(1800.0, samples=10)
+    assert window.battery.soc.value() > bank_before
+    t, soc = window.charge_chart.data("State of charge")
+    assert t[-1] > 0.5 and soc[-1] > soc[0]  # hours on the chart's time axis
+
+
+def test_rig_2_steps_1_to_5_with_the_keyboard_for_the_string(qtbot, make_window):
+    window = make_window()
+    window.procedure_choice.setCurrentIndex(1)
+    assert window.procedure is RIG_2 and window.steps.count() == 5
+    click(qtbot, window.battery.rating_button)
+    # Step 2: three panels are 270 V, 10 % below the bank: not yet. Patched with the keyboard.
+    board = window.wiring
+    board.setFocus()
+    for a, b in [("P1-", "P2+"), ("P2-", "P3+")]:
+        while board.focused_post() != a:
+            qtbot.keyClick(board, Qt.Key.Key_Right)
+        qtbot.keyClick(board, Qt.Key.Key_Return)
+        qtbot.keyClick(board, Qt.Key.Key_Right)
+        assert board.focused_post() == b
+        qtbot.keyClick(board, Qt.Key.Key_Return)
+    patch(qtbot, window, [("P1+", "OUT+"), ("P3-", "OUT-")] + TO_CHARGER + TO_BANK)
+    assert "3 panels in series" in window.patched.text()
+    assert window.steps_done()[:2] == [True, False]
+    # ... a fourth: 360 V, 20 % above 300 V.
+    window.wiring.leadRemoveRequested.emit("P3-", "OUT-")
+    patch(qtbot, window, [("P3-", "P4+"), ("P4-", "OUT-")])
+    assert "4 panels in series" in window.patched.text()
+    assert window.steps_done() == [True, True, True, False, False]  # step 3's leads were already in
+    switch_on_and_reset(qtbot, window)
+    assert window.steps_done() == [True, True, True, True, False]
+    raise_duty_to_mpp(qtbot, window)
+    assert window.steps_done() == [True] * 5
+    step_items = [window.steps.item(k).text() for k in range(5)]
+    assert all(text.startswith("✔") for text in step_items)
+
+
+def test_a_reversed_panel_is_ringed_and_explained(qtbot, make_window):
+    window = make_window()
+    patch(qtbot, window, [("P1-", "P2+"), ("P2-", "P3-"), ("P3+", "P4+"), ("P1+", "OUT+"), ("P4-", "OUT-")]
+          + TO_CHARGER + TO_BANK)
+    assert window.wiring.fault_posts() >= {"P3+", "P3-"}
+    messages = [window.mistakes.item(k).text() for k in range(window.mistakes.count())]
+    assert any("panel 3 is patched the wrong way round" in m.lower() for m in messages)
+    assert "wrong way round" in window.patched.text()
+    assert window.steps_done()[1] is False
+    # Taking the reversed panel's leads off and patching it the right way clears the mistake.
+    for lead in [("P2-", "P3-"), ("P3+", "P4+")]:
+        window.wiring.leadRemoveRequested.emit(*lead)
+    patch(qtbot, window, [("P2-", "P3+"), ("P3-", "P4+")])
+    assert window.wiring.fault_posts() == set() and not window.mistakes.isVisible()
+
+
+def test_the_array_reversed_at_the_charger_trips_its_protection(qtbot, make_window):
+    window = make_window()
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + [("OUT+", "CHG IN-"), ("OUT-", "CHG IN+")] + TO_BANK)
+    assert window.wiring.fault_posts() >= {"CHG IN+", "CHG IN-"}
+    click(qtbot, window.charger.power.button())
+    click(qtbot, window.charger.reset)
+    assert window.charger.protection.value(), "a cause still present trips the protection again"
+    assert "reverse input" in window.charger.protection_reason.text()
+    assert window.charger.dc_rail.value() < 0  # the voltmeter reads the swapped rail negative
+
+
+def test_six_panels_in_series_exceed_the_charger_input(qtbot, make_window):
+    window = make_window(bench=MicrogridBench(panel_count=6))
+    links = [(f"P{k}-", f"P{k + 1}+") for k in range(1, 6)]
+    patch(qtbot, window, links + [("P1+", "OUT+"), ("P6-", "OUT-")] + TO_CHARGER + TO_BANK)
+    assert "6 panels in series" in window.patched.text()
+    click(qtbot, window.charger.power.button())
+    click(qtbot, window.charger.reset)
+    assert window.charger.protection.value()
+    assert "600 V" in window.charger.protection_reason.text()
+
+
+def test_a_press_the_bench_refuses_is_said_in_the_status_line(qtbot, make_window):
+    window = make_window()
+    click(qtbot, window.charger.pwm.button())  # the charger is still off
+    assert "switch the charger on first" in window.statusBar().currentMessage()
+    assert not window.charger.pwm.value()  # the switch shows the bench, which stayed off
+    drag_lead(qtbot, window, "P1-", "P2+")
+    drag_lead(qtbot, window, "P2+", "P1-")
+    assert "already joined" in window.statusBar().currentMessage()
+    assert len(window.wiring.leads()) == 1
+
+
+def test_speed_factor_and_pause_drive_the_bench_clock(qtbot, make_window):
+    window = make_window()
+    window.speed.setCurrentIndex(2)
+    assert window.bench.speed == 600.0
+    window.start_clock()
+    assert window.bench.running
+    window.run_action.trigger()  # Pause
+    assert not window.bench.running and window.run_action.text() == "Run"
+    window.run_action.trigger()
+    assert window.bench.running
+    window.stop_clock()
+    assert not window.bench.running
+
+
+def test_instructor_settings_change_the_sky_and_the_bank(qtbot, make_window):
+    window = make_window()
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER)
+    window.instructor.preset.setCurrentIndex(2)  # rooftop noon: 800 W/m², 30 °C air, cells at 55 °C
+    window.instructor.soc.setValue(80.0)
+    click(qtbot, window.instructor.apply_button)
+    v, i = window.curves.mpp()
+    assert v * i == pytest.approx(553.0, abs=3.0)  # spec 6.8, 4 in series
+    assert window.battery.soc.value() == pytest.approx(80.0, abs=0.1)
