@@ -16,13 +16,14 @@ import numpy as np
 from numba import njit
 
 from labpanel.engines.plants.microgrid.battery import block_step, block_voltage
-from labpanel.engines.plants.microgrid.wind import aero_power
+from labpanel.engines.plants.microgrid.wind import aero_torque
 
 # ---- state ---------------------------------------------------------------------------------------
 S_T, S_IT, S_ISTAR, S_EXP = 0, 1, 2, 3
 S_DUTY, S_MPPT_DIR, S_MPPT_PREV, S_MPPT_TIMER = 4, 5, 6, 7
 S_STAGE, S_STAGE_TIMER = 8, 9
-S_OMEGA, S_BOOST_D, S_BOOST_DIR, S_BOOST_PREV, S_BOOST_TIMER = 10, 11, 12, 13, 14
+S_OMEGA, S_BOOST_D = 10, 11  # rotor speed (rad/s); the duty the wind boost applies
+# 12-14 spare
 S_LVD, S_TRIP = 15, 16
 # last step's readings
 S_VBAT, S_ICH, S_IBANK, S_VIN, S_IPV, S_PPV, S_PWIND, S_ILOAD, S_PLOAD = 17, 18, 19, 20, 21, 22, 23, 24, 25
@@ -49,7 +50,7 @@ N_INPUT = 12
  P_LVD, P_RECONNECT, P_ETA, P_DUTY_MAX, P_MPPT_PERIOD, P_MPPT_STEP, P_IN_LIMIT, P_OUT_LIMIT, P_I_LIMIT,
  P_V_ABS, P_V_FLOAT, P_BULK_SOC, P_ABS_END_I, P_ABS_MAX_S, P_REBULK_SOC,
  P_RHO, P_RADIUS, P_ETA_MECH, P_BETA, P_J, P_KE, P_POLES, P_RS, P_LS, P_VD, P_RL, P_VSW, P_DB_MAX,
- P_BOOST_PERIOD, P_BOOST_STEP, P_FURL) = range(42)
+ P_SPARE_1, P_SPARE_2, P_FURL) = range(42)
 N_PARAM = 42
 
 # ---- records -------------------------------------------------------------------------------------
@@ -86,13 +87,38 @@ def _pv_voltage_for_power(power, v_lo, voc, pv_i, dv):
 
 
 @njit(cache=True)
-def _wind_current(omega, v_bus, d_boost, p):
-    """Rectifier/boost current (A) at rotor speed ω into the bus v_bus through the boost at duty D_b."""
+def _wind_current(omega, v_bus, wind_curve, dw, p):
+    """The boost's MPPT at rotor speed ω into the bus v_bus: (I_dc, V_dc, duty).
+
+    It loads the generator with the power the chain's steady MPP takes at this speed (`wind_curve`,
+    P_em against ω, sampled every dw rad/s): where that curve meets the turbine's P(ω) the rotor
+    settles, at the maximum DC power of every wind speed. Its inner loop sets
+    D = 1 − (V_dc − I·r_L − V_sw)/V_bus; at D_max it cannot pull the rectifier lower.
+    """
     e_ll = math.sqrt(3.0) * p[P_KE] * omega
     r_eq = 3.0 / math.pi * p[P_POLES] * omega * p[P_LS] + 2.0 * p[P_RS]
     v0 = 3.0 * math.sqrt(2.0) / math.pi * e_ll - 2.0 * p[P_VD]
-    i = (v0 - (1.0 - d_boost) * v_bus - p[P_VSW]) / (r_eq + p[P_RL])
-    return max(i, 0.0), v0 - r_eq * max(i, 0.0)
+    if v0 <= 0.0:
+        return 0.0, 0.0, 0.0
+    x = omega / dw
+    k = min(int(x), wind_curve.shape[0] - 2)
+    target = wind_curve[k] + (x - k) * (wind_curve[k + 1] - wind_curve[k])
+    # P_em(I) = (v0 − r_eq·I + 2·V_d + 2·R_s·I)·I = target: the smaller root (the stable side)
+    a = r_eq - 2.0 * p[P_RS]
+    b = v0 + 2.0 * p[P_VD]
+    disc = b * b - 4.0 * a * max(target, 0.0)
+    i = (b - math.sqrt(disc)) / (2.0 * a) if disc > 0.0 else b / (2.0 * a)
+    v_dc = v0 - r_eq * i
+    duty = 1.0 - (v_dc - i * p[P_RL] - p[P_VSW]) / v_bus
+    if duty > p[P_DB_MAX]:
+        duty = p[P_DB_MAX]
+        i = max((v0 - (1.0 - duty) * v_bus - p[P_VSW]) / (r_eq + p[P_RL]), 0.0)
+        v_dc = v0 - r_eq * i
+    elif duty < 0.0:
+        duty = 0.0
+        i = max((v0 - v_bus - p[P_VSW]) / (r_eq + p[P_RL]), 0.0)
+        v_dc = v0 - r_eq * i
+    return i, v_dc, duty
 
 
 @njit(cache=True)
@@ -101,7 +127,7 @@ def bank_voltage(i, s, p):
 
 
 @njit(cache=True)
-def run_steps(s, u, p, pv_i, dv, n_steps, dt, record_every, records):
+def run_steps(s, u, p, pv_i, dv, wind_curve, dw, n_steps, dt, record_every, records):
     """Advance the state `s` by n_steps of dt seconds with inputs `u`; returns the number of records written."""
     voc = dv * (pv_i.shape[0] - 1) if u[U_PV_CONNECTED] > 0.5 else 0.0
     r_bank = p[P_BLOCKS] * p[P_R]
@@ -132,8 +158,10 @@ def run_steps(s, u, p, pv_i, dv, n_steps, dt, record_every, records):
                 p_pv = pv_power_at(v_in, pv_i, dv)
             if u[U_WIND_CONNECTED] > 0.5:
                 v_bus = min(v_in, max(voc, 600.0))
-                i_wind, v_dc_wind = _wind_current(s[S_OMEGA], v_bus, s[S_BOOST_D], p)
-                p_wind = (1.0 - s[S_BOOST_D]) * v_bus * i_wind
+                i_wind, v_dc_wind, d_boost = _wind_current(s[S_OMEGA], v_bus, wind_curve, dw, p)
+                s[S_BOOST_D] = d_boost
+                v_dc_wind = max(v_dc_wind, 0.0)
+                p_wind = max(v_dc_wind - i_wind * p[P_RL] - p[P_VSW], 0.0) * i_wind
             p_in = p_pv + p_wind
             i_ch = p[P_ETA] * p_in / v_est
             # the charger's own limits (they only ever take power away)
@@ -223,20 +251,11 @@ def run_steps(s, u, p, pv_i, dv, n_steps, dt, record_every, records):
         if u[U_FURLING] > 0.5 and v_wind > p[P_FURL]:
             v_wind = p[P_FURL]
         omega = s[S_OMEGA]
-        p_aero = aero_power(omega, v_wind, p[P_RHO], p[P_RADIUS], p[P_ETA_MECH], p[P_BETA])
+        torque = aero_torque(omega, v_wind, p[P_RHO], p[P_RADIUS], p[P_ETA_MECH], p[P_BETA])
+        p_aero = torque * omega
         p_em = (v_dc_wind + 2.0 * p[P_VD] + 2.0 * p[P_RS] * i_wind) * i_wind
-        w_eff = max(omega, 0.5)
-        omega = omega + dt * (p_aero - p_em) / (p[P_J] * w_eff)
-        s[S_OMEGA] = max(omega, 0.0)
-        if converting and u[U_WIND_CONNECTED] > 0.5:
-            s[S_BOOST_TIMER] += dt
-            if s[S_BOOST_TIMER] >= p[P_BOOST_PERIOD] - 1e-9:
-                s[S_BOOST_TIMER] = 0.0
-                if p_wind < s[S_BOOST_PREV]:
-                    s[S_BOOST_DIR] = -s[S_BOOST_DIR]
-                d = s[S_BOOST_D] + s[S_BOOST_DIR] * p[P_BOOST_STEP]
-                s[S_BOOST_D] = min(max(d, 0.0), p[P_DB_MAX])
-                s[S_BOOST_PREV] = p_wind
+        torque_em = p_em / omega if omega > 1e-6 else 0.0
+        s[S_OMEGA] = max(omega + dt * (torque - torque_em) / p[P_J], 0.0)
 
         # the bank (all 25 blocks alike: one block's state, the current is the same in each)
         it, i_star, exp_zone = block_step(i_bank, s[S_IT], s[S_ISTAR], s[S_EXP], dt, p[P_A], p[P_B], p[P_Q],

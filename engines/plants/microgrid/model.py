@@ -19,7 +19,7 @@ from labpanel.engines.plants.microgrid import kernel as k
 from labpanel.engines.plants.microgrid.battery import BANK, BLOCK, BankRatings, BankState, LeadAcidBlock
 from labpanel.engines.plants.microgrid.charger import CHARGER, ChargerParams, Stage, Trip
 from labpanel.engines.plants.microgrid.pv import PVArray
-from labpanel.engines.plants.microgrid.wind import WIND, WindChainParams
+from labpanel.engines.plants.microgrid.wind import WIND, WIND_CURVE_STEP, WindChainParams, mppt_power_curve
 
 LOOP_STEP_S = 0.05  # the Simulation Loop's step for the slow states (spec 3)
 SPEED_FACTORS = (1.0, 60.0, 600.0)  # real time, a minute per second, ten minutes per second
@@ -74,7 +74,7 @@ def _parameter_vector(block: LeadAcidBlock, bank: BankRatings, charger: ChargerP
     p[k.P_RHO], p[k.P_RADIUS], p[k.P_ETA_MECH], p[k.P_BETA] = wind.rho, wind.radius, wind.eta_mech, wind.pitch_deg
     p[k.P_J], p[k.P_KE], p[k.P_POLES], p[k.P_RS], p[k.P_LS] = wind.inertia, wind.k_e, wind.pole_pairs, wind.r_s, wind.l_s
     p[k.P_VD], p[k.P_RL], p[k.P_VSW], p[k.P_DB_MAX] = wind.diode_drop, wind.r_l, wind.v_sw, wind.d_max
-    p[k.P_BOOST_PERIOD], p[k.P_BOOST_STEP], p[k.P_FURL] = wind.mppt_period_s, wind.mppt_step, wind.furl_speed
+    p[k.P_FURL] = wind.furl_speed
     return p
 
 
@@ -93,8 +93,7 @@ class MicrogridModel:
         self._u[k.U_STAGE_CONTROL] = 1.0
         self._u[k.U_BATTERY_CONNECTED] = 1.0
         self._s[k.S_MPPT_DIR] = 1.0
-        self._s[k.S_BOOST_DIR] = 1.0
-        self._s[k.S_BOOST_D] = 0.92  # where the boost's MPPT sits near the design wind
+        self._wind_curve = mppt_power_curve(wind)
         self._pv_i = np.zeros(2)
         self._dv = 1.0
         self.array: PVArray | None = None
@@ -218,12 +217,14 @@ class MicrogridModel:
         records = np.zeros((n // every if every else 0, k.N_RECORD))
         if n <= 0:
             return records
-        written = k.run_steps(self._s, self._u, self._p, self._pv_i, self._dv, n, self.step, every, records)
+        written = k.run_steps(self._s, self._u, self._p, self._pv_i, self._dv, self._wind_curve, WIND_CURVE_STEP, n,
+                               self.step, every, records)
         return records[:written]
 
     def advance_steps(self, n_steps: int, record_every: int, records: np.ndarray) -> int:
         """The kernel itself, for callers that keep their own record buffer (the CLI's progress bar)."""
-        return int(k.run_steps(self._s, self._u, self._p, self._pv_i, self._dv, int(n_steps), self.step,
+        return int(k.run_steps(self._s, self._u, self._p, self._pv_i, self._dv, self._wind_curve, WIND_CURVE_STEP,
+                               int(n_steps), self.step,
                                int(record_every), records))
 
     # ---- meters ----------------------------------------------------------------------------------
