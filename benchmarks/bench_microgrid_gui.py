@@ -50,11 +50,11 @@ def main() -> None:
     window.resize(1500, 960)
     window.show()
     app.processEvents()
-    window.pacer.set_speed(600.0)
-    window.pacer.start()
+    window.bench.set_speed(600.0)
+    window.bench.start()
     try:
         fps, worst_ms = _frames(app, window, press=True)
-        window.pacer.pause()
+        window.bench.stop()
         ref_fps, ref_worst_ms = _frames(app, window, press=False)
     finally:
         window.stop_clock()

@@ -25,6 +25,7 @@ from labpanel.widgets.microgrid.wind_panel import WindPanel
 from labpanel.widgets.microgrid.wiring_panel import Fault, WiringPanelView
 
 FRAME_MS = 33  # about 30 frames a second
+CHART_BATCH = 300  # samples (10 s of frames) a hidden charge chart takes at once
 SPEEDS = (("1×", 1.0), ("60×", 60.0), ("600×", 600.0))
 CHECK, OPEN = "✔", "•"
 
@@ -40,6 +41,8 @@ class MicrogridWindow(QMainWindow):
         self.bench = self.binding.bench
         self._paused = False
         self._last_t = None  # the bench time of the last chart sample
+        # Samples wait here while the chart's tab is hidden, so a hidden chart is not redrawn each frame.
+        self._chart_buffer: list[tuple[float, dict]] = []
         self._array_key = None  # what the drawn I-V curve is of
         self._leads_drawn = None
         self._faults_drawn = None
@@ -171,6 +174,7 @@ class MicrogridWindow(QMainWindow):
         self.table.noteRequested.connect(lambda: self._do(b.note_down))
         self.table.clearRequested.connect(lambda: self._do(b.clear_table))
         self.table.exportRequested.connect(self.export_table)
+        self.tabs.currentChanged.connect(lambda _k: self.flush_chart())
         self.procedure_choice.currentIndexChanged.connect(lambda k: self.set_procedure(PROCEDURES[k]))
         self.speed.currentIndexChanged.connect(lambda k: self.bench.set_speed(SPEEDS[k][1]))
         self.run_action.toggled.connect(self._pause_toggled)
@@ -186,6 +190,7 @@ class MicrogridWindow(QMainWindow):
     def _apply_settings(self, values: dict) -> None:
         self._do(self.binding.apply_settings, values)
         self.charge_chart.clear()
+        self._chart_buffer.clear()
         self._last_t = None
 
     def _pause_toggled(self, paused: bool) -> None:
@@ -195,6 +200,16 @@ class MicrogridWindow(QMainWindow):
         elif self.frame_timer.isActive():
             self.bench.start()
         self.run_action.setText("Run" if paused else "Pause")
+
+    def flush_chart(self) -> None:
+        """Hand the waiting samples to the charge chart (when its tab shows, or a batch is full)."""
+        if not self._chart_buffer:
+            return
+        times = [t for t, _sample in self._chart_buffer]
+        names = self._chart_buffer[0][1].keys()
+        self.charge_chart.append(times, {name: [sample[name] for _t, sample in self._chart_buffer]
+                                         for name in names})
+        self._chart_buffer.clear()
 
     def advance(self, seconds: float, samples: int = 1) -> None:
         """Step the bench by ``seconds`` from here (a paused bench, a scene), charting ``samples`` points."""
@@ -224,9 +239,11 @@ class MicrogridWindow(QMainWindow):
         self.show_readings(readings)
         t = readings["t"]
         if self._last_t is None or t > self._last_t:
-            sample = self.binding.chart_sample(readings)
-            self.charge_chart.append([t / 3600.0], {name: [value] for name, value in sample.items()})
+            self._chart_buffer.append((t / 3600.0, self.binding.chart_sample(readings)))
             self._last_t = t
+        if self._chart_buffer and (self.tabs.currentWidget() is self.charge_chart or
+                                   len(self._chart_buffer) >= CHART_BATCH):
+            self.flush_chart()
         self.clock.setText(f"t = {clock_text(t)}")
         self._mark_steps(readings)
         self.frameDrawn.emit()

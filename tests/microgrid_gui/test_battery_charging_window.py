@@ -87,6 +87,7 @@ def test_rig_1_steps_1_to_4(qtbot, make_window):
     assert window.steps_done() == [True, True, True, True]
     window.advance(1800.0, samples=10)
     assert window.battery.soc.value() > bank_before
+    window.tabs.setCurrentWidget(window.charge_chart)  # the student looks at the charge over time
     t, soc = window.charge_chart.data("State of charge")
     assert t[-1] > 0.5 and soc[-1] > soc[0]  # hours on the chart's time axis
 

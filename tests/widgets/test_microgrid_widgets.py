@@ -138,11 +138,12 @@ def test_pv_curves_mark_the_maximum_and_the_operating_point(qtbot):
     i = np.clip(2.4 * (1 - np.exp((v - 432) / 20)), 0, None)
     curves.set_curve(v, i, (360.0, 2.22))
     curves.set_operating_point(400.0, 1.5)
-    assert curves.pv.operating_marker.data["y"][0] == pytest.approx(600.0)
-    assert curves.pv.mpp_marker.data["y"][0] == pytest.approx(360 * 2.22)
+    assert curves.pv.marked(curves.pv.operating_marker) == pytest.approx((400.0, 600.0))
+    assert curves.pv.marked(curves.pv.mpp_marker) == pytest.approx((360.0, 360 * 2.22))
+    assert curves.iv.marked(curves.iv.operating_marker) == pytest.approx((400.0, 1.5))
     assert curves.iv.config()["x_range"] == (0.0, 500.0)
     curves.set_operating_point(None, None)
-    assert curves.operating_point() is None and len(curves.iv.operating_marker.data) == 0
+    assert curves.operating_point() is None and curves.iv.marked(curves.iv.operating_marker) is None
 
 
 @pytest.mark.parametrize("value, ceiling", [(432 * 1.05, 500.0), (2.4 * 1.1, 5.0), (1.9, 2.0), (0.0, 1.0),

@@ -46,8 +46,23 @@ class _CurveGraph(XYGraph):
             item.setZValue(10 + z)
             self.plot_item.addItem(item, ignoreBounds=True)
 
-    def mark(self, marker: pg.ScatterPlotItem, x: float | None, y: float | None) -> None:
-        marker.setData([] if x is None else [x], [] if y is None else [y])
+        for marker in (self.mpp_marker, self.operating_marker):
+            marker.setData([0.0], [0.0])  # one point at the item's origin; moving the item moves the point
+            marker.setVisible(False)
+
+    @staticmethod
+    def mark(marker: pg.ScatterPlotItem, x: float | None, y: float | None) -> None:
+        """Put the marker's point at (x, y) in data units, or hide it. Moving the item, not re-setting
+        its data, is what keeps a held duty key cheap: no new point, no new bounding box."""
+        if x is None or y is None:
+            marker.setVisible(False)
+            return
+        marker.setPos(float(x), float(y))
+        marker.setVisible(True)
+
+    @staticmethod
+    def marked(marker: pg.ScatterPlotItem) -> tuple[float, float] | None:
+        return (marker.pos().x(), marker.pos().y()) if marker.isVisible() else None
 
 
 class PVCurves(QWidget):
@@ -97,6 +112,8 @@ class PVCurves(QWidget):
             self.iv.mark(self.iv.operating_marker, None, None)
             self.pv.mark(self.pv.operating_marker, None, None)
             self.pv.operating_text.setText("")
+            return
+        if self._operating == (float(voltage), float(current)):
             return
         self._operating = (float(voltage), float(current))
         self.iv.mark(self.iv.operating_marker, voltage, current)

@@ -43,6 +43,7 @@ class WindPanel(QGroupBox):
         self.cp_marker = pg.ScatterPlotItem(size=13, symbol="o", brush=pg.mkBrush("#00ff00"),
                                             pen=pg.mkPen("#ffffff", width=1.5))
         self.cp_marker.setZValue(10)
+        self.cp_marker.setData([0.0], [0.0])  # moved with setPos, as the PV curves' markers
         self.cp_graph.plot_item.addItem(self.cp_marker, ignoreBounds=True)
         self.knob.valueChanged.connect(self.windSpeedChanged)
         grid = QGridLayout(self)
@@ -66,4 +67,4 @@ class WindPanel(QGroupBox):
         self.v_dc.setValue(round(v_dc, 1))
         self.i_dc.setValue(round(i_dc, 2))
         self.p_dc.setValue(round(p_dc_W))
-        self.cp_marker.setData([tip_speed_ratio], [cp])
+        self.cp_marker.setPos(tip_speed_ratio, cp)

@@ -83,6 +83,7 @@ class _PostItem(QGraphicsEllipseItem):
         self.setBrush(QBrush(colour))
         self.setPen(QPen(QColor("#606060"), 2))
         self.setZValue(2)
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)  # a redraw blits, not re-renders
         self.setToolTip(f"{post.caption} ({post.name})")
         self.setAcceptHoverEvents(True)
         hole = QGraphicsEllipseItem(-3, -3, 6, 6, self)
@@ -103,6 +104,7 @@ class _LeadItem(QGraphicsPathItem):
         self.colour = colour
         self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemIsSelectable, True)
         self.setZValue(3)
+        self.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
         self.setToolTip(f"Lead {key[0]} - {key[1]} (click, then Delete to remove it)")
         self._restyle()
 
@@ -150,6 +152,7 @@ class WiringPanelView(QGraphicsView):
             frame = QGraphicsRectItem(block.x, block.y, block.width, block.height)
             frame.setBrush(QBrush(BLOCK_FILL))
             frame.setPen(QPen(QColor("#707070"), 1.5))
+            frame.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
             title = QGraphicsSimpleTextItem(block.caption, frame)
             font = QFont()
             font.setBold(True)
