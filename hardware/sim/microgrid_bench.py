@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from labpanel.engines.plants.microgrid.charger import CHARGER, Stage, Trip
+from labpanel.engines.plants.microgrid.observations import ChargingObservation
 from labpanel.engines.plants.microgrid.model import (DC_LOAD_STEP_W, LOOP_STEP_S, SPEED_FACTORS, MicrogridModel,
                                                      MicrogridReadings)
 from labpanel.engines.plants.microgrid.pv import (PanelConditions, PanelInString, PVArray, cell_temperature)
@@ -511,6 +512,15 @@ class MicrogridBench:
                                  dc_rail_voltage=self.charger.dc_rail_voltage(), ammeter=self.charger.ammeter(),
                                  bank_voltage=r.bank_voltage, bank_current=r.bank_current, soc=r.soc,
                                  wind_speed=self._model.wind_speed, speed_factor=self._speed)
+
+    def observation(self) -> ChargingObservation:
+        """One row of the battery-charging table (G26) from the meters now: the PWM display, the DC rail
+        voltmeter, the PV current, the bank's voltmeter and the ammeter in the battery lead."""
+        with self._lock:
+            r = self._model.readings()
+            return ChargingObservation.from_meters(self.charger.duty_percent, self.charger.dc_rail_voltage(),
+                                                   r.pv_current, r.bank_voltage, self.charger.ammeter(),
+                                                   pv_power=r.pv_power)
 
     def wiring_report(self) -> WiringReport:
         with self._lock:

@@ -19,6 +19,8 @@ import threading
 from dataclasses import dataclass, field
 
 PANEL_COUNT = 5
+PANEL_VOLTS = 90.0  # "The voltage rating of each solar panel is 90 volts"
+BANK_VOLTS = 300.0  # the bank's rating, which rig 2's step 2 compares the string with
 
 
 @dataclass(frozen=True)
@@ -240,6 +242,14 @@ class WiringPanel:
         if not strings and not wind_polarity and not any(f.severity == "error" for f in findings):
             findings.append(Finding("note", "nothing is patched to the charger's input yet: patch the panels in "
                                             "series to OUT+ and OUT−, then OUT+ to CHG IN+ and OUT− to CHG IN−"))
+        series = max((len(s.panels) for s in strings), default=0)
+        if series and input_polarity > 0:
+            nominal = series * PANEL_VOLTS
+            if not 1.1 * BANK_VOLTS <= nominal <= 1.2 * BANK_VOLTS:
+                findings.append(Finding("note", f"{series} panels in series make {nominal:.0f} V: the manual asks "
+                                                f"for 10-20 % more than the bank's {BANK_VOLTS:.0f} V "
+                                                f"({1.1 * BANK_VOLTS:.0f}-{1.2 * BANK_VOLTS:.0f} V), that is 4 "
+                                                "panels; the buck-boost charger still charges from this string"))
         unused = [k for k in range(1, self.panel_count + 1) if not any(k in s.panels for s in strings)
                   and (self._touched(f"P{k}+") or self._touched(f"P{k}-"))]
         for k in unused:
