@@ -193,6 +193,9 @@ class ChargerFront:
 class BankMeter:
     """The battery bank's meter: terminal voltage, current (+ into the bank) and state of charge."""
 
+    rating = "300 V, 42 Ah (25 × 12 V, 42 Ah in series)"  # the nameplate of procedure step 1
+    nominal_voltage = 300.0
+
     def __init__(self, bench: "MicrogridBench") -> None:
         self._bench = bench
 
@@ -405,7 +408,7 @@ class MicrogridBench:
 
     # ---- wiring and switch states into the model -------------------------------------------------
     def _array_from(self, report: WiringReport) -> PVArray | None:
-        if not report.strings:
+        if not report.strings or not report.at_charger:
             return None
         strings = tuple(tuple(PanelInString(self.instructor.conditions_for(k), rev)
                               for k, rev in zip(s.panels, s.reversed)) for s in report.strings)
@@ -428,7 +431,7 @@ class MicrogridBench:
                     self._model.set_array(array, connected=array is not None)
             model = self._model
             front = self.charger
-            model.wind_connected = report.wind_polarity > 0
+            model.wind_connected = report.at_charger and report.wind_polarity > 0
             if front._on:
                 if report.input_polarity < 0:
                     model.set_trip(Trip.REVERSE_INPUT)

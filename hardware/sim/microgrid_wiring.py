@@ -77,6 +77,8 @@ class WiringReport:
     output_path: str = "open"
     ammeter_sign: int = 0
     findings: tuple[Finding, ...] = field(default_factory=tuple)
+    at_charger: bool = False  # the strings reach the charger's input (else: read at the OUT posts)
+    array_polarity: int = 0  # the strings' polarity where they were read (+1, −1, 0)
 
     @property
     def errors(self) -> tuple[Finding, ...]:
@@ -89,7 +91,8 @@ class WiringReport:
 
     @property
     def input_connected(self) -> bool:
-        return bool(self.strings) or self.wind_polarity != 0
+        """Panels or the wind chain reach the charger's input."""
+        return self.at_charger and (bool(self.strings) or self.wind_polarity != 0)
 
 
 class WiringPanel:
@@ -180,13 +183,63 @@ class WiringPanel:
                 continue
             at_node.setdefault(plus, []).append((name, 1))
             at_node.setdefault(minus, []).append((name, -1))
-        n_in_plus, n_in_minus = node["CHG IN+"], node["CHG IN-"]
+        strings, wind_polarity, polarity_votes = self._strings_between("CHG IN", node, at_node, findings)
+        at_charger = bool(polarity_votes)
+        if not at_charger and node["OUT+"] != node["OUT-"]:
+            # nothing at the charger yet: read the array at the wiring panel's output posts (procedure step 2)
+            strings, wind_polarity, polarity_votes = self._strings_between("OUT", node, at_node, findings)
+        if polarity_votes and len(set(polarity_votes)) > 1:
+            findings.append(Finding("error", "strings (or the wind chain) are patched against each other across the "
+                                             "charger input: the reversed one's bypass diodes short the others",
+                                    ("CHG IN+", "CHG IN-")))
+            input_polarity = 0
+            strings, wind_polarity = [], 0
+        else:
+            input_polarity = polarity_votes[0] if polarity_votes else 0
+        array_polarity = input_polarity
+        if not at_charger:
+            input_polarity = 0
+        if input_polarity < 0:
+            findings.append(Finding("error", "the array reaches the charger with + and − swapped: its reverse-input "
+                                             "protection trips; swap the leads at CHG IN+ and CHG IN-",
+                                    ("CHG IN+", "CHG IN-")))
+        lengths = sorted({len(s.panels) for s in strings})
+        if len(lengths) > 1:
+            findings.append(Finding("warning", "strings of different lengths are in parallel "
+                                               f"({' and '.join(map(str, lengths))} panels): the shorter one takes "
+                                               "current back and the array gives less than their sum"))
+        if not at_charger and not any(f.severity == "error" for f in findings):
+            findings.append(Finding("note", "nothing is patched to the charger's input yet: patch the panels in "
+                                            "series to OUT+ and OUT−, then OUT+ to CHG IN+ and OUT− to CHG IN−"))
+        series = max((len(s.panels) for s in strings), default=0)
+        if series and array_polarity > 0:
+            nominal = series * PANEL_VOLTS
+            if not 1.1 * BANK_VOLTS <= nominal <= 1.2 * BANK_VOLTS:
+                findings.append(Finding("note", f"{series} panels in series make {nominal:.0f} V: the manual asks "
+                                                f"for 10-20 % more than the bank's {BANK_VOLTS:.0f} V "
+                                                f"({1.1 * BANK_VOLTS:.0f}-{1.2 * BANK_VOLTS:.0f} V), that is 4 "
+                                                "panels; the buck-boost charger still charges from this string"))
+        unused = [k for k in range(1, self.panel_count + 1) if not any(k in s.panels for s in strings)
+                  and (self._touched(f"P{k}+") or self._touched(f"P{k}-"))]
+        for k in unused:
+            if not any(f"P{k}+" in f.terminals for f in findings):
+                findings.append(Finding("warning", f"panel {k} is patched but its string does not reach both charger "
+                                                   "inputs: it is an open string and gives no power",
+                                        (f"P{k}+", f"P{k}-")))
+        path, amm = self._output_path(node, findings)
+        return WiringReport(tuple(strings), wind_polarity, input_polarity, path, amm, tuple(findings), at_charger,
+                            array_polarity)
+
+    def _strings_between(self, prefix, node, at_node, findings):
+        """The strings (and the wind chain) patched from terminal `prefix`+ to `prefix`-: (strings, wind, votes)."""
+        n_in_plus, n_in_minus = node[f"{prefix}+"], node[f"{prefix}-"]
         strings: list[StringPatch] = []
         wind_polarity = 0
         polarity_votes: list[int] = []
         if n_in_plus == n_in_minus:
-            findings.append(Finding("error", "the charger's input + and − are joined: the input is short-circuited",
-                                    ("CHG IN+", "CHG IN-")))
+            if prefix == "CHG IN":
+                findings.append(Finding("error", "the charger's input + and − are joined: the input is short-circuited",
+                                        ("CHG IN+", "CHG IN-")))
         else:
             used: set[str] = set()
             for start_node, sign in ((n_in_plus, 1), (n_in_minus, -1)):
@@ -222,43 +275,7 @@ class WiringPanel:
                                                     (f"P{k}+", f"P{k}-")))
                     strings.append(StringPatch(numbers, rev))
                     polarity_votes.append(string_sign)
-        if polarity_votes and len(set(polarity_votes)) > 1:
-            findings.append(Finding("error", "strings (or the wind chain) are patched against each other across the "
-                                             "charger input: the reversed one's bypass diodes short the others",
-                                    ("CHG IN+", "CHG IN-")))
-            input_polarity = 0
-            strings, wind_polarity = [], 0
-        else:
-            input_polarity = polarity_votes[0] if polarity_votes else 0
-        if input_polarity < 0:
-            findings.append(Finding("error", "the array reaches the charger with + and − swapped: its reverse-input "
-                                             "protection trips; swap the leads at CHG IN+ and CHG IN-",
-                                    ("CHG IN+", "CHG IN-")))
-        lengths = sorted({len(s.panels) for s in strings})
-        if len(lengths) > 1:
-            findings.append(Finding("warning", "strings of different lengths are in parallel "
-                                               f"({' and '.join(map(str, lengths))} panels): the shorter one takes "
-                                               "current back and the array gives less than their sum"))
-        if not strings and not wind_polarity and not any(f.severity == "error" for f in findings):
-            findings.append(Finding("note", "nothing is patched to the charger's input yet: patch the panels in "
-                                            "series to OUT+ and OUT−, then OUT+ to CHG IN+ and OUT− to CHG IN−"))
-        series = max((len(s.panels) for s in strings), default=0)
-        if series and input_polarity > 0:
-            nominal = series * PANEL_VOLTS
-            if not 1.1 * BANK_VOLTS <= nominal <= 1.2 * BANK_VOLTS:
-                findings.append(Finding("note", f"{series} panels in series make {nominal:.0f} V: the manual asks "
-                                                f"for 10-20 % more than the bank's {BANK_VOLTS:.0f} V "
-                                                f"({1.1 * BANK_VOLTS:.0f}-{1.2 * BANK_VOLTS:.0f} V), that is 4 "
-                                                "panels; the buck-boost charger still charges from this string"))
-        unused = [k for k in range(1, self.panel_count + 1) if not any(k in s.panels for s in strings)
-                  and (self._touched(f"P{k}+") or self._touched(f"P{k}-"))]
-        for k in unused:
-            if not any(f"P{k}+" in f.terminals for f in findings):
-                findings.append(Finding("warning", f"panel {k} is patched but its string does not reach both charger "
-                                                   "inputs: it is an open string and gives no power",
-                                        (f"P{k}+", f"P{k}-")))
-        path, amm = self._output_path(node, findings)
-        return WiringReport(tuple(strings), wind_polarity, input_polarity, path, amm, tuple(findings))
+            return strings, wind_polarity, polarity_votes
 
     def _touched(self, terminal: str) -> bool:
         return any(terminal in lead for lead in self.leads())
