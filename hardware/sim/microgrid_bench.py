@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from labpanel.engines.plants.microgrid.charger import CHARGER, Stage, Trip
+from labpanel.engines.plants.microgrid.observations import ChargingObservation
 from labpanel.engines.plants.microgrid.model import (DC_LOAD_STEP_W, LOOP_STEP_S, SPEED_FACTORS, MicrogridModel,
                                                      MicrogridReadings)
 from labpanel.engines.plants.microgrid.pv import (PanelConditions, PanelInString, PVArray, cell_temperature)
@@ -191,6 +192,9 @@ class ChargerFront:
 
 class BankMeter:
     """The battery bank's meter: terminal voltage, current (+ into the bank) and state of charge."""
+
+    rating = "300 V, 42 Ah (25 × 12 V, 42 Ah in series)"  # the nameplate of procedure step 1
+    nominal_voltage = 300.0
 
     def __init__(self, bench: "MicrogridBench") -> None:
         self._bench = bench
@@ -404,7 +408,7 @@ class MicrogridBench:
 
     # ---- wiring and switch states into the model -------------------------------------------------
     def _array_from(self, report: WiringReport) -> PVArray | None:
-        if not report.strings:
+        if not report.strings or not report.at_charger:
             return None
         strings = tuple(tuple(PanelInString(self.instructor.conditions_for(k), rev)
                               for k, rev in zip(s.panels, s.reversed)) for s in report.strings)
@@ -427,7 +431,7 @@ class MicrogridBench:
                     self._model.set_array(array, connected=array is not None)
             model = self._model
             front = self.charger
-            model.wind_connected = report.wind_polarity > 0
+            model.wind_connected = report.at_charger and report.wind_polarity > 0
             if front._on:
                 if report.input_polarity < 0:
                     model.set_trip(Trip.REVERSE_INPUT)
@@ -511,6 +515,15 @@ class MicrogridBench:
                                  dc_rail_voltage=self.charger.dc_rail_voltage(), ammeter=self.charger.ammeter(),
                                  bank_voltage=r.bank_voltage, bank_current=r.bank_current, soc=r.soc,
                                  wind_speed=self._model.wind_speed, speed_factor=self._speed)
+
+    def observation(self) -> ChargingObservation:
+        """One row of the battery-charging table (G26) from the meters now: the PWM display, the DC rail
+        voltmeter, the PV current, the bank's voltmeter and the ammeter in the battery lead."""
+        with self._lock:
+            r = self._model.readings()
+            return ChargingObservation.from_meters(self.charger.duty_percent, self.charger.dc_rail_voltage(),
+                                                   r.pv_current, r.bank_voltage, self.charger.ammeter(),
+                                                   pv_power=r.pv_power)
 
     def wiring_report(self) -> WiringReport:
         with self._lock:
