@@ -11,13 +11,14 @@ import math
 
 import numpy as np
 
+from labpanel.engines.datafiles import DataFileError
 from labpanel.engines.plants.microgrid import WIND, power_coefficient
+from labpanel.engines.plants.microgrid.observations import ChargingObservationTable
 from labpanel.hardware.errors import ConfigurationError
 from labpanel.hardware.sim.microgrid_bench import MicrogridBench
 from labpanel.widgets.microgrid.wiring_panel import board_layout
 
 PANEL_RATED_V = 90.0  # each panel's voltage rating on the wiring panel (manual, S-bc step 2)
-BANK_RATED_V = 300.0  # 25 x 12 V
 CURVE_POINTS = 200
 SEVERITY_MARK = {"error": "✖", "warning": "⚠", "note": "ℹ"}
 
@@ -27,7 +28,7 @@ class BenchBinding:
         self.bench = bench if bench is not None else MicrogridBench()
         self.rating_checked = False  # procedure step 1: the student read the bank's rating plate
         self.rail_checked = False  # the DC rail was read with the charger on (before or after the MCB)
-        self._table = None  # the observation table model, made on the first note
+        self.table = ChargingObservationTable()
 
     # -- time ---------------------------------------------------------------------------------------
     def step(self, seconds: float) -> None:
@@ -125,14 +126,18 @@ class BenchBinding:
             self.rail_checked = True
         series = report.panels_in_series
         strings = report.strings
+        forward = report.array_polarity > 0
         if strings:
             backwards = sum(sum(s.reversed) for s in strings)
             shape = (f"{series} panel{'s' if series != 1 else ''} in series" if len(strings) == 1 else
                      f"{len(strings)} strings in parallel ({' + '.join(str(len(s.panels)) for s in strings)} panels)")
             if backwards:
                 shape += f", {backwards} of them the wrong way round"
-            patched = (f"Patched: {shape}, rated {PANEL_RATED_V * series:.0f} V "
-                       f"(open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)")
+            patched = f"Patched: {shape}, rated {PANEL_RATED_V * series:.0f} V"
+            if array is not None:
+                patched += f", on the charger input (open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)"
+            else:
+                patched += ", at the panel's OUT posts: patch OUT+ and OUT- to the charger's input next"
         elif report.wind_polarity:
             patched = "Patched: the wind chain's boost output on the charger input"
         else:
@@ -148,10 +153,11 @@ class BenchBinding:
             "faults": faults,
             "patched_text": patched,
             "array_key": array,
-            "panels_in_series": series if report.input_polarity > 0 else 0,
-            "patched_rated_V": PANEL_RATED_V * series if report.input_polarity > 0 else 0.0,
-            "bank_rated_V": BANK_RATED_V,
-            "output_patched": report.output_path == "ammeter" and report.input_polarity > 0,
+            "panels_in_series": series if forward else 0,
+            "patched_rated_V": PANEL_RATED_V * series if forward else 0.0,
+            "bank_rated_V": self.bench.bank_meter.nominal_voltage,
+            "at_charger": report.at_charger and report.input_polarity > 0,
+            "output_patched": report.output_path == "ammeter",
             # Mistakes that stop the procedure (errors and warnings; a note, such as an ammeter patched
             # the wrong way round, lets the charge go on).
             "blocking": [f.message for f in report.findings if f.severity in ("error", "warning")],
@@ -177,6 +183,7 @@ class BenchBinding:
             "dc_loads": self.bench.dc_loads.switches(),
             "t": m.t,
             "rating_checked": self.rating_checked,
+            "table_rows": len(self.table),
             "rail_checked": self.rail_checked,
             "wind": {"speed": speed, "rotor_rpm": m.rotor_rpm, "tip_speed_ratio": tsr, "Cp": cp,
                      "P_aero_W": m.aero_power, "V_dc": m.wind_dc_voltage, "I_dc": m.wind_dc_current,
@@ -186,16 +193,28 @@ class BenchBinding:
 
     # -- the observation table (spec G26) -----------------------------------------------------------
     def note_down(self) -> str:
-        return "The observation table is not available yet."
+        try:
+            number = self.table.note_down(self.bench.observation())
+        except ValueError as exc:
+            return _sentence(str(exc))
+        return f"Row {number + 1} noted down."
 
     def clear_table(self) -> str:
-        return ""
+        self.table.clear()
+        return "The observation table is empty."
 
     def export_table(self, path: str) -> str:
-        return "The observation table is not available yet."
+        if not len(self.table):
+            return "The table is empty: press Note down at each duty ratio first, then export."
+        try:
+            self.table.export_csv(path)
+        except (OSError, DataFileError) as exc:
+            return f"Could not write {path}: {getattr(exc, 'strerror', None) or exc}. Choose another folder."
+        return f"Wrote {len(self.table)} rows to {path}."
 
     def table_rows(self) -> tuple[list[str], list[list[str]]]:
-        return [], []
+        columns = range(len(self.table.headers))
+        return list(self.table.headers), [[self.table.cell(r, c) for c in columns] for r in range(len(self.table))]
 
     @staticmethod
     def chart_sample(readings: dict) -> dict[str, float]:

@@ -40,7 +40,8 @@ def rating_checked(r: dict) -> bool:
 
 
 def array_to_charger(r: dict) -> bool:
-    return r["panels_in_series"] > 0 and r["output_patched"] and not r["blocking"]
+    """The array on the charger's input the right way round, the charger's output through the ammeter."""
+    return r["panels_in_series"] > 0 and r["at_charger"] and r["output_patched"] and not r["blocking"]
 
 
 def series_for_bank(r: dict) -> bool:

@@ -77,7 +77,9 @@ class MicrogridWindow(QMainWindow):
         self.wind.set_cp_curve(*cp_curve())
         self.instructor = InstructorSettings()
         self.instructor.show_values(**self.binding.settings())
-        self.table = ObservationTable()
+        self.battery.set_rating(self.bench.bank_meter.rating)
+        self.table = ObservationTable(self.binding.table.title)
+        self.table.show_rows(*self.binding.table_rows())
         self.procedure_choice = QComboBox()
         self.procedure_choice.setObjectName("Procedure")
         for procedure in PROCEDURES:
@@ -218,8 +220,7 @@ class MicrogridWindow(QMainWindow):
             self.draw_frame()
 
     def export_table(self, path: str) -> None:
-        message = self.binding.export_table(path)
-        self.statusBar().showMessage(message, 10000)
+        self.statusBar().showMessage(self.binding.export_table(path), 10000)
 
     # -- clock and frames -----------------------------------------------------------------------------
     def start_clock(self) -> None:
@@ -274,6 +275,8 @@ class MicrogridWindow(QMainWindow):
         c.mcb.show_state(r["mcb"])
         c.show_readings(r["duty"], r["dc_rail_V"], r["ammeter_A"])
         self.battery.show_readings(r["bank_V"], r["bank_I"], r["soc"], r["stage"], r["disconnected"])
+        if self.table.row_count() != r["table_rows"]:
+            self.table.show_rows(*self.binding.table_rows())
         self.dc_bus.show_readings(r["dc_loads"], r["load_W"], r["bank_V"], r["disconnected"])
         w = r["wind"]
         self.wind.show_readings(w["rotor_rpm"], w["tip_speed_ratio"], w["Cp"], w["P_aero_W"], w["V_dc"],

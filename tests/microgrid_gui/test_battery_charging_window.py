@@ -107,14 +107,17 @@ def test_rig_2_steps_1_to_5_with_the_keyboard_for_the_string(qtbot, make_window)
         qtbot.keyClick(board, Qt.Key.Key_Right)
         assert board.focused_post() == b
         qtbot.keyClick(board, Qt.Key.Key_Return)
-    patch(qtbot, window, [("P1+", "OUT+"), ("P3-", "OUT-")] + TO_CHARGER + TO_BANK)
-    assert "3 panels in series" in window.patched.text()
+    patch(qtbot, window, [("P1+", "OUT+"), ("P3-", "OUT-")])
+    assert "3 panels in series" in window.patched.text() and "270 V" in window.patched.text()
     assert window.steps_done()[:2] == [True, False]
-    # ... a fourth: 360 V, 20 % above 300 V.
+    # ... a fourth: 360 V, 20 % above 300 V, read at the wiring panel's OUT posts.
     window.wiring.leadRemoveRequested.emit("P3-", "OUT-")
     patch(qtbot, window, [("P3-", "P4+"), ("P4-", "OUT-")])
-    assert "4 panels in series" in window.patched.text()
-    assert window.steps_done() == [True, True, True, False, False]  # step 3's leads were already in
+    assert "4 panels in series" in window.patched.text() and "360 V" in window.patched.text()
+    assert window.steps_done() == [True, True, False, False, False]
+    # Step 3: the panel's output to the charger, the charger through the ammeter to the bank.
+    patch(qtbot, window, TO_CHARGER + TO_BANK)
+    assert window.steps_done() == [True, True, True, False, False]
     switch_on_and_reset(qtbot, window)
     assert window.steps_done() == [True, True, True, True, False]
     raise_duty_to_mpp(qtbot, window)
@@ -195,3 +198,58 @@ def test_instructor_settings_change_the_sky_and_the_bank(qtbot, make_window):
     v, i = window.curves.mpp()
     assert v * i == pytest.approx(553.0, abs=3.0)  # spec 6.8, 4 in series
     assert window.battery.soc.value() == pytest.approx(80.0, abs=0.1)
+
+
+def test_observation_table_notes_rows_and_exports_them(qtbot, make_window, tmp_path, monkeypatch):
+    from PySide6.QtWidgets import QFileDialog
+
+    from labpanel.engines.plants.microgrid.observations import HEADERS, ChargingObservationTable
+
+    window = make_window()
+    assert "not in the manual" in window.table.title().lower()
+    export = tmp_path / "charging.csv"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(export), "CSV (*.csv)")))
+    click(qtbot, window.table.export_button)  # nothing noted yet: nothing written, and said so
+    assert not export.exists()
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER + TO_BANK)
+    switch_on_and_reset(qtbot, window)
+    click(qtbot, window.charger.pwm.button())
+    for presses in (40, 6):  # 40 %: the array still at Voc (no charge); 46 %: near the MPP
+        for _ in range(presses):
+            click(qtbot, window.charger.duty_up)
+        window.advance(WATCH_S)
+        click(qtbot, window.table.note_button)
+    assert window.table.row_count() == 2
+    assert window.table.cell(0, "Duty ratio (%)") == "40" and window.table.cell(1, "Duty ratio (%)") == "46"
+    assert float(window.table.cell(0, "Charging current (A)")) == 0.0
+    assert float(window.table.cell(1, "DC rail voltage (V)")) == pytest.approx(window.charger.dc_rail.value(), abs=0.1)
+    assert float(window.table.cell(1, "Charging current (A)")) > 0
+    click(qtbot, window.table.export_button)
+    assert "Wrote 2 rows" in window.statusBar().currentMessage()
+    again = ChargingObservationTable.read_csv(export)
+    assert len(again) == 2 and again.cell(1, 0) == "46"
+    assert export.read_text().splitlines()[1] == ",".join(HEADERS)
+    # A folder that is not there: one sentence, no file.
+    missing = tmp_path / "nowhere" / "t.csv"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", staticmethod(lambda *a, **k: (str(missing), "")))
+    click(qtbot, window.table.export_button)
+    assert "Could not write" in window.statusBar().currentMessage() and not missing.exists()
+    click(qtbot, window.table.clear_button)
+    assert window.table.row_count() == 0
+
+
+def test_the_launcher_opens_the_microgrid_bench(qtbot):
+    from labpanel.app.launcher import Launcher
+
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    item = launcher.experiment_items()["Hybrid microgrid setup"]
+    assert not item.isDisabled() and "Battery charging" in item.text(1)
+    launcher._activated(item, 0)
+    window = launcher.microgrid_window
+    try:
+        assert window.isVisible() and window.procedure_choice.currentText().startswith("Battery charging")
+        assert window.bench.running  # the bench's clock runs while the window is open
+    finally:
+        window.close()
+    assert not window.bench.running

@@ -185,9 +185,14 @@ class BatteryFront(QGroupBox):
         layout.addWidget(self.rating_button, 3, 0)
         layout.addWidget(self.rating, 3, 1, 1, 2)
 
+    _rating_text = ""
+
+    def set_rating(self, nameplate: str) -> None:
+        """What the rating plate says (the bench's nameplate), shown when the student reads it."""
+        self._rating_text = nameplate
+
     def _show_rating(self) -> None:
-        self.rating.setText("25 × 12 V / 42 Ah lead-acid blocks in series: <b>300 V, 42 Ah</b> "
-                            "(charge to 360 V = 14.4 V per block; float 341 V)")
+        self.rating.setText(f"Rating plate: <b>{self._rating_text}</b>")
         self.ratingShown.emit()
 
     def show_readings(self, voltage_V: float, current_A: float, soc: float, stage: str = "",  # noqa: N803
