@@ -79,13 +79,12 @@ def wind(window) -> None:
 def table(window) -> None:
     _patch(window, SERIES_4)
     _switch_on(window)
-    for _ in range(5):
-        for _ in range(9):
+    # From 40 % (the array still near its open-circuit voltage) in steps of 2 % past the maximum.
+    for presses in (40, 2, 2, 2, 2, 2, 4):
+        for _ in range(presses):
             window.charger.duty_up.click()
         window.advance(SETTLE_S)
         window.table.note_button.click()
-    _raise_duty_to_mpp(window)
-    window.table.note_button.click()
     window.tabs.setCurrentWidget(window.table)
 
 

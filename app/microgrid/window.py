@@ -102,7 +102,6 @@ class MicrogridWindow(QMainWindow):
         fronts_layout.setContentsMargins(0, 0, 0, 0)
         fronts_layout.addWidget(self.charger)
         fronts_layout.addWidget(self.battery)
-        fronts_layout.addWidget(self.dc_bus)
         fronts_layout.addStretch(1)
 
         top = QSplitter(Qt.Orientation.Horizontal)
@@ -116,14 +115,16 @@ class MicrogridWindow(QMainWindow):
         self.tabs.addTab(self.curves, "PV curves")
         self.tabs.addTab(self.charge_chart, "Charge over time")
         self.tabs.addTab(self.wind, "Wind chain")
+        self.tabs.addTab(self.dc_bus, "DC bus")
         self.tabs.addTab(self.table, "Observation table")
         self.tabs.addTab(self.instructor, "Instructor")
 
         centre = QSplitter(Qt.Orientation.Vertical)
         centre.addWidget(top)
         centre.addWidget(self.tabs)
-        centre.setStretchFactor(0, 3)
-        centre.setStretchFactor(1, 2)
+        centre.setStretchFactor(0, 1)
+        centre.setStretchFactor(1, 1)
+        centre.setSizes([440, 460])
 
         side = QWidget()
         side_layout = QVBoxLayout(side)

@@ -215,7 +215,10 @@ class DCBusPanel(QGroupBox):
         self.setObjectName("DC bus")
         apply_panel_style(self)
         self.switches = []
-        layout = QHBoxLayout(self)
+        outer = QVBoxLayout(self)
+        layout = QHBoxLayout()
+        outer.addLayout(layout)
+        outer.addStretch(1)
         for k in range(switches):
             toggle = ToggleButton(f"DC load {k + 1}", tooltip="A 100 W resistive load (at 300 V) on the DC bus")
             toggle.valueChanged.connect(lambda on, k=k: self.loadToggled.emit(k, on))

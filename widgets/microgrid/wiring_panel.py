@@ -424,10 +424,10 @@ def board_layout(terminals) -> tuple[list[Block], list[Post]]:
     lower = [(caption, [(n, c) for n, c in members if n in names])
              for _group, caption, members in LOWER_ROW]
     lower = [(caption, members) for caption, members in lower if members]
-    widths = [max(120.0, 60.0 * len(members)) for _caption, members in lower]
+    widths = [max(150.0, 60.0 * len(members)) for _caption, members in lower]
     x = max(0.0, (top_width - sum(widths) - 18.0 * (len(widths) - 1)) / 2)
     for (caption, members), width in zip(lower, widths):
-        block(caption, members, width, 200.0)
+        block(caption, members, width, 230.0)
     placed |= {n for _c, members in lower for n, _ in members}
     others = [n for n in names if n not in placed]
     if others:  # terminals this layout does not know: shown on a row of their own, never hidden
