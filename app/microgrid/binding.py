@@ -131,9 +131,10 @@ class BenchBinding:
             backwards = sum(sum(s.reversed) for s in strings)
             shape = (f"{series} panel{'s' if series != 1 else ''} in series" if len(strings) == 1 else
                      f"{len(strings)} strings in parallel ({' + '.join(str(len(s.panels)) for s in strings)} panels)")
+            rated = PANEL_RATED_V * (series - 2 * backwards) if len(strings) == 1 else PANEL_RATED_V * series
             if backwards:
-                shape += f", {backwards} of them the wrong way round"
-            patched = f"Patched: {shape}, rated {PANEL_RATED_V * series:.0f} V"
+                shape += f", {backwards} of them the wrong way round (it subtracts its 90 V)"
+            patched = f"Patched: {shape}, rated {rated:.0f} V"
             if array is not None:
                 patched += f", on the charger input (open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)"
             else:

@@ -68,6 +68,7 @@ class MicrogridWindow(QMainWindow):
         self.mistakes.setToolTip("What is wrong with the patching, numbered as the red rings on the panel")
         self.patched = QLabel("")
         self.patched.setObjectName("patched array")
+        self.patched.setWordWrap(True)
         self.charger = ChargerFront()
         self.battery = BatteryFront()
         self.dc_bus = DCBusPanel()

@@ -253,3 +253,18 @@ def test_the_launcher_opens_the_microgrid_bench(qtbot):
     finally:
         window.close()
     assert not window.bench.running
+
+
+def test_mppt_auto_finds_the_maximum_by_itself(qtbot, make_window):
+    window = make_window()
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER + TO_BANK)
+    switch_on_and_reset(qtbot, window)
+    click(qtbot, window.charger.pwm.button())
+    click(qtbot, window.charger.mppt.button())
+    assert window.charger.mppt.value()
+    window.advance(120.0, samples=20)
+    v, i = window.curves.operating_point()
+    assert v * i == pytest.approx(800.0, rel=0.02)
+    assert window.steps_done() == [False] * 4  # step 1 (the rating plate) was skipped: steps count in order
+    click(qtbot, window.battery.rating_button)
+    assert window.steps_done() == [True] * 4
