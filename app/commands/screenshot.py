@@ -137,6 +137,8 @@ def render_microgrid(scene: str = "start", tab: str | None = None, size: tuple[i
     finally:
         window.stop_clock()
         window.close()
+        window.deleteLater()  # freed now, not at interpreter exit, where pyqtgraph's scenes may crash
+        QCoreApplication.sendPostedEvents(None, 0)
 
 
 def render_vi(vi, view: str = "panel", run: bool = False, size: tuple[int, int] = DEFAULT_SIZE):

@@ -29,6 +29,7 @@ class BenchBinding:
         self.rating_checked = False  # procedure step 1: the student read the bank's rating plate
         self.rail_checked = False  # the DC rail was read with the charger on (before or after the MCB)
         self.table = ChargingObservationTable()
+        self._mpp_of = (None, None)  # (array, its maximum power point): a mismatched array's MPP is a search
 
     # -- time ---------------------------------------------------------------------------------------
     def step(self, seconds: float) -> None:
@@ -111,8 +112,13 @@ class BenchBinding:
         if array is None:
             return np.zeros(0), np.zeros(0), None
         voltage, current = array.iv_curve(CURVE_POINTS)
-        mpp = array.mpp()
+        mpp = self._mpp(array)
         return voltage, np.maximum(current, 0.0), (mpp.v, mpp.i)
+
+    def _mpp(self, array):
+        if self._mpp_of[0] is not array:
+            self._mpp_of = (array, array.mpp())
+        return self._mpp_of[1]
 
     # -- readings -----------------------------------------------------------------------------------
     def read(self) -> dict:
@@ -121,7 +127,7 @@ class BenchBinding:
         array = self.bench.patched_array()
         r = self.bench.readings()
         m, report = r.model, r.wiring
-        mpp_w = array.mpp().p if array is not None else 0.0
+        mpp_w = self._mpp(array).p if array is not None else 0.0
         if r.charger_on and r.dc_rail_voltage != 0.0:
             self.rail_checked = True
         series = report.panels_in_series
