@@ -167,3 +167,18 @@ def test_every_bench_terminal_has_a_post_on_the_board():
     _blocks, posts = board_layout(terminals)
     assert sorted(p.name for p in posts) == sorted(t.name for t in terminals)
     assert len({(p.x, p.y) for p in posts}) == len(posts)  # no two posts drawn on top of each other
+
+
+def test_ctrl_up_and_down_press_the_duty_keys(qtbot):
+    front = ChargerFront()
+    qtbot.addWidget(front)
+    front.show()
+    qtbot.waitExposed(front)
+    front.activateWindow()
+    qtbot.waitUntil(front.isActiveWindow, timeout=2000)
+    steps = []
+    front.dutyStepped.connect(steps.append)
+    qtbot.keyClick(front, Qt.Key.Key_Up, Qt.KeyboardModifier.ControlModifier)
+    qtbot.keyClick(front, Qt.Key.Key_Down, Qt.KeyboardModifier.ControlModifier)
+    qtbot.waitUntil(lambda: len(steps) == 2, timeout=2000)  # a shortcut clicks after its short animation
+    assert steps == [1, -1]

@@ -87,8 +87,8 @@ class ChargerFront(QGroupBox):
         self.mppt = ToggleButton("MPPT", on_text="AUTO", off_text="MANUAL",
                                  tooltip="AUTO: perturb and observe moves the duty by itself; MANUAL: the Duty keys")
         self.duty = NumericIndicator("Duty ratio", 0.0, "%", digits=3)
-        self.duty_up = self._key("Duty up", "▲ Duty", +1)
-        self.duty_down = self._key("Duty down", "▼ Duty", -1)
+        self.duty_up = self._key("Duty up", "▲ Duty", +1, "Ctrl+Up")
+        self.duty_down = self._key("Duty down", "▼ Duty", -1, "Ctrl+Down")
         self.dc_rail = NumericIndicator("DC rail voltage", 0.0, "V", digits=4,
                                         tooltip="The charger's input bus: the array's voltage (spec G18)")
         self.ammeter = NumericIndicator("Charging current", 0.0, "A", digits=3,
@@ -120,13 +120,14 @@ class ChargerFront(QGroupBox):
         grid.addWidget(self.dc_rail, 4, 0)
         grid.addWidget(self.ammeter, 4, 1)
 
-    def _key(self, name: str, text: str, step: int) -> QPushButton:
+    def _key(self, name: str, text: str, step: int, shortcut: str) -> QPushButton:
         key = QPushButton(text)
         key.setObjectName(name)
         key.setAutoRepeat(True)
         key.setAutoRepeatDelay(REPEAT_DELAY_MS)
         key.setAutoRepeatInterval(REPEAT_INTERVAL_MS)
-        key.setToolTip(f"{name} by 1 % (hold to repeat)")
+        key.setShortcut(shortcut)  # held down, the keyboard's own repeat presses it again
+        key.setToolTip(f"{name} by 1 % (hold to repeat; {shortcut})")
         key.clicked.connect(lambda: self.dutyStepped.emit(step))
         return key
 
