@@ -17,7 +17,8 @@ def test_launcher_groups_experiments_as_the_manual_and_opens_one(qtbot) -> None:
     assert groups[:5] == ["DC motor simulation in LabVIEW", "DC motor speed control in Simulink", "NI myDAQ",
                           "Compact FieldPoint", "FACTS and hybrid microgrid"]
     items = launcher.experiment_items()
-    assert items["Hybrid microgrid setup"].isDisabled() and COMING in items["Hybrid microgrid setup"].text(1)
+    microgrid = items["Hybrid microgrid setup"]  # no longer "coming": it opens the microgrid bench
+    assert not microgrid.isDisabled() and COMING not in microgrid.text(1)
     launcher.tree.itemActivated.emit(items["DC motor (Step 8)"], 0)
     assert [c.vi.name for c in launcher.open_vis] == ["DC motor"]
     assert launcher.open_vis[0].panel_window.isVisible()
