@@ -19,6 +19,7 @@ from labpanel.app.errors import UserError
 
 MAX_PANELS = 25  # the rig's modules; the wiring panel groups them in 5 panels of 90 V
 MAX_HOURS = 72.0
+MAX_ROWS = 1_000_000
 
 
 def add_parser(subparsers) -> None:
@@ -207,6 +208,9 @@ def run_charge(args) -> int:
     every = _number("--every", args.every, 0.05, 3600.0, "the seconds between CSV rows", "60")
     duty = None if args.duty is None else _number("--duty", args.duty, 0.01, CHARGER.duty_max,
                                                   "the PWM duty ratio as a fraction", "0.48")
+    if hours * 3600.0 / every > MAX_ROWS:
+        raise UserError(f"--hours {args.hours} with a row every {every:g} s is {hours * 3600 / every:,.0f} rows, more "
+                        f"than {MAX_ROWS:,}; give a larger --every, e.g. --every 60")
     out = Path(args.out)
     if out.is_dir():
         raise UserError(f"--out {out} is a folder; give a file name such as {out / 'charge.csv'}")
