@@ -74,16 +74,25 @@ def pv_power_at(v, pv_i, dv):
 
 
 @njit(cache=True)
-def _pv_voltage_for_power(power, v_lo, voc, pv_i, dv):
-    """On the Voc side of the MPP the power falls with V: bisect for the voltage giving `power`."""
+def _pv_voltage_for_power(power, v_lo, voc, pv_i, dv, hint):
+    """On the Voc side of the MPP the power falls with V: bisect for the voltage giving `power`.
+
+    `hint` is last step's answer: a limit holds the point nearly still, so a 1 V bracket around it
+    usually holds the root and 20 halvings reach a micro-volt.
+    """
     lo, hi = v_lo, voc
-    for _ in range(40):
+    iterations = 40
+    if v_lo < hint - 0.5 and hint + 0.5 < voc:
+        if pv_power_at(hint - 0.5, pv_i, dv) > power > pv_power_at(hint + 0.5, pv_i, dv):
+            lo, hi = hint - 0.5, hint + 0.5
+            iterations = 20
+    for _ in range(iterations):
         mid = 0.5 * (lo + hi)
         if pv_power_at(mid, pv_i, dv) > power:
             lo = mid
         else:
             hi = mid
-    return 0.5 * (lo + hi)
+    return hi  # the side where the power is at most `power`: a limit is never overshot
 
 
 @njit(cache=True)
@@ -183,7 +192,7 @@ def run_steps(s, u, p, pv_i, dv, wind_curve, dw, n_steps, dt, record_every, reco
                     v_pv = voc
                 else:
                     v_lo = v_pv
-                    v_pv = _pv_voltage_for_power(p_needed - p_wind, v_lo, voc, pv_i, dv)
+                    v_pv = _pv_voltage_for_power(p_needed - p_wind, v_lo, voc, pv_i, dv, s[S_VIN])
                     p_pv = pv_power_at(v_pv, pv_i, dv)
                 i_ch = p[P_ETA] * (p_pv + p_wind) / v_est
             duty_applied = v_est / (v_est + v_pv) if v_pv > 0.0 else duty
