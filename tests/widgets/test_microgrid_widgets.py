@@ -182,3 +182,15 @@ def test_ctrl_up_and_down_press_the_duty_keys(qtbot):
     qtbot.keyClick(front, Qt.Key.Key_Down, Qt.KeyboardModifier.ControlModifier)
     qtbot.waitUntil(lambda: len(steps) == 2, timeout=2000)  # a shortcut clicks after its short animation
     assert steps == [1, -1]
+
+
+def test_clicking_a_lead_selects_it_and_delete_asks_to_remove_it(qtbot, board):
+    board.set_leads([("P1+", "OUT+"), ("P1-", "P2+")])
+    lead = board._leads[lead_key("P1+", "OUT+")]
+    middle = board.mapFromScene(lead.path().pointAtPercent(0.5))
+    qtbot.mouseClick(board.viewport(), Qt.MouseButton.LeftButton, pos=middle)
+    assert lead.isSelected()
+    removed = []
+    board.leadRemoveRequested.connect(lambda a, b: removed.append(lead_key(a, b)))
+    qtbot.keyClick(board, Qt.Key.Key_Delete)
+    assert removed == [lead_key("P1+", "OUT+")]
