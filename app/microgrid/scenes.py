@@ -71,6 +71,8 @@ def reversed_panel(window) -> None:
 def wind(window) -> None:
     _patch(window, [("W+", "OUT+"), ("W-", "OUT-"), *CHARGER_LEADS])
     _switch_on(window)
+    for _ in range(47):  # the charger's input bus near 360 V, where the wind chain's boost is designed to run
+        window.charger.duty_up.click()
     window.wind.knob.setValue(10.6)
     window.advance(120.0, samples=12)
     window.tabs.setCurrentWidget(window.wind)

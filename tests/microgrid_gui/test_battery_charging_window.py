@@ -268,3 +268,22 @@ def test_mppt_auto_finds_the_maximum_by_itself(qtbot, make_window):
     assert window.steps_done() == [False] * 4  # step 1 (the rating plate) was skipped: steps count in order
     click(qtbot, window.battery.rating_button)
     assert window.steps_done() == [True] * 4
+
+
+def test_the_wind_chain_charges_from_the_wind_simulator(qtbot, make_window):
+    window = make_window()
+    patch(qtbot, window, [("W+", "OUT+"), ("W-", "OUT-")] + TO_CHARGER + TO_BANK)
+    assert "wind chain" in window.patched.text()
+    switch_on_and_reset(qtbot, window)
+    click(qtbot, window.charger.pwm.button())
+    for _ in range(47):
+        click(qtbot, window.charger.duty_up)
+    window.tabs.setCurrentWidget(window.wind)
+    window.wind.knob.setValue(10.63)  # the design wind of spec G20
+    window.advance(180.0, samples=18)
+    wind = window.wind
+    assert wind.rotor.value() == pytest.approx(863, rel=0.05)
+    assert wind.tsr.value() == pytest.approx(8.1, abs=0.6) and wind.cp.value() > 0.45
+    assert wind.p_dc.value() == pytest.approx(932, rel=0.1)  # spec 6.8: 932 W DC at 10.63 m/s
+    assert wind.cp_marker.pos().x() == pytest.approx(wind.tsr.value(), abs=0.01)
+    assert window.charger.ammeter.value() > 2.0  # the bank takes charge from the wind

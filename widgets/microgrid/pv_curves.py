@@ -39,8 +39,9 @@ class _CurveGraph(XYGraph):
                                              pen=pg.mkPen("#000000"))
         self.operating_marker = pg.ScatterPlotItem(size=11, symbol="o", brush=pg.mkBrush(OPERATING_COLOUR),
                                                    pen=pg.mkPen("#ffffff", width=1.5))
-        self.mpp_text = pg.TextItem(color=MPP_COLOUR, anchor=(0.5, 1.3))
-        self.operating_text = pg.TextItem(color=OPERATING_COLOUR, anchor=(1.05, -0.4))
+        shade = pg.mkBrush(0, 0, 0, 200)  # the reading stays legible where it crosses the curve
+        self.mpp_text = pg.TextItem(color=MPP_COLOUR, anchor=(0.5, 1.3), fill=shade)
+        self.operating_text = pg.TextItem(color=OPERATING_COLOUR, anchor=(1.05, -0.6), fill=shade)
         # The star over the circle: at the maximum the student still sees which point is the target.
         for z, item in enumerate((self.operating_marker, self.mpp_marker, self.mpp_text, self.operating_text)):
             item.setZValue(10 + z)

@@ -157,7 +157,8 @@ class WiringPanelView(QGraphicsView):
             font = QFont()
             font.setBold(True)
             title.setFont(font)
-            title.setPos(block.x + (block.width - title.boundingRect().width()) / 2, block.y + block.height - 20)
+            # The title at the top: the leads hang down from the posts, so they never cross it.
+            title.setPos(block.x + (block.width - title.boundingRect().width()) / 2, block.y + 4)
             self.scene().addItem(frame)
         for post in posts:
             item = _PostItem(post)
@@ -383,8 +384,8 @@ class WiringPanelView(QGraphicsView):
         self.fitInView(self.sceneRect(), Qt.AspectRatioMode.KeepAspectRatio)
 
 
-BLOCK_HEIGHT = 110.0
-POST_Y = 40.0  # posts sit this far below a block's top
+BLOCK_HEIGHT = 100.0
+POST_Y = 64.0  # posts sit this far below a block's top, under the title and their + / - caption
 # The bench's lower row, left to right: the charger (input, then output), the ammeter, the bank.
 LOWER_ROW = (
     ("charger", "Battery charger", (("CHG IN+", "IN +"), ("CHG IN-", "IN -"), ("CHG OUT+", "OUT +"),
