@@ -287,3 +287,16 @@ def test_the_wind_chain_charges_from_the_wind_simulator(qtbot, make_window):
     assert wind.p_dc.value() == pytest.approx(932, rel=0.1)  # spec 6.8: 932 W DC at 10.63 m/s
     assert wind.cp_marker.pos().x() == pytest.approx(wind.tsr.value(), abs=0.01)
     assert window.charger.ammeter.value() > 2.0  # the bank takes charge from the wind
+
+
+def test_opening_the_charger_mcb_while_charging_trips_its_protection(qtbot, make_window):
+    window = make_window()
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER + TO_BANK)
+    switch_on_and_reset(qtbot, window)
+    raise_duty_to_mpp(qtbot, window)
+    assert window.charger.ammeter.value() > 2.0
+    click(qtbot, window.charger.mcb)  # off, under load (spec 7.3)
+    window.advance(WATCH_S)
+    assert window.charger.mcb.state() == "off" and window.charger.ammeter.value() == 0.0
+    assert window.charger.protection.value()
+    assert "output" in window.charger.protection_reason.text()
