@@ -131,24 +131,8 @@ class BenchBinding:
         if r.charger_on and r.dc_rail_voltage != 0.0:
             self.rail_checked = True
         series = report.panels_in_series
-        strings = report.strings
         forward = report.array_polarity > 0
-        if strings:
-            backwards = sum(sum(s.reversed) for s in strings)
-            shape = (f"{series} panel{'s' if series != 1 else ''} in series" if len(strings) == 1 else
-                     f"{len(strings)} strings in parallel ({' + '.join(str(len(s.panels)) for s in strings)} panels)")
-            rated = PANEL_RATED_V * (series - 2 * backwards) if len(strings) == 1 else PANEL_RATED_V * series
-            if backwards:
-                shape += f", {backwards} of them the wrong way round (it subtracts its 90 V)"
-            patched = f"Patched: {shape}, rated {rated:.0f} V"
-            if array is not None:
-                patched += f", on the charger input (open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)"
-            else:
-                patched += ", at the panel's OUT posts: patch OUT+ and OUT- to the charger's input next"
-        elif report.wind_polarity:
-            patched = "Patched: the wind chain's boost output on the charger input"
-        else:
-            patched = "Patched: nothing on the charger input yet"
+        rated, patched = _patched_text(report, array, mpp_w)
         faults = [((f.terminals if f.severity != "note" else ()), f"{SEVERITY_MARK[f.severity]} {_sentence(f.message)}")
                   for f in report.findings]
         speed = r.wind_speed
@@ -161,7 +145,7 @@ class BenchBinding:
             "patched_text": patched,
             "array_key": array,
             "panels_in_series": series if forward else 0,
-            "patched_rated_V": PANEL_RATED_V * series if forward else 0.0,
+            "patched_rated_V": rated if forward else 0.0,
             "bank_rated_V": self.bench.bank_meter.nominal_voltage,
             "at_charger": report.at_charger and report.input_polarity > 0,
             "output_patched": report.output_path == "ammeter",
@@ -227,6 +211,32 @@ class BenchBinding:
     def chart_sample(readings: dict) -> dict[str, float]:
         return {"Bank voltage": readings["bank_V"], "Charging current": readings["ammeter_A"],
                 "PV power": readings["pv_P"], "State of charge": 100.0 * readings["soc"]}
+
+
+def _patched_text(report, array, mpp_w: float) -> tuple[float, str]:
+    """The patched array's rated voltage (90 V a panel, a reversed one taking its 90 V off) and the
+    line under the board that says what is patched."""
+    strings = report.strings
+    if not strings:
+        if report.wind_polarity:
+            return 0.0, "Patched: the wind chain's boost output on the charger input"
+        return 0.0, "Patched: nothing on the charger input yet"
+    series = report.panels_in_series
+    backwards = sum(sum(s.reversed) for s in strings)
+    if len(strings) == 1:
+        shape = f"{series} panel{'s' if series != 1 else ''} in series"
+        rated = PANEL_RATED_V * (series - 2 * backwards)
+    else:
+        shape = f"{len(strings)} strings in parallel ({' + '.join(str(len(s.panels)) for s in strings)} panels)"
+        rated = PANEL_RATED_V * series
+    if backwards:
+        shape += f", {backwards} of them the wrong way round (it subtracts its 90 V)"
+    text = f"Patched: {shape}, rated {rated:.0f} V"
+    if array is not None:
+        text += f", on the charger input (open circuit {array.voc():.0f} V, maximum {mpp_w:.0f} W)"
+    else:
+        text += ", at the panel's OUT posts: patch OUT+ and OUT- to the charger's input next"
+    return rated, text
 
 
 def cp_curve(points: int = 141) -> tuple[np.ndarray, np.ndarray]:
