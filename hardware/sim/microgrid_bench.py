@@ -28,10 +28,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from labpanel.engines.plants.microgrid.charger import CHARGER, Stage, Trip
-from labpanel.engines.plants.microgrid.observations import ChargingObservation
+from labpanel.engines.plants.microgrid.charger import CHARGER, Trip
 from labpanel.engines.plants.microgrid.model import (DC_LOAD_STEP_W, LOOP_STEP_S, SPEED_FACTORS, MicrogridModel,
                                                      MicrogridReadings)
+from labpanel.engines.plants.microgrid.observations import ChargingObservation
 from labpanel.engines.plants.microgrid.pv import (PanelConditions, PanelInString, PVArray, cell_temperature)
 from labpanel.hardware.errors import ConfigurationError
 from labpanel.hardware.sim.microgrid_wiring import PANEL_COUNT, WiringPanel, WiringReport

@@ -7,7 +7,6 @@ import sys
 import pytest
 
 from labpanel.app.cli import main
-from labpanel.engines.plants.microgrid.pv import PVArray
 
 
 def run(args, capsys):

@@ -1,12 +1,10 @@
 """The 300 V bank (spec 5.7) and whole charging sessions (spec 5.6, 6.8), stepped as the loop steps them."""
-import math
-
 import numpy as np
 import pytest
 from scipy.optimize import brentq
 
 from labpanel.engines.plants.microgrid import kernel as k
-from labpanel.engines.plants.microgrid.battery import BLOCK, LeadAcidBank
+from labpanel.engines.plants.microgrid.battery import LeadAcidBank
 from labpanel.engines.plants.microgrid.charger import Stage, Trip
 from labpanel.engines.plants.microgrid.model import MicrogridModel
 from labpanel.engines.plants.microgrid.pv import PanelConditions, PVArray

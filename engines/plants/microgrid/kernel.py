@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from labpanel.engines.plants.microgrid.battery import block_step, block_voltage
