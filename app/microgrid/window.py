@@ -12,7 +12,7 @@ from __future__ import annotations
 from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QListWidget, QListWidgetItem, QMainWindow,
-                               QSplitter, QTabWidget, QToolBar, QVBoxLayout, QWidget)
+                               QScrollArea, QSplitter, QTabWidget, QToolBar, QVBoxLayout, QWidget)
 
 from labpanel.app.microgrid.binding import BenchBinding, clock_text, cp_curve
 from labpanel.app.microgrid.procedure import PROCEDURES, Procedure
@@ -138,7 +138,13 @@ class MicrogridWindow(QMainWindow):
         layout = QHBoxLayout(body)
         layout.addWidget(side)
         layout.addWidget(centre, 1)
-        self.setCentralWidget(body)
+        # On a laptop screen smaller than the bench the window scrolls rather than squeezing the panels.
+        scroll = QScrollArea()
+        scroll.setObjectName("bench area")
+        scroll.setWidgetResizable(True)
+        scroll.setFrameShape(QScrollArea.Shape.NoFrame)
+        scroll.setWidget(body)
+        self.setCentralWidget(scroll)
 
         toolbar = QToolBar("Clock")
         toolbar.setObjectName("clock toolbar")
@@ -247,7 +253,9 @@ class MicrogridWindow(QMainWindow):
         if self._chart_buffer and (self.tabs.currentWidget() is self.charge_chart or
                                    len(self._chart_buffer) >= CHART_BATCH):
             self.flush_chart()
-        self.clock.setText(f"t = {clock_text(t)}")
+        clock = f"t = {clock_text(t)}"
+        if self.clock.text() != clock:
+            self.clock.setText(clock)
         self._mark_steps(readings)
         self.frameDrawn.emit()
 
@@ -265,7 +273,8 @@ class MicrogridWindow(QMainWindow):
                 self.mistakes.addItem(item)
             self.mistakes.setVisible(bool(faults))
             self._faults_drawn = r["faults"]
-        self.patched.setText(r["patched_text"])
+        if self.patched.text() != r["patched_text"]:
+            self.patched.setText(r["patched_text"])
         if r["array_key"] != self._array_key:
             self._array_key = r["array_key"]
             voltage, current, mpp = self.binding.curve()

@@ -27,6 +27,12 @@ QPushButton[role="mcb"][state="tripped"] { background: #f0c020; color: black; }
 """
 
 
+def show_value(indicator: NumericIndicator, value: float) -> None:
+    """Set an indicator only when its reading changes: an unchanged display is not repainted."""
+    if indicator.value() != value:
+        indicator.setValue(value)
+
+
 class BreakerHandle(QPushButton):
     """A DC MCB's handle: ON, OFF, or TRIPPED (sitting between the two, as a trip-free breaker does).
 
@@ -139,13 +145,16 @@ class ChargerFront(QGroupBox):
             toggle.blockSignals(False)
 
     def show_protection(self, tripped: bool, reason: str = "") -> None:
-        self.protection.setValue(tripped)
-        self.protection_reason.setText(f"Protection: {reason}" if tripped and reason else "")
+        if self.protection.value() != tripped:
+            self.protection.setValue(tripped)
+        text = f"Protection: {reason}" if tripped and reason else ""
+        if self.protection_reason.text() != text:
+            self.protection_reason.setText(text)
 
     def show_readings(self, duty: float, dc_rail_V: float, current_A: float) -> None:  # noqa: N803 (units)
-        self.duty.setValue(round(100 * duty, 1))
-        self.dc_rail.setValue(round(dc_rail_V, 1))
-        self.ammeter.setValue(round(current_A, 2))
+        show_value(self.duty, round(100 * duty, 1))
+        show_value(self.dc_rail, round(dc_rail_V, 1))
+        show_value(self.ammeter, round(current_A, 2))
 
 
 class BatteryFront(QGroupBox):
@@ -198,12 +207,15 @@ class BatteryFront(QGroupBox):
 
     def show_readings(self, voltage_V: float, current_A: float, soc: float, stage: str = "",  # noqa: N803
                       disconnected: bool = False) -> None:
-        self.voltage.setValue(round(voltage_V, 1))
-        self.current.setValue(round(current_A, 2))
-        self.soc.setValue(round(100 * soc, 1))
+        show_value(self.voltage, round(voltage_V, 1))
+        show_value(self.current, round(current_A, 2))
+        show_value(self.soc, round(100 * soc, 1))
         self.soc_bar.setValue(int(round(1000 * min(max(soc, 0.0), 1.0))))
-        self.stage.setText(f"Charging stage: {stage}" if stage else "")
-        self.disconnect.setValue(disconnected)
+        stage_text = f"Charging stage: {stage}" if stage else ""
+        if self.stage.text() != stage_text:
+            self.stage.setText(stage_text)
+        if self.disconnect.value() != disconnected:
+            self.disconnect.setValue(disconnected)
 
 
 class DCBusPanel(QGroupBox):
@@ -234,5 +246,5 @@ class DCBusPanel(QGroupBox):
             toggle.blockSignals(True)
             toggle.setValue(on)
             toggle.blockSignals(False)
-        self.power.setValue(round(load_W))
+        show_value(self.power, round(load_W))
         self.setTitle(f"300 V DC bus at {bus_V:.0f} V: DC loads" + (" (disconnected: bank low)" if disconnected else ""))

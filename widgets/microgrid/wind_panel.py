@@ -14,6 +14,7 @@ from PySide6.QtCore import Signal
 from PySide6.QtWidgets import QGridLayout, QGroupBox, QWidget
 
 from labpanel.widgets.charts import XYGraph
+from labpanel.widgets.microgrid.fronts import show_value
 from labpanel.widgets.panel import KnobControl, NumericIndicator
 from labpanel.widgets.style import apply_panel_style
 
@@ -60,11 +61,12 @@ class WindPanel(QGroupBox):
 
     def show_readings(self, rotor_rpm: float, tip_speed_ratio: float, cp: float, p_aero_W: float,  # noqa: N803
                       v_dc: float, i_dc: float, p_dc_W: float) -> None:  # noqa: N803
-        self.rotor.setValue(round(rotor_rpm))
-        self.tsr.setValue(round(tip_speed_ratio, 2))
-        self.cp.setValue(round(cp, 3))
-        self.p_aero.setValue(round(p_aero_W))
-        self.v_dc.setValue(round(v_dc, 1))
-        self.i_dc.setValue(round(i_dc, 2))
-        self.p_dc.setValue(round(p_dc_W))
-        self.cp_marker.setPos(tip_speed_ratio, cp)
+        show_value(self.rotor, round(rotor_rpm))
+        show_value(self.tsr, round(tip_speed_ratio, 2))
+        show_value(self.cp, round(cp, 3))
+        show_value(self.p_aero, round(p_aero_W))
+        show_value(self.v_dc, round(v_dc, 1))
+        show_value(self.i_dc, round(i_dc, 2))
+        show_value(self.p_dc, round(p_dc_W))
+        if (self.cp_marker.pos().x(), self.cp_marker.pos().y()) != (tip_speed_ratio, cp):
+            self.cp_marker.setPos(tip_speed_ratio, cp)
