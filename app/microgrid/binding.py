@@ -94,6 +94,11 @@ class BenchBinding:
             message = self._call(action, *args)
             if message:
                 return message
+        for panel in range(1, self.bench.wiring.panel_count + 1):
+            shade = values["shade_irradiance"] if panel == values.get("shaded_panel") else None
+            message = self._call(instructor.set_panel_irradiance, panel, shade)
+            if message:
+                return message
         return "Instructor settings applied."
 
     def settings(self) -> dict:

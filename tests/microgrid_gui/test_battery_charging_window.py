@@ -300,3 +300,24 @@ def test_opening_the_charger_mcb_while_charging_trips_its_protection(qtbot, make
     assert window.charger.mcb.state() == "off" and window.charger.ammeter.value() == 0.0
     assert window.charger.protection.value()
     assert "output" in window.charger.protection_reason.text()
+
+
+def test_a_shaded_panel_gives_the_p_v_curve_a_second_hump(qtbot, make_window):
+    import numpy as np
+
+    window = make_window()
+    patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER)
+    assert window.instructor.preset.currentText().startswith("STC")  # as the bench starts
+    window.instructor.shade_panel.setCurrentIndex(2)  # panel 2
+    window.instructor.shade.setValue(200.0)
+    click(qtbot, window.instructor.apply_button)
+    v, i = window.curves.mpp()
+    assert v * i < 700.0  # a quarter of the string at a fifth of the sun
+    voltage, power = window.curves.pv.data()
+    power = power[:, 0]
+    rises = np.flatnonzero(np.diff(np.sign(np.diff(power))) < 0)  # local maxima of P(V)
+    assert len(rises) >= 2, "the bypass diode of the shaded panel makes two maxima"
+    window.instructor.shade_panel.setCurrentIndex(0)
+    click(qtbot, window.instructor.apply_button)
+    v, i = window.curves.mpp()
+    assert v * i == pytest.approx(800.0, abs=2.0)

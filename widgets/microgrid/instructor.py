@@ -23,10 +23,10 @@ PRESETS = (
 
 class InstructorSettings(QGroupBox):
     # {"preset": bench preset or None, "irradiance": W/m², "ambient_C": °C, "soc": 0..1, "furling": bool,
-    #  "charger_limits": bool}
+    #  "charger_limits": bool, "shaded_panel": 1..5 or None, "shade_irradiance": W/m²}
     applied = Signal(dict)
 
-    def __init__(self, parent: QWidget | None = None) -> None:
+    def __init__(self, panel_count: int = 5, parent: QWidget | None = None) -> None:
         super().__init__("Instructor settings", parent)
         self.setObjectName("instructor settings")
         apply_panel_style(self)
@@ -35,9 +35,17 @@ class InstructorSettings(QGroupBox):
         self.preset.addItem("(custom)")
         for name, _preset, _g, _t in PRESETS:
             self.preset.addItem(name)
-        self.irradiance = self._spin("Irradiance", 0.0, 1200.0, 1000.0, 50.0, " W/m²", 0)
-        self.ambient = self._spin("Ambient temperature", -20.0, 50.0, 25.0, 1.0, " °C", 1)
+        self.irradiance = self._spin("Irradiance", 0.0, 1200.0, 1000.0, 50.0, " W/m²", 0, sky=True)
+        self.ambient = self._spin("Ambient temperature", -20.0, 50.0, 25.0, 1.0, " °C", 1, sky=True)
         self.soc = self._spin("Starting state of charge", 0.0, 100.0, 50.0, 5.0, " %", 1)
+        self.shade_panel = QComboBox()
+        self.shade_panel.setObjectName("Shaded panel")
+        self.shade_panel.addItem("none")
+        for k in range(1, panel_count + 1):
+            self.shade_panel.addItem(f"Panel {k}")
+        self.shade_panel.setToolTip("One panel under a cloud or a tree: its own irradiance (mismatch; "
+                                    "its bypass diode makes a second hump on the P-V curve)")
+        self.shade = self._spin("Shaded panel's irradiance", 0.0, 1200.0, 200.0, 50.0, " W/m²", 0)
         self.furling = QCheckBox("Furl the wind turbine above 13 m/s")
         self.furling.setObjectName("Furling")
         self.limits = QCheckBox("Charger's current and voltage limits (on in the rig)")
@@ -53,12 +61,14 @@ class InstructorSettings(QGroupBox):
         form.addRow("Irradiance", self.irradiance)
         form.addRow("Ambient temperature", self.ambient)
         form.addRow("Starting state of charge", self.soc)
+        form.addRow("Shaded panel", self.shade_panel)
+        form.addRow("Shaded panel's irradiance", self.shade)
         form.addRow(self.furling)
         form.addRow(self.limits)
         form.addRow(self.apply_button)
 
     def _spin(self, name: str, lo: float, hi: float, value: float, step: float, suffix: str,
-              decimals: int) -> QDoubleSpinBox:
+              decimals: int, sky: bool = False) -> QDoubleSpinBox:
         spin = QDoubleSpinBox()
         spin.setObjectName(name)
         spin.setRange(lo, hi)  # the bench refuses what is outside; the box cannot even hold it
@@ -67,7 +77,8 @@ class InstructorSettings(QGroupBox):
         spin.setSuffix(suffix)
         spin.setValue(value)
         spin.setToolTip(f"{name}: {lo:g} to {hi:g}{suffix}")
-        spin.valueChanged.connect(lambda _v: self.preset.setCurrentIndex(0) if not self._presetting else None)
+        if sky:  # typing another sky leaves the preset; the bank's charge or a shade does not
+            spin.valueChanged.connect(lambda _v: self.preset.setCurrentIndex(0) if not self._presetting else None)
         return spin
 
     _presetting = False
@@ -88,7 +99,8 @@ class InstructorSettings(QGroupBox):
         return {"preset": PRESETS[index - 1][1] if index > 0 else None,
                 "irradiance": self.irradiance.value(), "ambient_C": self.ambient.value(),
                 "soc": self.soc.value() / 100.0, "furling": self.furling.isChecked(),
-                "charger_limits": self.limits.isChecked()}
+                "charger_limits": self.limits.isChecked(),
+                "shaded_panel": self.shade_panel.currentIndex() or None, "shade_irradiance": self.shade.value()}
 
     def show_values(self, irradiance: float, ambient_C: float, soc: float, furling: bool,  # noqa: N803
                     charger_limits: bool = True) -> None:
