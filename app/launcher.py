@@ -270,9 +270,12 @@ class Launcher(QMainWindow):
         """The hybrid microgrid bench, its procedure "Battery charging" (spec 9)."""
         from labpanel.app.microgrid.window import MicrogridWindow
 
-        self.microgrid_window = MicrogridWindow()
-        self.microgrid_window.show()
-        return self.microgrid_window
+        window = getattr(self, "microgrid_window", None)
+        if window is None or not window.isVisible():  # one bench: opening it again brings it to the front
+            window = self.microgrid_window = MicrogridWindow()
+        window.show()
+        window.raise_()
+        return window
 
     def export_targets(self) -> list[tuple]:
         """(title, VI, running Simulation or None) of every open VI, for the designer's Export."""

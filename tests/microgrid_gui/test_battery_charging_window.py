@@ -250,6 +250,8 @@ def test_the_launcher_opens_the_microgrid_bench(qtbot):
     try:
         assert window.isVisible() and window.procedure_choice.currentText().startswith("Battery charging")
         assert window.bench.running  # the bench's clock runs while the window is open
+        launcher._activated(item, 0)
+        assert launcher.microgrid_window is window  # the same bench again, not a second one
     finally:
         window.close()
     assert not window.bench.running
