@@ -277,7 +277,8 @@ class Instructor:
 
     def set_conditions(self, irradiance: float | None = None, ambient: float | None = None,
                        cell_temp: float | None = None) -> None:
-        """Irradiance (W/m²) and ambient temperature (°C); cell_temp fixes the cell temperature instead of NOCT."""
+        """Irradiance (W/m²) and ambient temperature (°C), the cells following by the NOCT rule; or
+        cell_temp (°C) to fix the cells' temperature instead (as the STC preset does)."""
         with self._bench._lock:
             if irradiance is not None:
                 if not (math.isfinite(irradiance) and 0.0 <= irradiance <= 1500.0):
@@ -310,6 +311,16 @@ class Instructor:
                 self._bench._model.set_soc(float(soc))
             except ValueError as exc:
                 raise ConfigurationError(str(exc)) from None
+
+    @property
+    def furling(self) -> bool:
+        with self._bench._lock:
+            return self._bench._model.furling
+
+    @property
+    def charger_limits(self) -> bool:
+        with self._bench._lock:
+            return self._bench._model.stage_control
 
     def set_furling(self, on: bool) -> None:
         with self._bench._lock:

@@ -111,3 +111,18 @@ def test_an_interrupted_charge_leaves_no_half_written_file(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and "interrupted" in err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_charge_at_rooftop_noon_with_wind_and_a_fixed_duty(tmp_path, capsys):
+    out = tmp_path / "noon.csv"
+    code, _, _ = run(["charge", "--panels", "4", "--irradiance", "800", "--ambient", "30", "--soc", "0.5",
+                      "--hours", "0.5", "--wind-speed", "10", "--duty", "0.51", "--every", "30", "--out", str(out)],
+                     capsys)
+    assert code == 0
+    with out.open() as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    assert len(rows) == 60
+    last = rows[-1]
+    assert float(last["pv_power"]) == pytest.approx(553.0, abs=5.0)  # 553 W at the MPP: D = 0.51 is at it (308 V)
+    assert float(last["wind_power"]) > 650.0
+    assert float(last["dc_rail_voltage"]) == pytest.approx(float(last["bank_voltage"]) * 0.49 / 0.51, rel=1e-3)
