@@ -275,7 +275,7 @@ class WiringPanel:
                                                     (f"P{k}+", f"P{k}-")))
                     strings.append(StringPatch(numbers, rev))
                     polarity_votes.append(string_sign)
-            return strings, wind_polarity, polarity_votes
+        return strings, wind_polarity, polarity_votes
 
     def _touched(self, terminal: str) -> bool:
         return any(terminal in lead for lead in self.leads())
