@@ -213,10 +213,42 @@ class BankMeter:
 
 
 class WindSimulator:
-    """The wind simulator's knob; the turbine, rectifier and boost are wired to W+ and W- on the panel."""
+    """The wind simulator's knob; the turbine, rectifier and boost are wired to W+ and W- on the panel.
+
+    Instead of the knob, the chain may follow a wind record (the rooftop turbine, spec 5.3):
+    `set_wind_profile(times_s, speeds)` from now on, repeating; `set_wind_speed` returns to the knob.
+    """
+
+    PROFILE_STEP_S = 1.0  # the wind changes at most once a second of the bench's time
 
     def __init__(self, bench: "MicrogridBench") -> None:
         self._bench = bench
+        self._profile: tuple[np.ndarray, np.ndarray, float] | None = None
+
+    @property
+    def following_profile(self) -> bool:
+        with self._bench._lock:
+            return self._profile is not None
+
+    def set_wind_profile(self, times_s, speeds) -> None:
+        """Follow a wind record: speeds (m/s) at times (s, increasing, from 0), linear between, repeating."""
+        t = np.asarray(times_s, dtype=float)
+        v = np.asarray(speeds, dtype=float)
+        if t.ndim != 1 or t.shape != v.shape or t.size < 2:
+            raise ConfigurationError("a wind record needs two or more (time, speed) pairs of equal length")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v))) or t[0] != 0.0 or np.any(np.diff(t) <= 0):
+            raise ConfigurationError("a wind record's times must start at 0 s and increase")
+        top = self._bench._model.wind_params.knob_max
+        if v.min() < 0.0 or v.max() > top:
+            raise ConfigurationError(f"a wind record's speeds must be within 0 to {top:g} m/s")
+        with self._bench._lock:
+            self._profile = (t, v, self._bench._model.readings().t)
+            self._apply(self._profile[2])
+
+    def _apply(self, now: float) -> None:
+        if self._profile is not None:
+            t, v, start = self._profile
+            self._bench._model.wind_speed = float(np.interp((now - start) % t[-1], t, v))
 
     @property
     def wind_speed(self) -> float:
@@ -225,6 +257,7 @@ class WindSimulator:
 
     def set_wind_speed(self, metres_per_second: float) -> None:
         with self._bench._lock:
+            self._profile = None
             try:
                 self._bench._model.wind_speed = float(metres_per_second)
             except ValueError as exc:
@@ -469,7 +502,16 @@ class MicrogridBench:
     def _advance_locked(self, seconds: float) -> None:
         if self.running:
             self._model.inverter_power = self.dc_bus._take_power(seconds)
-        self._model.advance(seconds)
+        wind = self.wind_simulator
+        if wind._profile is None:
+            self._model.advance(seconds)
+        else:  # a wind record: the speed is updated every PROFILE_STEP_S of the bench's time
+            left = seconds
+            while left > 1e-9:
+                chunk = min(wind.PROFILE_STEP_S, left)
+                wind._apply(self._model.readings().t)
+                self._model.advance(chunk)
+                left -= chunk
         self._sync()  # a trip in the loop stops the conversion at once
         r = self._model.readings()
         self._history.append((r.t, r.bank_voltage, r.charger_current, r.charger_current * r.bank_voltage,

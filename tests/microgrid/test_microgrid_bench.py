@@ -302,3 +302,22 @@ def test_dc_loads_and_instructor_settings():
     bench.instructor.preset("rooftop noon")
     ready(bench)
     assert bench.charger.dc_rail_voltage() == pytest.approx(4 * 94.5, abs=0.2)
+
+
+def test_the_wind_chain_follows_a_wind_record():
+    bench = MicrogridBench(soc=0.5)
+    ready(bench, [("W+", "CHG IN+"), ("W-", "CHG IN-")] + TO_BANK)
+    bench.charger.mcb.switch_on()
+    bench.charger.set_pwm(True)
+    bench.charger.set_duty_percent(48)
+    bench.wind_simulator.set_wind_profile([0.0, 300.0, 600.0], [8.0, 12.0, 8.0])
+    bench.step(150.0)
+    assert bench.wind_simulator.wind_speed == pytest.approx(10.0, abs=0.02)
+    bench.step(150.0)
+    assert bench.readings().model.rotor_rpm == pytest.approx(983.0, abs=40.0)  # following the gust to 12 m/s
+    bench.step(600.0)  # the record repeats
+    assert bench.wind_simulator.wind_speed == pytest.approx(12.0, abs=0.05)
+    bench.wind_simulator.set_wind_speed(6.0)
+    assert not bench.wind_simulator.following_profile
+    with pytest.raises(ConfigurationError, match="start at 0"):
+        bench.wind_simulator.set_wind_profile([5.0, 10.0], [3.0, 4.0])
