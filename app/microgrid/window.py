@@ -89,6 +89,10 @@ class MicrogridWindow(QMainWindow):
         self.steps = QListWidget()
         self.steps.setObjectName("procedure steps")
         self.steps.setWordWrap(True)
+        self.hint = QLabel("")
+        self.hint.setObjectName("step hint")
+        self.hint.setWordWrap(True)
+        self.hint.setStyleSheet("background: #fffbe0; border: 1px solid #c8c090; padding: 6px;")
 
         wiring_box = QWidget()
         wiring_layout = QVBoxLayout(wiring_box)
@@ -133,6 +137,8 @@ class MicrogridWindow(QMainWindow):
         side_layout.addWidget(QLabel("<b>Procedure</b>"))
         side_layout.addWidget(self.procedure_choice)
         side_layout.addWidget(self.steps, 1)
+        side_layout.addWidget(QLabel("<b>How, in LabPanel</b>"))
+        side_layout.addWidget(self.hint)
         side.setMaximumWidth(330)
 
         body = QWidget()
@@ -311,6 +317,10 @@ class MicrogridWindow(QMainWindow):
             return
         self._steps_done = done
         current = next((k for k, ok in enumerate(done) if not ok), None)
+        self.hint.setText(f"Step {self.procedure.steps[current].number}: {self.procedure.steps[current].hint}"
+                          if current is not None else
+                          "All steps done: the bank is charging at the maximum power point. Watch the charge "
+                          "over time (Speed 600×) or note the readings down in the observation table.")
         for k, (step, ok) in enumerate(zip(self.procedure.steps, done)):
             item = self.steps.item(k)
             item.setText(f"{CHECK if ok else OPEN} {step.number}. {step.text}")

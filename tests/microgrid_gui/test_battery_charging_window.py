@@ -61,6 +61,7 @@ def test_rig_1_steps_1_to_4(qtbot, make_window):
     click(qtbot, window.battery.rating_button)
     assert "300 V, 42 Ah" in window.battery.rating.text()
     assert window.steps_done() == [True, False, False, False]
+    assert window.hint.text().startswith("Step 2:")  # how to do the next step, in LabPanel's terms
     # Step 2: the panels in series to the wiring panel's output, that to the charger, the charger through
     # the ammeter to the bank.
     patch(qtbot, window, SERIES_LINKS + STRING_ENDS + TO_CHARGER + TO_BANK)
