@@ -12,12 +12,12 @@ from PySide6.QtWidgets import QGridLayout, QWidget
 from labpanel.widgets.charts import WaveformChart
 from labpanel.widgets.microgrid.pv_curves import nice_ceiling
 
-# (trace, unit, fixed y range): the ranges are the rig's, so a reading is read off at a glance.
+# (trace, unit, fixed y range, axis symbol): the ranges are the rig's, so a reading is read off at a glance.
 QUANTITIES = (
-    ("Bank voltage", "V", (260.0, 370.0)),
-    ("Charging current", "A", (0.0, 11.0)),
-    ("PV power", "W", (0.0, 1100.0)),
-    ("State of charge", "%", (0.0, 100.0)),
+    ("Bank voltage", "V", (260.0, 370.0), "V_bat"),
+    ("Charging current", "A", (0.0, 11.0), "I"),
+    ("PV power", "W", (0.0, 1100.0), "P"),
+    ("State of charge", "%", (0.0, 100.0), "SOC"),
 )
 HISTORY = 200_000  # samples kept: a ten-hour charge at one sample per 0.2 simulated seconds
 
@@ -30,10 +30,10 @@ class ChargeChart(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.setSpacing(2)
         self.charts: dict[str, WaveformChart] = {}
-        for k, (name, unit, limits) in enumerate(QUANTITIES):
+        for k, (name, unit, limits, symbol) in enumerate(QUANTITIES):
             chart = WaveformChart(self, label=name, traces=[name], units={"t": "h", name: unit},
                                   history_length=HISTORY, autoscale_x=False, x_range=(0.0, 1.0),
-                                  autoscale_y=False, y_range=limits, x_label="Time", y_label=unit)
+                                  autoscale_y=False, y_range=limits, x_label="Time", y_label=symbol)
             self.charts[name] = chart
             layout.addWidget(chart, k // 2, k % 2)
         self._hours_shown = 1.0
