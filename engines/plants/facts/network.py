@@ -1,0 +1,215 @@
+"""The network solve of one step (spec 4.9): the pi ladder with the series path, STATCOM, load and fault.
+
+The nodal system of S', n1 ... n10 is Y_line V = J - D V, where Y_line (sections and their shunt
+halves) never changes and everything the student switches (series path, STATCOM, load, fault) adds
+an admittance d and an injection j at one of three ports: S', the midpoint M and the receiving end
+R. So the line is inverted once per parameter set (Z = Y_line^-1), and each step solves only the
+3x3 port system (1 + Z_pp D) V_p = Z_pp J in closed form; the other nodes follow as
+V = Z_:,p (J - D V_p). It is the full 11-node solution, exact, at a fraction of an 11x11 solve.
+"""
+from __future__ import annotations
+
+import cmath
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from labpanel.engines.plants.facts.params import LineParams, RigParams
+from labpanel.engines.plants.facts.readings import (EndReading, Readings, RigWarning, SsscReading,
+                                                    StatcomReading)
+from labpanel.engines.plants.facts.settings import RigSettings, source_emf, sssc_injection, statcom_emf
+
+BYPASS_OHM = 1e-6  # a closed MCB in the series path (spec 4.9)
+
+
+def line_admittance_matrix(line: LineParams) -> np.ndarray:
+    """Y of the bare line: nodes S' (0), n1 ... n_N; series sections and C/2 at each section end."""
+    n = line.sections + 1
+    y = np.zeros((n, n), dtype=complex)
+    ys, yh = 1.0 / line.z_section, line.y_half_shunt
+    for k in range(line.sections):
+        a, b = k, k + 1
+        y[a, a] += ys + yh
+        y[b, b] += ys + yh
+        y[a, b] -= ys
+        y[b, a] -= ys
+    return y
+
+
+def line_abcd(line: LineParams) -> np.ndarray:
+    """The line's transmission matrix [[A, B], [C, D]] from S' to R, as the cascade of its sections."""
+    z, y = line.z_section, 2.0 * line.y_half_shunt
+    section = np.array([[1 + z * y / 2, z], [y * (1 + z * y / 4), 1 + z * y / 2]])
+    return np.linalg.matrix_power(section, line.sections)
+
+
+class FactsNetwork:
+    """The prefactored network of one rig; `solve(settings)` gives the meters of that setting.
+
+    Build one per RigParams (`network_for(params)` caches them) and call `solve` every step.
+    """
+
+    def __init__(self, params: RigParams):
+        self.params = params
+        line = params.line
+        self._mid, self._end = line.midpoint, line.sections
+        self._st_port = 1 if params.statcom_node == self._mid else 2
+        z = np.linalg.inv(line_admittance_matrix(line))
+        ports = [0, self._mid, self._end]
+        self._z_ports = [[complex(z[i, k]) for k in ports] for i in ports]
+        self._z_nodes_ports = np.ascontiguousarray(z[:, ports])
+        self._y_section = 1.0 / line.z_section
+        self._abs_a = abs(line_abcd(line)[0, 0])
+        self._y_coupling = 1.0 / params.statcom.z_coupling_ohm
+        self._y_fault = 1.0 / params.fault_ohm
+
+    # -- the series path S -> S' (spec 4.8) --------------------------------------------------------
+    def series_path(self, s: RigSettings) -> tuple[str, complex, complex]:
+        """(state, series impedance or None-like 0 when open, line-side injection V_se)."""
+        p, b = self.params, self.params.breakers
+        if s.is_closed(b.bypass):
+            return "bypassed", complex(BYPASS_OHM), 0j
+        if p.sssc is not None and s.is_closed(b.series_source_side) and s.is_closed(b.series_line_side):
+            if s.is_closed(b.sssc) and s.sssc_running:
+                return "injecting", p.sssc.z_leakage_ohm, sssc_injection(p, s)
+            return "open winding", p.sssc.z_leakage_ohm + complex(0.0, p.sssc.x_magnetizing_ohm), 0j
+        return "dead", 0j, 0j
+
+    def solve(self, s: RigSettings) -> Readings:
+        """One complex nodal solve and the readings derived from it."""
+        p = self.params
+        state, z_series, v_se = self.series_path(s)
+        e_src = source_emf(s)
+        # port admittances d and injections j at S', M, R
+        d = [0j, 0j, 0j]
+        j = [0j, 0j, 0j]
+        y_series = 0j
+        if state != "dead" and s.source_running:
+            y_series = 1.0 / (p.source.z_filter_ohm + z_series)
+            d[0] = y_series
+            j[0] = (e_src + v_se) * y_series
+        y_load = p.load.admittance(s.load_pct, s.load_kind)
+        d[2] += y_load
+        st_on = s.statcom_running and s.is_closed(p.breakers.statcom)
+        e_st = statcom_emf(p, s) if st_on else 0j
+        if st_on:
+            d[self._st_port] += self._y_coupling
+            j[self._st_port] += e_st * self._y_coupling
+        if s.fault == "R":
+            d[2] += self._y_fault
+        elif s.fault == "M":
+            d[1] += self._y_fault
+        vp = _solve_ports(self._z_ports, d, j)
+        residual = np.array([j[0] - d[0] * vp[0], j[1] - d[1] * vp[1], j[2] - d[2] * vp[2]])
+        nodes = self._z_nodes_ports @ residual
+        return self._readings(s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on)
+
+    # -- meters (spec 4.7) ---------------------------------------------------------------------------
+    def _readings(self, s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on) -> Readings:
+        p = self.params
+        v_s_line, v_m, v_r = vp
+        i_s = (e_src + v_se - v_s_line) * y_series
+        v_s = e_src - p.source.z_filter_ohm * i_s if s.source_running else v_s_line if state == "bypassed" else 0j
+        v_pcc = vp[self._st_port]
+        i_st = (e_st - v_pcc) * self._y_coupling if st_on else 0j
+        i_load = v_r * y_load
+        i_r = i_load if p.receiving_meter_at_load or self._st_port != 2 else i_load - i_st
+        sending = EndReading.from_phasors(v_s, i_s)
+        receiving = EndReading.from_phasors(v_r, i_r)
+
+        s_st = 3.0 * v_pcc * i_st.conjugate()
+        st_dc = _dc_side(3.0 * (e_st * i_st.conjugate()).real, p.statcom.efficiency)
+        statcom = StatcomReading(I=abs(i_st), P_kW=s_st.real / 1000.0, Q_kVAR=s_st.imag / 1000.0,
+                                 angle_deg=s.delta_st_deg, m=s.m_st, emf_V=abs(statcom_emf(p, s)),
+                                 dc_power_kW=st_dc / 1000.0, connected=st_on)
+        injecting = state == "injecting"
+        s_se = 3.0 * v_se * i_s.conjugate()
+        winding = 0.0
+        if state == "open winding" and p.sssc is not None:
+            winding = p.sssc.ratio * abs(i_s) * p.sssc.x_magnetizing_ohm
+        se_dc = _dc_side(s_se.real, p.sssc.efficiency) if p.sssc is not None else 0.0
+        to_current = _wrap(math.degrees(cmath.phase(v_se) - cmath.phase(i_s))) if injecting and abs(i_s) > 0 else 0.0
+        sssc = SsscReading(amplitude_V=abs(v_se), angle_deg=s.theta_se_deg, P_kW=s_se.real / 1000.0,
+                           Q_kVAR=s_se.imag / 1000.0, angle_to_current_deg=to_current, winding_V=winding,
+                           state=state, dc_power_kW=se_dc / 1000.0)
+        src_dc = _dc_side(3.0 * (e_src * i_s.conjugate()).real, p.source.efficiency)
+
+        currents = np.abs(np.diff(nodes)) * abs(self._y_section)
+        max_section = float(currents.max())
+        vr = (abs(v_s) - abs(v_r)) / abs(v_r) * 100.0 if abs(v_r) > 1e-9 else math.nan
+        vr_book = (abs(v_s) / self._abs_a - abs(v_r)) / abs(v_r) * 100.0 if abs(v_r) > 1e-9 else math.nan
+        converter_currents = {"source": abs(i_s), "statcom": abs(i_st), "sssc": abs(i_s) if injecting else 0.0}
+        readings = Readings(settings=s, sending=sending, receiving=receiving, statcom=statcom, sssc=sssc,
+                            v_midpoint=abs(v_m), node_voltages=tuple(complex(v) for v in nodes),
+                            max_section_current=max_section, voltage_regulation_pct=vr,
+                            textbook_regulation_pct=vr_book, dc_power_kW=(src_dc + st_dc + se_dc) / 1000.0,
+                            converter_currents=converter_currents)
+        return _with_warnings(p, readings, float(np.abs(nodes).max()), abs(i_s))
+
+
+def _with_warnings(p: RigParams, r: Readings, v_line_max: float, i_source: float) -> Readings:
+    """The warnings the spec names (4.1, 6.5, 7.3, G17, G22, G25); a warning never trips anything."""
+    line = p.line
+    found = []
+    if v_line_max > line.rating_v_ln + 0.05:
+        found.append(RigWarning("line_overvoltage", f"line overvoltage: {v_line_max:.1f} V on the line, above "
+                                f"its {line.rating_v_ln:.0f} V (220 V L-L) rating"))
+    worst = max(r.max_section_current, i_source, r.receiving.I)
+    if worst > line.short_circuit_strength_a:
+        found.append(RigWarning("line_overcurrent", f"line overcurrent: {worst:.2f} A, above the line's "
+                                f"{line.short_circuit_strength_a:g} A short-circuit strength"))
+    elif worst > line.rating_a + 0.005:
+        found.append(RigWarning("line_overload", f"overload: {worst:.2f} A in the line, above its "
+                                f"{line.rating_a:g} A rating"))
+    if r.statcom.I > p.statcom.rating_a + 0.005:
+        found.append(RigWarning("statcom_overload", f"STATCOM overload: {r.statcom.I:.2f} A, above its "
+                                f"{p.statcom.rating_a:g} A rating"))
+    if r.sssc.state == "open winding":
+        found.append(RigWarning("open_series_winding", f"series transformer's inverter winding is open: "
+                                f"{r.sssc.winding_V:.0f} V on it and the line current magnetizes the "
+                                "transformer; switch on MCB 5"))
+    elif r.sssc.state == "dead" and r.settings.source_running:
+        found.append(RigWarning("line_dead", "the line is not connected to the source: close MCB 1, or "
+                                "MCB 2 and MCB 3"))
+    if not found:
+        return r
+    from dataclasses import replace
+
+    return replace(r, warnings=tuple(found))
+
+
+def _dc_side(ac_power_w: float, efficiency: float) -> float:
+    """DC power drawn for an AC power delivered (positive) or fed back to the DC bus (negative)."""
+    return ac_power_w / efficiency if ac_power_w >= 0 else ac_power_w * efficiency
+
+
+def _wrap(degrees: float) -> float:
+    return (degrees + 180.0) % 360.0 - 180.0
+
+
+def _solve_ports(z, d, j):
+    """(1 + Z D) V = Z J for three ports, by Cramer's rule on Python complex numbers (no array overhead)."""
+    a00, a01, a02 = 1 + z[0][0] * d[0], z[0][1] * d[1], z[0][2] * d[2]
+    a10, a11, a12 = z[1][0] * d[0], 1 + z[1][1] * d[1], z[1][2] * d[2]
+    a20, a21, a22 = z[2][0] * d[0], z[2][1] * d[1], 1 + z[2][2] * d[2]
+    b0 = z[0][0] * j[0] + z[0][1] * j[1] + z[0][2] * j[2]
+    b1 = z[1][0] * j[0] + z[1][1] * j[1] + z[1][2] * j[2]
+    b2 = z[2][0] * j[0] + z[2][1] * j[1] + z[2][2] * j[2]
+    c00, c01, c02 = a11 * a22 - a12 * a21, a12 * a20 - a10 * a22, a10 * a21 - a11 * a20
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    v0 = (b0 * c00 + a01 * (a12 * b2 - b1 * a22) + a02 * (b1 * a21 - a11 * b2)) / det
+    v1 = (a00 * (b1 * a22 - a12 * b2) + b0 * c01 + a02 * (a10 * b2 - b1 * a20)) / det
+    v2 = (a00 * (a11 * b2 - b1 * a21) + a01 * (b1 * a20 - a10 * b2) + b0 * c02) / det
+    return v0, v1, v2
+
+
+@lru_cache(maxsize=16)
+def network_for(params: RigParams) -> FactsNetwork:
+    """The cached prefactored network of these parameters."""
+    return FactsNetwork(params)
+
+
+def solve(params: RigParams, settings: RigSettings) -> Readings:
+    """The readings of `settings` on the rig `params` (one nodal solve, spec 4.9)."""
+    return network_for(params).solve(settings)

@@ -1,0 +1,134 @@
+"""What the bench's meters and displays show after one solve (spec 4.7), as plain frozen data.
+
+Conventions (spec section 0): V line-to-neutral rms, I line current rms, P and Q three-phase totals
+in kW / kVAR, positive in the meter's arrow direction (source -> line -> load) and, for a converter,
+positive when it supplies the network; PF is a magnitude, Q's sign tells lag (+) or lead (-).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from labpanel.engines.plants.facts.settings import RigSettings
+
+
+def power_factor(p: float, q: float) -> float:
+    """|P| / |S|; NaN when nothing flows (a meter shows '---')."""
+    s = math.hypot(p, q)
+    return abs(p) / s if s > 1e-12 else math.nan
+
+
+def pf_label(pf: float, q: float) -> str:
+    """'0.800 lag', '0.996 lead', '1.000', or '---' (the meter's text)."""
+    if math.isnan(pf):
+        return "---"
+    text = f"{pf:.3f}"
+    if text == "1.000":
+        return text
+    return f"{text} {'lag' if q > 0 else 'lead'}"
+
+
+@dataclass(frozen=True)
+class EndReading:
+    """A multifunction meter (sending end at S, receiving end at R)."""
+    V: float
+    I: float
+    P_kW: float
+    Q_kVAR: float
+    PF: float
+    v_phasor: complex = 0j  # for the waveform view: angle against the source inverter's voltage
+    i_phasor: complex = 0j
+
+    @classmethod
+    def from_phasors(cls, v: complex, i: complex) -> "EndReading":
+        s = 3.0 * v * i.conjugate()
+        p, q = s.real / 1000.0, s.imag / 1000.0
+        return cls(V=abs(v), I=abs(i), P_kW=p, Q_kVAR=q, PF=power_factor(p, q), v_phasor=v, i_phasor=i)
+
+    @property
+    def lagging(self) -> bool:
+        return self.Q_kVAR > 0
+
+    @property
+    def reverse_power(self) -> bool:
+        return self.P_kW < 0
+
+    @property
+    def pf_text(self) -> str:
+        return pf_label(self.PF, self.Q_kVAR)
+
+    def as_dict(self) -> dict:
+        return {"V": self.V, "I": self.I, "P_kW": self.P_kW, "Q_kVAR": self.Q_kVAR,
+                "PF": None if math.isnan(self.PF) else self.PF}
+
+
+@dataclass(frozen=True)
+class StatcomReading:
+    """The STATCOM's display: its current, the power it supplies at its PCC, its set angle and index."""
+    I: float
+    P_kW: float
+    Q_kVAR: float  # "Reactive power supplied by STATCOM" (G24)
+    angle_deg: float
+    m: float
+    emf_V: float  # line-side EMF magnitude
+    dc_power_kW: float  # drawn from the DC bus (negative: charging it)
+    connected: bool  # breaker closed and inverter running
+
+    def as_dict(self) -> dict:
+        return {"I": self.I, "P_kW": self.P_kW, "Q_kVAR": self.Q_kVAR, "angle_deg": self.angle_deg, "m": self.m}
+
+
+SERIES_STATES = ("bypassed", "injecting", "open winding", "dead")
+
+
+@dataclass(frozen=True)
+class SsscReading:
+    """The SSSC's display: the injected amplitude ("Amplitude of SSSC"), its angle and power (spec 4.5)."""
+    amplitude_V: float  # measured |V_se| on the line side; 0 when not injecting
+    angle_deg: float  # set angle against the source voltage
+    P_kW: float  # supplied into the line
+    Q_kVAR: float
+    angle_to_current_deg: float  # angle of V_se relative to the line current (+90 = purely capacitive)
+    winding_V: float  # voltage on the open inverter-side winding (G17), else 0
+    state: str  # one of SERIES_STATES: how the series path is connected
+    dc_power_kW: float
+
+    def as_dict(self) -> dict:
+        return {"amplitude_V": self.amplitude_V, "angle_deg": self.angle_deg, "P_kW": self.P_kW,
+                "Q_kVAR": self.Q_kVAR}
+
+
+@dataclass(frozen=True)
+class RigWarning:
+    """A condition the bench shows as a warning (no trip): code for programs, text for the student."""
+    code: str
+    text: str
+
+
+@dataclass(frozen=True)
+class Readings:
+    """Everything one solve gives: both meters, the converters' displays, the line, the DC bus."""
+    settings: RigSettings
+    sending: EndReading
+    receiving: EndReading
+    statcom: StatcomReading
+    sssc: SsscReading
+    v_midpoint: float
+    node_voltages: tuple[complex, ...]  # S', n1 ... n10
+    max_section_current: float
+    voltage_regulation_pct: float  # the lab's VR = (|V_S| - |V_R|) / |V_R| * 100 (G13)
+    textbook_regulation_pct: float  # (|V_S| / |A| - |V_R|) / |V_R| * 100, A of the line alone (G13)
+    dc_power_kW: float  # drawn from the DC bus by all converters (negative: charging it)
+    converter_currents: dict = field(default_factory=dict)  # "source", "statcom", "sssc" -> A rms
+    warnings: tuple[RigWarning, ...] = ()
+
+    @property
+    def dc_power_w(self) -> float:
+        return self.dc_power_kW * 1000.0
+
+    def as_dict(self) -> dict:
+        """The `labpanel facts --json` object (issue 11): exactly these keys."""
+        vr = self.voltage_regulation_pct
+        return {"sending": self.sending.as_dict(), "receiving": self.receiving.as_dict(),
+                "statcom": self.statcom.as_dict(), "sssc": self.sssc.as_dict(),
+                "voltage_regulation_pct": None if math.isnan(vr) else vr}
