@@ -30,3 +30,9 @@ from labpanel.engines.plants.facts.rig import (DISPLAY_TAU_S, STEP_S, DisplayFil
 
 __all__ += ["ConverterLimits", "ConverterProtection", "DISPLAY_TAU_S", "STEP_S", "DisplayFilter", "FactsRig",
             "StepResult", "TripEvent"]
+from labpanel.engines.plants.facts.procedure import (ProcedureResult, SourceLimit, best_statcom_angle,  # noqa: E402
+                                                     procedure_readings, reactive_only_angle, sending_voltage_index,
+                                                     sssc_crossing_angle)
+
+__all__ += ["ProcedureResult", "SourceLimit", "best_statcom_angle", "procedure_readings", "reactive_only_angle",
+            "sending_voltage_index", "sssc_crossing_angle"]
