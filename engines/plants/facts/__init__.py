@@ -36,3 +36,7 @@ from labpanel.engines.plants.facts.procedure import (ProcedureResult, SourceLimi
 
 __all__ += ["ProcedureResult", "SourceLimit", "best_statcom_angle", "procedure_readings", "reactive_only_angle",
             "sending_voltage_index", "sssc_crossing_angle"]
+from labpanel.engines.plants.facts.tables import (QUANTITIES, EndValues, LoadingTable, ObservationSheet,  # noqa: E402
+                                                  RegulationRow, observation_sheets)
+
+__all__ += ["QUANTITIES", "EndValues", "LoadingTable", "ObservationSheet", "RegulationRow", "observation_sheets"]

@@ -12,6 +12,11 @@ from dataclasses import dataclass, field
 from labpanel.engines.plants.facts.settings import RigSettings
 
 
+def _plain(x: float) -> float:
+    """-0.0 printed as 0.0."""
+    return x + 0.0
+
+
 def power_factor(p: float, q: float) -> float:
     """|P| / |S|; NaN when nothing flows (a meter shows '---')."""
     s = math.hypot(p, q)
@@ -58,8 +63,8 @@ class EndReading:
         return pf_label(self.PF, self.Q_kVAR)
 
     def as_dict(self) -> dict:
-        return {"V": self.V, "I": self.I, "P_kW": self.P_kW, "Q_kVAR": self.Q_kVAR,
-                "PF": None if math.isnan(self.PF) else self.PF}
+        return {"V": _plain(self.V), "I": _plain(self.I), "P_kW": _plain(self.P_kW), "Q_kVAR": _plain(self.Q_kVAR),
+                "PF": None if math.isnan(self.PF) else _plain(self.PF)}
 
 
 @dataclass(frozen=True)
@@ -75,7 +80,8 @@ class StatcomReading:
     connected: bool  # breaker closed and inverter running
 
     def as_dict(self) -> dict:
-        return {"I": self.I, "P_kW": self.P_kW, "Q_kVAR": self.Q_kVAR, "angle_deg": self.angle_deg, "m": self.m}
+        return {"I": _plain(self.I), "P_kW": _plain(self.P_kW), "Q_kVAR": _plain(self.Q_kVAR),
+                "angle_deg": _plain(self.angle_deg), "m": _plain(self.m)}
 
 
 SERIES_STATES = ("bypassed", "injecting", "open winding", "dead")
@@ -94,8 +100,8 @@ class SsscReading:
     dc_power_kW: float
 
     def as_dict(self) -> dict:
-        return {"amplitude_V": self.amplitude_V, "angle_deg": self.angle_deg, "P_kW": self.P_kW,
-                "Q_kVAR": self.Q_kVAR}
+        return {"amplitude_V": _plain(self.amplitude_V), "angle_deg": _plain(self.angle_deg),
+                "P_kW": _plain(self.P_kW), "Q_kVAR": _plain(self.Q_kVAR)}
 
 
 @dataclass(frozen=True)
