@@ -53,7 +53,8 @@ def sending_voltage_index(params: RigParams, settings: RigSettings, volts: float
 
 
 def _currents_ok(r: Readings, limit: float) -> bool:
-    return max(r.sending.I, r.receiving.I, r.statcom.I, r.max_section_current) <= limit + 1e-9
+    """The currents the student sees (the two meters and the STATCOM display) within the rating."""
+    return max(r.sending.I, r.receiving.I, r.statcom.I) <= limit + 1e-9
 
 
 def best_statcom_angle(params: RigParams, settings: RigSettings, objective: str | None = None,
