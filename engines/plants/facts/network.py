@@ -1,11 +1,13 @@
 """The network solve of one step (spec 4.9): the pi ladder with the series path, STATCOM, load and fault.
 
-The nodal system of S', n1 ... n10 is Y_line V = J - D V, where Y_line (sections and their shunt
+The nodal system of S', n1 ... n10 is (Y_line + D) V = J, where Y_line (sections and their shunt
 halves) never changes and everything the student switches (series path, STATCOM, load, fault) adds
 an admittance d and an injection j at one of three ports: S', the midpoint M and the receiving end
-R. So the line is inverted once per parameter set (Z = Y_line^-1), and each step solves only the
-3x3 port system (1 + Z_pp D) V_p = Z_pp J in closed form; the other nodes follow as
-V = Z_:,p (J - D V_p). It is the full 11-node solution, exact, at a fraction of an 11x11 solve.
+R. So the line's inner nodes are eliminated once per parameter set (Kron reduction to a 3x3 port
+admittance Y_red, and the map V_inner = T V_ports), and each step solves only the 3x3 port system
+(Y_red + D) V_p = J in closed form; the other nodes follow from T. It is the full 11-node solution,
+exact, at a fraction of an 11x11 solve, and well conditioned: a closed breaker's 1e6 S sits on the
+diagonal, where it dominates instead of cancelling.
 """
 from __future__ import annotations
 
@@ -55,10 +57,16 @@ class FactsNetwork:
         line = params.line
         self._mid, self._end = line.midpoint, line.sections
         self._st_port = 1 if params.statcom_node == self._mid else 2
-        z = np.linalg.inv(line_admittance_matrix(line))
+        y = line_admittance_matrix(line)
         ports = [0, self._mid, self._end]
-        self._z_ports = [[complex(z[i, k]) for k in ports] for i in ports]
-        self._z_nodes_ports = np.ascontiguousarray(z[:, ports])
+        inner = [k for k in range(line.sections + 1) if k not in ports]
+        to_inner = -np.linalg.solve(y[np.ix_(inner, inner)], y[np.ix_(inner, ports)])  # V_inner = T V_ports
+        y_red = y[np.ix_(ports, ports)] + y[np.ix_(ports, inner)] @ to_inner
+        self._y_ports = [[complex(y_red[i, k]) for k in range(3)] for i in range(3)]
+        nodes_from_ports = np.zeros((line.sections + 1, 3), dtype=complex)
+        nodes_from_ports[ports, [0, 1, 2]] = 1.0
+        nodes_from_ports[inner] = to_inner
+        self._nodes_from_ports = nodes_from_ports
         self._y_section = 1.0 / line.z_section
         self._abs_a = abs(line_abcd(line)[0, 0])
         self._y_coupling = 1.0 / params.statcom.z_coupling_ohm
@@ -100,9 +108,8 @@ class FactsNetwork:
             d[2] += self._y_fault
         elif s.fault == "M":
             d[1] += self._y_fault
-        vp = _solve_ports(self._z_ports, d, j)
-        residual = np.array([j[0] - d[0] * vp[0], j[1] - d[1] * vp[1], j[2] - d[2] * vp[2]])
-        nodes = self._z_nodes_ports @ residual
+        vp = _solve_ports(self._y_ports, d, j)
+        nodes = self._nodes_from_ports @ np.array(vp)
         return self._readings(s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on)
 
     # -- meters (spec 4.7) ---------------------------------------------------------------------------
@@ -188,19 +195,19 @@ def _wrap(degrees: float) -> float:
     return (degrees + 180.0) % 360.0 - 180.0
 
 
-def _solve_ports(z, d, j):
-    """(1 + Z D) V = Z J for three ports, by Cramer's rule on Python complex numbers (no array overhead)."""
-    a00, a01, a02 = 1 + z[0][0] * d[0], z[0][1] * d[1], z[0][2] * d[2]
-    a10, a11, a12 = z[1][0] * d[0], 1 + z[1][1] * d[1], z[1][2] * d[2]
-    a20, a21, a22 = z[2][0] * d[0], z[2][1] * d[1], 1 + z[2][2] * d[2]
-    b0 = z[0][0] * j[0] + z[0][1] * j[1] + z[0][2] * j[2]
-    b1 = z[1][0] * j[0] + z[1][1] * j[1] + z[1][2] * j[2]
-    b2 = z[2][0] * j[0] + z[2][1] * j[1] + z[2][2] * j[2]
-    c00, c01, c02 = a11 * a22 - a12 * a21, a12 * a20 - a10 * a22, a10 * a21 - a11 * a20
-    det = a00 * c00 + a01 * c01 + a02 * c02
-    v0 = (b0 * c00 + a01 * (a12 * b2 - b1 * a22) + a02 * (b1 * a21 - a11 * b2)) / det
-    v1 = (a00 * (b1 * a22 - a12 * b2) + b0 * c01 + a02 * (a10 * b2 - b1 * a20)) / det
-    v2 = (a00 * (a11 * b2 - b1 * a21) + a01 * (b1 * a20 - a10 * b2) + b0 * c02) / det
+def _solve_ports(y, d, j):
+    """(Y + diag d) V = J for the three ports, by Cramer's rule on Python complex numbers (no array overhead)."""
+    a00, a01, a02 = y[0][0] + d[0], y[0][1], y[0][2]
+    a10, a11, a12 = y[1][0], y[1][1] + d[1], y[1][2]
+    a20, a21, a22 = y[2][0], y[2][1], y[2][2] + d[2]
+    b0, b1, b2 = j
+    m0 = a11 * a22 - a12 * a21
+    m1 = a10 * a22 - a12 * a20
+    m2 = a10 * a21 - a11 * a20
+    det = a00 * m0 - a01 * m1 + a02 * m2
+    v0 = (b0 * m0 - a01 * (b1 * a22 - a12 * b2) + a02 * (b1 * a21 - a11 * b2)) / det
+    v1 = (a00 * (b1 * a22 - a12 * b2) - b0 * m1 + a02 * (a10 * b2 - b1 * a20)) / det
+    v2 = (a00 * (a11 * b2 - b1 * a21) - a01 * (a10 * b2 - b1 * a20) + b0 * m2) / det
     return v0, v1, v2
 
 

@@ -77,7 +77,7 @@ def settings_for_mode(params: RigParams, mode: str, **values) -> RigSettings:
 
     none: MCB 1 only. statcom: MCB 1 and the STATCOM's breaker, STATCOM running. sssc (rig 1): the SSSC
     sequence done, MCB 1 off, MCB 2, 3, 5 on, SSSC running. upfc (rig 1): both. Other keyword
-    arguments set the RigSettings fields (load_pct, m_st, delta_st_deg, ...).
+    arguments set (or override) the RigSettings fields (load_pct, m_st, delta_st_deg, closed, ...).
     """
     if mode not in MODES:
         raise ValueError(f"unknown mode '{mode}'; use one of {', '.join(MODES)}")
@@ -92,5 +92,8 @@ def settings_for_mode(params: RigParams, mode: str, **values) -> RigSettings:
     if sssc:
         closed.discard(b.bypass)
         closed.update({b.series_source_side, b.series_line_side, b.sssc})
-    values.setdefault("m_st", params.default_m_st if statcom else 0.0)
-    return RigSettings(closed=frozenset(closed), statcom_running=statcom, sssc_running=sssc, **values)
+    fields = {"closed": frozenset(closed), "statcom_running": statcom, "sssc_running": sssc,
+              "m_st": params.default_m_st if statcom else 0.0}
+    fields.update(values)
+    fields["closed"] = frozenset(fields["closed"])
+    return RigSettings(**fields)
