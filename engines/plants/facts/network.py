@@ -67,21 +67,30 @@ class FactsNetwork:
         nodes_from_ports[ports, [0, 1, 2]] = 1.0
         nodes_from_ports[inner] = to_inner
         self._nodes_from_ports = nodes_from_ports
+        # the same map as rows of Python complex numbers: 11 x 3 products are cheaper without arrays
+        self._node_rows = [tuple(complex(x) for x in row) for row in nodes_from_ports]
         self._y_section = 1.0 / line.z_section
         self._abs_a = abs(line_abcd(line)[0, 0])
         self._y_coupling = 1.0 / params.statcom.z_coupling_ohm
         self._y_fault = 1.0 / params.fault_ohm
+        b, sssc = params.breakers, params.sssc
+        self._bypass = b.bypass
+        # without an SSSC the series path has no breakers: a set no `closed` contains
+        self._series_closed = frozenset({b.series_source_side, b.series_line_side}) if sssc else frozenset({None})
+        self._sssc_mcb = b.sssc
+        self._z_leakage = sssc.z_leakage_ohm if sssc else 0j
+        self._z_open_winding = sssc.z_leakage_ohm + complex(0.0, sssc.x_magnetizing_ohm) if sssc else 0j
 
     # -- the series path S -> S' (spec 4.8) --------------------------------------------------------
     def series_path(self, s: RigSettings) -> tuple[str, complex, complex]:
         """(state, series impedance or None-like 0 when open, line-side injection V_se)."""
-        p, b = self.params, self.params.breakers
-        if s.is_closed(b.bypass):
+        closed = s.closed
+        if self._bypass in closed:
             return "bypassed", complex(BYPASS_OHM), 0j
-        if p.sssc is not None and s.is_closed(b.series_source_side) and s.is_closed(b.series_line_side):
-            if s.is_closed(b.sssc) and s.sssc_running:
-                return "injecting", p.sssc.z_leakage_ohm, sssc_injection(p, s)
-            return "open winding", p.sssc.z_leakage_ohm + complex(0.0, p.sssc.x_magnetizing_ohm), 0j
+        if self._series_closed <= closed:
+            if self._sssc_mcb in closed and s.sssc_running:
+                return "injecting", self._z_leakage, sssc_injection(self.params, s)
+            return "open winding", self._z_open_winding, 0j
         return "dead", 0j, 0j
 
     def solve(self, s: RigSettings) -> Readings:
@@ -100,7 +109,8 @@ class FactsNetwork:
         y_load = p.load.admittance(s.load_pct, s.load_kind)
         d[2] += y_load
         st_on = s.statcom_running and s.is_closed(p.breakers.statcom)
-        e_st = statcom_emf(p, s) if st_on else 0j
+        e_st_set = statcom_emf(p, s)
+        e_st = e_st_set if st_on else 0j
         if st_on:
             d[self._st_port] += self._y_coupling
             j[self._st_port] += e_st * self._y_coupling
@@ -109,11 +119,12 @@ class FactsNetwork:
         elif s.fault == "M":
             d[1] += self._y_fault
         vp = _solve_ports(self._y_ports, d, j)
-        nodes = self._nodes_from_ports @ np.array(vp)
-        return self._readings(s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on)
+        v0, v1, v2 = vp
+        nodes = [a * v0 + b * v1 + c * v2 for a, b, c in self._node_rows]
+        return self._readings(s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on, abs(e_st_set))
 
     # -- meters (spec 4.7) ---------------------------------------------------------------------------
-    def _readings(self, s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on) -> Readings:
+    def _readings(self, s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on, emf) -> Readings:
         p = self.params
         v_s_line, v_m, v_r = vp
         i_s = (e_src + v_se - v_s_line) * y_series
@@ -128,7 +139,7 @@ class FactsNetwork:
         s_st = 3.0 * v_pcc * i_st.conjugate()
         st_dc = _dc_side(3.0 * (e_st * i_st.conjugate()).real, p.statcom.efficiency)
         statcom = StatcomReading(I=abs(i_st), P_kW=s_st.real / 1000.0, Q_kVAR=s_st.imag / 1000.0,
-                                 angle_deg=s.delta_st_deg, m=s.m_st, emf_V=abs(statcom_emf(p, s)),
+                                 angle_deg=s.delta_st_deg, m=s.m_st, emf_V=emf,
                                  dc_power_kW=st_dc / 1000.0, connected=st_on)
         injecting = state == "injecting"
         s_se = 3.0 * v_se * i_s.conjugate()
@@ -142,48 +153,41 @@ class FactsNetwork:
                            state=state, dc_power_kW=se_dc / 1000.0)
         src_dc = _dc_side(3.0 * (e_src * i_s.conjugate()).real, p.source.efficiency)
 
-        currents = np.abs(np.diff(nodes)) * abs(self._y_section)
-        max_section = float(currents.max())
-        vr = (abs(v_s) - abs(v_r)) / abs(v_r) * 100.0 if abs(v_r) > 1e-9 else math.nan
-        vr_book = (abs(v_s) / self._abs_a - abs(v_r)) / abs(v_r) * 100.0 if abs(v_r) > 1e-9 else math.nan
-        converter_currents = {"source": abs(i_s), "statcom": abs(i_st), "sssc": abs(i_s) if injecting else 0.0}
-        readings = Readings(settings=s, sending=sending, receiving=receiving, statcom=statcom, sssc=sssc,
-                            v_midpoint=abs(v_m), node_voltages=tuple(complex(v) for v in nodes),
-                            max_section_current=max_section, voltage_regulation_pct=vr,
-                            textbook_regulation_pct=vr_book, dc_power_kW=(src_dc + st_dc + se_dc) / 1000.0,
-                            converter_currents=converter_currents)
-        return _with_warnings(p, readings, float(np.abs(nodes).max()), abs(i_s))
+        max_section = max([abs(nodes[k] - nodes[k + 1]) for k in range(len(nodes) - 1)]) * abs(self._y_section)
+        a_r = abs(v_r)
+        vr = (sending.V - a_r) / a_r * 100.0 if a_r > 1e-9 else math.nan
+        vr_book = (sending.V / self._abs_a - a_r) / a_r * 100.0 if a_r > 1e-9 else math.nan
+        converter_currents = {"source": sending.I, "statcom": statcom.I, "sssc": sending.I if injecting else 0.0}
+        warnings = _warnings(p, max(map(abs, nodes)), max(max_section, sending.I, receiving.I), statcom.I, sssc,
+                             s.source_running)
+        return Readings(settings=s, sending=sending, receiving=receiving, statcom=statcom, sssc=sssc,
+                        v_midpoint=abs(v_m), node_voltages=tuple(nodes), max_section_current=max_section,
+                        voltage_regulation_pct=vr, textbook_regulation_pct=vr_book,
+                        dc_power_kW=(src_dc + st_dc + se_dc) / 1000.0, converter_currents=converter_currents,
+                        warnings=warnings)
 
 
-def _with_warnings(p: RigParams, r: Readings, v_line_max: float, i_source: float) -> Readings:
+def _warnings(p: RigParams, v_line_max: float, i_line_max: float, i_statcom: float, sssc: SsscReading,
+              source_running: bool) -> tuple[RigWarning, ...]:
     """The warnings the spec names (4.1, 6.5, 7.3, G17, G22, G25); a warning never trips anything."""
     line = p.line
+    if (v_line_max <= line.rating_v_ln + 0.05 and i_line_max <= line.rating_a + 0.005
+            and i_statcom <= p.statcom.rating_a + 0.005 and sssc.state in ("bypassed", "injecting")):
+        return ()  # the usual case, decided without building any text
     found = []
     if v_line_max > line.rating_v_ln + 0.05:
-        found.append(RigWarning("line_overvoltage", f"line overvoltage: {v_line_max:.1f} V on the line, above "
-                                f"its {line.rating_v_ln:.0f} V (220 V L-L) rating"))
-    worst = max(r.max_section_current, i_source, r.receiving.I)
-    if worst > line.short_circuit_strength_a:
-        found.append(RigWarning("line_overcurrent", f"line overcurrent: {worst:.2f} A, above the line's "
-                                f"{line.short_circuit_strength_a:g} A short-circuit strength"))
-    elif worst > line.rating_a + 0.005:
-        found.append(RigWarning("line_overload", f"overload: {worst:.2f} A in the line, above its "
-                                f"{line.rating_a:g} A rating"))
-    if r.statcom.I > p.statcom.rating_a + 0.005:
-        found.append(RigWarning("statcom_overload", f"STATCOM overload: {r.statcom.I:.2f} A, above its "
-                                f"{p.statcom.rating_a:g} A rating"))
-    if r.sssc.state == "open winding":
-        found.append(RigWarning("open_series_winding", f"series transformer's inverter winding is open: "
-                                f"{r.sssc.winding_V:.0f} V on it and the line current magnetizes the "
-                                "transformer; switch on MCB 5"))
-    elif r.sssc.state == "dead" and r.settings.source_running:
-        found.append(RigWarning("line_dead", "the line is not connected to the source: close MCB 1, or "
-                                "MCB 2 and MCB 3"))
-    if not found:
-        return r
-    from dataclasses import replace
-
-    return replace(r, warnings=tuple(found))
+        found.append(RigWarning("line_overvoltage", v_line_max, line.rating_v_ln))
+    if i_line_max > line.short_circuit_strength_a:
+        found.append(RigWarning("line_overcurrent", i_line_max, line.short_circuit_strength_a))
+    elif i_line_max > line.rating_a + 0.005:
+        found.append(RigWarning("line_overload", i_line_max, line.rating_a))
+    if i_statcom > p.statcom.rating_a + 0.005:
+        found.append(RigWarning("statcom_overload", i_statcom, p.statcom.rating_a))
+    if sssc.state == "open winding":
+        found.append(RigWarning("open_series_winding", sssc.winding_V))
+    elif sssc.state == "dead" and source_running:
+        found.append(RigWarning("line_dead"))
+    return tuple(found)
 
 
 def _dc_side(ac_power_w: float, efficiency: float) -> float:

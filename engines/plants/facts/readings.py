@@ -3,6 +3,10 @@
 Conventions (spec section 0): V line-to-neutral rms, I line current rms, P and Q three-phase totals
 in kW / kVAR, positive in the meter's arrow direction (source -> line -> load) and, for a converter,
 positive when it supplies the network; PF is a magnitude, Q's sign tells lag (+) or lead (-).
+
+Every solve makes new reading objects and nothing keeps them, so they are safe to hand to another
+thread; they are plain (slotted, not frozen) dataclasses because a frozen one costs six times as
+much to build, and the bench builds five of them per step. Treat them as read-only.
 """
 from __future__ import annotations
 
@@ -33,7 +37,7 @@ def pf_label(pf: float, q: float) -> str:
     return f"{text} {'lag' if q > 0 else 'lead'}"
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class EndReading:
     """A multifunction meter (sending end at S, receiving end at R)."""
     V: float
@@ -67,7 +71,7 @@ class EndReading:
                 "PF": None if math.isnan(self.PF) else _plain(self.PF)}
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class StatcomReading:
     """The STATCOM's display: its current, the power it supplies at its PCC, its set angle and index."""
     I: float
@@ -87,7 +91,7 @@ class StatcomReading:
 SERIES_STATES = ("bypassed", "injecting", "open winding", "dead")
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class SsscReading:
     """The SSSC's display: the injected amplitude ("Amplitude of SSSC"), its angle and power (spec 4.5)."""
     amplitude_V: float  # measured |V_se| on the line side; 0 when not injecting
@@ -104,14 +108,33 @@ class SsscReading:
                 "P_kW": _plain(self.P_kW), "Q_kVAR": _plain(self.Q_kVAR)}
 
 
+WARNING_TEXTS = {
+    "line_overvoltage": "line overvoltage: {value:.1f} V on the line, above its {limit:.0f} V (220 V L-L) rating",
+    "line_overcurrent": "line overcurrent: {value:.2f} A, above the line's {limit:g} A short-circuit strength",
+    "line_overload": "overload: {value:.2f} A in the line, above its {limit:g} A rating",
+    "statcom_overload": "STATCOM overload: {value:.2f} A, above its {limit:g} A rating",
+    "open_series_winding": "series transformer's inverter winding is open: {value:.0f} V on it and the line "
+                           "current magnetizes the transformer; switch on MCB 5",
+    "line_dead": "the line is not connected to the source: close MCB 1, or MCB 2 and MCB 3",
+}
+
+
 @dataclass(frozen=True)
 class RigWarning:
-    """A condition the bench shows as a warning (no trip): code for programs, text for the student."""
+    """A condition the bench shows as a warning (no trip): code for programs, text for the student.
+
+    code is one of WARNING_TEXTS; value is the offending quantity (V or A) and limit what it exceeds.
+    """
     code: str
-    text: str
+    value: float = 0.0
+    limit: float = 0.0
+
+    @property
+    def text(self) -> str:
+        return WARNING_TEXTS[self.code].format(value=self.value, limit=self.limit)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class Readings:
     """Everything one solve gives: both meters, the converters' displays, the line, the DC bus."""
     settings: RigSettings
@@ -130,7 +153,13 @@ class Readings:
 
     @property
     def dc_power_w(self) -> float:
+        """What the DC source delivers this step, all converters together (DCSource.draw takes it)."""
         return self.dc_power_kW * 1000.0
+
+    @property
+    def converters_dc_power_kW(self) -> float:
+        """What the battery gives the STATCOM and SSSC together (spec 4.6: the UPFC's shared DC bus)."""
+        return self.statcom.dc_power_kW + self.sssc.dc_power_kW
 
     def as_dict(self) -> dict:
         """The `labpanel facts --json` object (issue 11): exactly these keys."""
