@@ -176,15 +176,15 @@ def _warnings(p: RigParams, v_line_max: float, i_line_max: float, i_statcom: flo
         return ()  # the usual case, decided without building any text
     found = []
     if v_line_max > line.rating_v_ln + 0.05:
-        found.append(RigWarning("line_overvoltage", v_line_max, line.rating_v_ln))
+        found.append(RigWarning("line_overvoltage", value=v_line_max, limit=line.rating_v_ln))
     if i_line_max > line.short_circuit_strength_a:
-        found.append(RigWarning("line_overcurrent", i_line_max, line.short_circuit_strength_a))
+        found.append(RigWarning("line_overcurrent", value=i_line_max, limit=line.short_circuit_strength_a))
     elif i_line_max > line.rating_a + 0.005:
-        found.append(RigWarning("line_overload", i_line_max, line.rating_a))
+        found.append(RigWarning("line_overload", value=i_line_max, limit=line.rating_a))
     if i_statcom > p.statcom.rating_a + 0.005:
-        found.append(RigWarning("statcom_overload", i_statcom, p.statcom.rating_a))
+        found.append(RigWarning("statcom_overload", value=i_statcom, limit=p.statcom.rating_a))
     if sssc.state == "open winding":
-        found.append(RigWarning("open_series_winding", sssc.winding_V))
+        found.append(RigWarning("open_series_winding", value=sssc.winding_V))
     elif sssc.state == "dead" and source_running:
         found.append(RigWarning("line_dead"))
     return tuple(found)

@@ -119,19 +119,32 @@ WARNING_TEXTS = {
 }
 
 
-@dataclass(frozen=True)
 class RigWarning:
     """A condition the bench shows as a warning (no trip): code for programs, text for the student.
 
-    code is one of WARNING_TEXTS; value is the offending quantity (V or A) and limit what it exceeds.
+    The engine's own warnings carry a code of WARNING_TEXTS, the offending quantity (value, V or A)
+    and what it exceeds (limit), and format their text only when it is read; a caller may give its
+    own text instead: RigWarning("source_saturated", "the source inverter is at 100 % ...").
     """
-    code: str
-    value: float = 0.0
-    limit: float = 0.0
+    __slots__ = ("code", "value", "limit", "_text")
+
+    def __init__(self, code: str, text: str | None = None, value: float = 0.0, limit: float = 0.0):
+        self.code, self.value, self.limit, self._text = code, value, limit, text
 
     @property
     def text(self) -> str:
-        return WARNING_TEXTS[self.code].format(value=self.value, limit=self.limit)
+        if self._text is None:
+            return WARNING_TEXTS[self.code].format(value=self.value, limit=self.limit)
+        return self._text
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, RigWarning) and (self.code, self.text) == (other.code, other.text)
+
+    def __hash__(self) -> int:
+        return hash((self.code, self.text))
+
+    def __repr__(self) -> str:
+        return f"RigWarning({self.code!r}, {self.text!r})"
 
 
 @dataclass(slots=True)
