@@ -139,3 +139,25 @@ def test_mcb_dc_and_readable(capsys):
 def test_mcb_bad_input(args, says, capsys):
     code, out, err = run(["mcb", *args], capsys)
     assert code == 1 and out == "" and len(err.strip().splitlines()) == 1 and says in err
+
+
+def test_facts_table_loads_and_its_mistakes(capsys):
+    code, out, _ = run(["facts", "table", "--rig", "1", "--loads", "90,50"], capsys)
+    assert code == 0 and "i. Inductive Loading = 90%" in out and "ii. Inductive Loading = 50%" in out
+    assert "iii. Inductive Loading = _____%" in out  # the third table stays blank
+    for args, says in ((["--loads", "90,x"], "not a number"), (["--loads", "0"], "above 0"),
+                       (["--mode", "statcom"], "tune the angles themselves"), (["--rig", "7"], "--rig 1 or --rig 2")):
+        base = {"--rig": "1"}
+        base.update(dict(zip(args[::2], args[1::2])))
+        code, out, err = run(["facts", "table"] + [x for pair in base.items() for x in pair], capsys)
+        assert code == 1 and out == "" and len(err.strip().splitlines()) == 1 and says in err, err
+    code, _, err = run(["facts", "tables", "--rig", "1"], capsys)
+    assert code == 1 and "facts table" in err
+
+
+def test_no_load_and_dead_line_print_nulls(capsys):
+    d = facts_json(capsys, "--rig", "1", "--mode", "none", "--load", "0")
+    assert d["receiving"]["I"] == 0.0 and d["receiving"]["PF"] is None  # no current: the meter shows ---
+    assert d["receiving"]["V"] == pytest.approx(115.66, abs=0.01)  # the Ferranti rise of spec 6.1
+    assert d["sending"]["Q_kVAR"] == pytest.approx(-0.147, abs=0.001)  # G4: line charging 147 var, leading
+    assert d["voltage_regulation_pct"] == pytest.approx((110 - 115.66) / 115.66 * 100, abs=0.01)
