@@ -39,6 +39,7 @@ def main() -> None:
     network = network_for(params)
     upfc = settings_for_mode(params, "upfc", load_pct=100, delta_st_deg=-17.0, theta_se_deg=57.3)
     solve_us = _best_us(lambda: network.solve(upfc), number=2000)
+    nodes_us = _best_us(lambda: network.node_voltages(upfc), number=2000)
 
     rig = FactsRig(params)
     for n in (2, 3, 4, 5):
@@ -49,6 +50,8 @@ def main() -> None:
     print("rig 1, UPFC running (series injection + STATCOM at R), 100 % R-L load")
     print(f"  one network solve, 11 nodes, meters included   {solve_us:8.1f} us (target <= 50 us)   "
           f"reference np.linalg.solve 11x11: {ref:6.1f} us, ratio {solve_us / ref:5.2f}")
+    print(f"    of which the nodal solve (11 node voltages)  {nodes_us:8.1f} us                      "
+          f"reference np.linalg.solve 11x11: {ref:6.1f} us, ratio {nodes_us / ref:5.2f}")
     print(f"  one bench step (solve + protections + display)  {step_us:8.1f} us (target <= 1000 us) "
           f"reference np.linalg.solve 11x11: {ref:6.1f} us, ratio {step_us / ref:5.2f}")
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import cmath
 import math
+import operator
 from functools import lru_cache
 
 import numpy as np
@@ -69,10 +70,11 @@ class FactsNetwork:
         self._nodes_from_ports = nodes_from_ports
         # the same map as rows of Python complex numbers: 11 x 3 products are cheaper without arrays
         self._node_rows = [tuple(complex(x) for x in row) for row in nodes_from_ports]
-        self._y_section = 1.0 / line.z_section
+        self._abs_y_section = abs(1.0 / line.z_section)
         self._abs_a = abs(line_abcd(line)[0, 0])
         self._y_coupling = 1.0 / params.statcom.z_coupling_ohm
         self._y_fault = 1.0 / params.fault_ohm
+        self._load_admittance: dict[tuple[float, str], complex] = {}  # the bank has few settings
         b, sssc = params.breakers, params.sssc
         self._bypass = b.bypass
         # without an SSSC the series path has no breakers: a set no `closed` contains
@@ -95,6 +97,13 @@ class FactsNetwork:
 
     def solve(self, s: RigSettings) -> Readings:
         """One complex nodal solve and the readings derived from it."""
+        return self._readings(s, *self._solve_nodes(s))
+
+    def node_voltages(self, s: RigSettings) -> list[complex]:
+        """Only the nodal solve: the phasors of S', n1 ... n10 (for a voltage profile along the line)."""
+        return self._solve_nodes(s)[0]
+
+    def _solve_nodes(self, s: RigSettings):
         p = self.params
         state, z_series, v_se = self.series_path(s)
         e_src = source_emf(s)
@@ -106,7 +115,10 @@ class FactsNetwork:
             y_series = 1.0 / (p.source.z_filter_ohm + z_series)
             d[0] = y_series
             j[0] = (e_src + v_se) * y_series
-        y_load = p.load.admittance(s.load_pct, s.load_kind)
+        key = (s.load_pct, s.load_kind)
+        y_load = self._load_admittance.get(key)
+        if y_load is None:
+            y_load = self._load_admittance[key] = p.load.admittance(s.load_pct, s.load_kind)
         d[2] += y_load
         st_on = s.statcom_running and s.is_closed(p.breakers.statcom)
         e_st_set = statcom_emf(p, s)
@@ -121,10 +133,10 @@ class FactsNetwork:
         vp = _solve_ports(self._y_ports, d, j)
         v0, v1, v2 = vp
         nodes = [a * v0 + b * v1 + c * v2 for a, b, c in self._node_rows]
-        return self._readings(s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on, abs(e_st_set))
+        return nodes, state, vp, y_series, e_src, v_se, y_load, e_st, st_on, abs(e_st_set)
 
     # -- meters (spec 4.7) ---------------------------------------------------------------------------
-    def _readings(self, s, state, nodes, vp, y_series, e_src, v_se, y_load, e_st, st_on, emf) -> Readings:
+    def _readings(self, s, nodes, state, vp, y_series, e_src, v_se, y_load, e_st, st_on, emf) -> Readings:
         p = self.params
         v_s_line, v_m, v_r = vp
         i_s = (e_src + v_se - v_s_line) * y_series
@@ -153,7 +165,7 @@ class FactsNetwork:
                            state=state, dc_power_kW=se_dc / 1000.0)
         src_dc = _dc_side(3.0 * (e_src * i_s.conjugate()).real, p.source.efficiency)
 
-        max_section = max([abs(nodes[k] - nodes[k + 1]) for k in range(len(nodes) - 1)]) * abs(self._y_section)
+        max_section = max(map(abs, map(operator.sub, nodes, nodes[1:]))) * self._abs_y_section
         a_r = abs(v_r)
         vr = (sending.V - a_r) / a_r * 100.0 if a_r > 1e-9 else math.nan
         vr_book = (sending.V / self._abs_a - a_r) / a_r * 100.0 if a_r > 1e-9 else math.nan

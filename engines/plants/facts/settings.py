@@ -6,6 +6,7 @@ end states (the `labpanel facts --mode` presets).
 """
 from __future__ import annotations
 
+import cmath
 import math
 from dataclasses import dataclass, field, replace
 
@@ -68,8 +69,10 @@ def sssc_injection(params: RigParams, settings: RigSettings) -> complex:
 
 
 def _polar(magnitude: float, degrees: float) -> complex:
-    angle = math.radians(degrees)
-    return complex(magnitude * math.cos(angle), magnitude * math.sin(angle))
+    return cmath.rect(magnitude, degrees * DEG)
+
+
+DEG = math.pi / 180.0
 
 
 def settings_for_mode(params: RigParams, mode: str, **values) -> RigSettings:
