@@ -30,8 +30,9 @@ def _emf(net, bus, e: complex):
     pp.create_ext_grid(net, bus, vm_pu=abs(e) / BASE_V_LN, va_degree=math.degrees(cmath.phase(e)))
 
 
-def pandapower_solution(params: RigParams, s) -> dict:
-    """Node voltages (V L-N phasors) of S', n1..n10 and the sending-end S (VA, 3-phase) by pandapower."""
+def pandapower_solution(params: RigParams, s, ssc_pcc_volts: float | None = None) -> dict:
+    """Node voltages (V L-N phasors) of S', n1..n10 and the sending-end S (VA, 3-phase) by pandapower;
+    with ssc_pcc_volts, pandapower's own STATCOM (create_ssc) holds the PCC at that voltage."""
     net = pp.create_empty_network(f_hz=50.0, sn_mva=0.001)
     line = params.line
     nodes = [pp.create_bus(net, vn_kv=V_LL_KV) for _ in range(line.sections + 1)]
@@ -63,6 +64,10 @@ def pandapower_solution(params: RigParams, s) -> dict:
         _branch(net, st, nodes[params.statcom_node], params.statcom.z_coupling_ohm)
     # flat start: from a DC start Newton-Raphson can settle on V = 0 at a bus, where the power mismatch
     # V I* vanishes too (a spurious root of the power equations, not of the circuit)
+    if ssc_pcc_volts is not None:
+        z = params.statcom.z_coupling_ohm
+        pp.create_ssc(net, nodes[params.statcom_node], r_ohm=z.real, x_ohm=z.imag, set_vm_pu=ssc_pcc_volts / BASE_V_LN,
+                      vm_internal_pu=1.0, va_internal_degree=0.0, controllable=True)
     pp.runpp(net, tolerance_mva=1e-13, max_iteration=50, init="flat")
     if (net.res_bus.vm_pu < 1e-9).any():  # the same spurious root, behind a near-short: Gauss-Seidel avoids it
         pp.runpp(net, tolerance_mva=1e-11, algorithm="gs", max_iteration=50000, init="flat")
@@ -74,7 +79,7 @@ def pandapower_solution(params: RigParams, s) -> dict:
         index, e = series
         s_from = complex(net.res_line.p_from_mw[index], net.res_line.q_from_mvar[index]) * 1e6
         s_send = s_from * (e_src / e) if e else 0j  # the meter sits at S, before the injection
-    return {"nodes": volts, "s_send": s_send}
+    return {"nodes": volts, "s_send": s_send, "net": net}
 
 
 CASES = {
@@ -122,3 +127,23 @@ def _with_fault_ohm(params, ohm):
     from dataclasses import replace
 
     return replace(params, fault_ohm=ohm)
+
+
+def test_voltage_control_mode_matches_pandapowers_statcom():
+    """The theory's voltage-regulation mode: pandapower's create_ssc holding |V_M| = 110 V on rig 2 at 100 %
+    (spec 8: EMF 118.296 V at -9.109 deg, 435.76 var, V_R 93.118 V) is our voltage_control_point."""
+    from labpanel.engines.plants.facts.procedure import voltage_control_point
+
+    s = settings_for_mode(RIG2, "statcom", load_pct=100)
+    ours = voltage_control_point(RIG2, s, 110.0)
+    r = solve(RIG2, ours)
+    e = statcom_emf(RIG2, ours)
+    oracle = pandapower_solution(RIG2, s.replace(statcom_running=False), ssc_pcc_volts=110.0)
+    ssc = oracle["net"].res_ssc.iloc[0]
+    assert abs(e) == pytest.approx(ssc.vm_internal_pu * BASE_V_LN, abs=1e-4)
+    assert math.degrees(cmath.phase(e)) == pytest.approx(ssc.va_internal_degree, abs=1e-5)
+    assert abs(e) == pytest.approx(118.296, abs=5e-4) and math.degrees(cmath.phase(e)) == pytest.approx(-9.109, abs=5e-4)
+    assert r.statcom.Q_kVAR * 1000 == pytest.approx(435.76, abs=0.005)
+    assert r.receiving.V == pytest.approx(abs(oracle["nodes"][-1]), abs=1e-5)
+    assert r.receiving.V == pytest.approx(93.118, abs=5e-4)
+    assert abs(r.statcom.dc_power_kW) < 1e-9  # no active power through the converter

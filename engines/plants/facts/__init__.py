@@ -32,10 +32,10 @@ __all__ += ["ConverterLimits", "ConverterProtection", "DISPLAY_TAU_S", "STEP_S",
             "StepResult", "TripEvent"]
 from labpanel.engines.plants.facts.procedure import (ProcedureResult, SourceLimit, best_statcom_angle,  # noqa: E402
                                                      procedure_readings, reactive_only_angle, sending_voltage_index,
-                                                     sssc_crossing_angle)
+                                                     sssc_crossing_angle, voltage_control_point)
 
 __all__ += ["ProcedureResult", "SourceLimit", "best_statcom_angle", "procedure_readings", "reactive_only_angle",
-            "sending_voltage_index", "sssc_crossing_angle"]
+            "sending_voltage_index", "sssc_crossing_angle", "voltage_control_point"]
 from labpanel.engines.plants.facts.tables import (QUANTITIES, EndValues, LoadingTable, ObservationSheet,  # noqa: E402
                                                   RegulationRow, observation_sheets)
 

@@ -7,6 +7,7 @@
 - `sssc_crossing_angle`: the SSSC angle where V_R = V_S, the first crossing reached stepping from
   the reset angle 90 degrees (SSSC step 6, UPFC step 8; spec 6.5).
 - `procedure_readings`: the "Without" and "With" readings of one loading, as the manual fills them.
+- `voltage_control_point`: the theory's voltage-regulation mode (not a procedure step).
 """
 from __future__ import annotations
 
@@ -88,14 +89,22 @@ def reactive_only_angle(params: RigParams, settings: RigSettings) -> float:
     def p_st(angle: float) -> float:
         return net.solve(settings.replace(delta_st_deg=angle)).statcom.P_kW
 
-    v_pcc = net.solve(settings.replace(delta_st_deg=0.0, statcom_running=False))
-    node = v_pcc.node_voltages[params.statcom_node]
-    start = math.degrees(math.atan2(node.imag, node.real))
+    return _angle_root(p_st, _pcc_angle(params, settings), "no angle gives the STATCOM zero active power in this state")
+
+
+def _pcc_angle(params: RigParams, settings: RigSettings) -> float:
+    """The angle of the PCC voltage with the STATCOM disconnected: where its P = 0 angles lie near."""
+    node = network_for(params).solve(settings.replace(statcom_running=False)).node_voltages[params.statcom_node]
+    return math.degrees(math.atan2(node.imag, node.real))
+
+
+def _angle_root(f, start: float, message: str) -> float:
+    """The root of f(angle) nearest `start`, bracketed by widening steps."""
     for width in (2.0, 5.0, 10.0, 20.0, 45.0, 90.0):
         lo, hi = start - width, start + width
-        if p_st(lo) * p_st(hi) < 0:
-            return brentq(p_st, lo, hi, xtol=1e-6)
-    raise ValueError("no angle gives the STATCOM zero active power in this state")
+        if f(lo) * f(hi) < 0:
+            return brentq(f, lo, hi, xtol=1e-9)
+    raise ValueError(message)
 
 
 def sssc_crossing_angle(params: RigParams, settings: RigSettings, start_deg: float | None = None) -> float | None:
@@ -169,3 +178,32 @@ def procedure_readings(params: RigParams, device: str, load_pct: float, load_kin
             return ProcedureResult(device, without, None, "no SSSC angle makes V_R equal to V_S")
         return ProcedureResult(device, without, net.solve(s.replace(theta_se_deg=theta)))
     raise ValueError(f"unknown device '{device}'; use STATCOM, SSSC or UPFC")
+
+
+def voltage_control_point(params: RigParams, settings: RigSettings, pcc_volts: float) -> RigSettings:
+    """The theory's "Voltage Regulation" mode (manual, STATCOM modes A): the STATCOM's index and angle
+    that hold its PCC at `pcc_volts` with no active power through its DC side (its EMF supplies only
+    vars, the network covers the tie's loss), as a STATCOM on a bare capacitor settles. Not a
+    procedure step; the point pandapower's create_ssc computes.
+
+    Raises ValueError when no index up to 1 reaches the voltage.
+    """
+    net = network_for(params)
+
+    def dc_power(s: RigSettings) -> float:
+        return net.solve(s).statcom.dc_power_kW
+
+    start = _pcc_angle(params, settings)
+
+    def at_index(m: float) -> RigSettings:
+        s = settings.replace(m_st=m)
+        angle = _angle_root(lambda a: dc_power(s.replace(delta_st_deg=a)), start, "no angle without DC power")
+        return s.replace(delta_st_deg=angle)
+
+    def gap(m: float) -> float:
+        return abs(net.solve(at_index(m)).node_voltages[params.statcom_node]) - pcc_volts
+
+    lo, hi = 0.3, 1.0
+    if gap(lo) * gap(hi) > 0:
+        raise ValueError(f"the STATCOM cannot hold {pcc_volts:g} V at its PCC with an index up to 100 %")
+    return at_index(brentq(gap, lo, hi, xtol=1e-12))
