@@ -126,3 +126,26 @@ def test_port_reduction_equals_the_full_nodal_solve(params, mode, values):
     s = settings_for_mode(params, mode, **values)
     r = solve(params, s)
     np.testing.assert_allclose(np.array(r.node_voltages), plain_nodal_solve(params, s), atol=1e-9, rtol=0)
+
+
+def test_source_filter_impedance_and_the_dc_side():
+    """With the optional 2 mH output filter the sending end sags with load; the index found for 110 V is exact
+    (V_S is affine in m_src), and the DC side pays P / eta for what each converter delivers."""
+    from labpanel.engines.plants.facts import SourceParams, sending_voltage_index
+
+    soft = replace(RIG2, source=SourceParams(z_filter_ohm=complex(0.2, 2 * math.pi * 50 * 2e-3)))
+    s = settings_for_mode(soft, "none", load_pct=100)
+    stiff_m = s.m_src
+    drop = 110.0 - solve(soft, s).sending.V
+    i = solve(RIG2, s).sending.i_phasor
+    assert drop == pytest.approx(110.0 - abs(110.0 - soft.source.z_filter_ohm * i), abs=0.05)  # about Z_f I
+    assert drop > 0.5
+    m = sending_voltage_index(soft, s, 110.0)
+    assert m > stiff_m and solve(soft, s.replace(m_src=m)).sending.V == pytest.approx(110.0, abs=1e-9)
+    r = solve(RIG2, settings_for_mode(RIG2, "statcom", load_pct=100, delta_st_deg=-6.0))
+    e_src = r.settings.m_src * 300 / math.sqrt(6)
+    p_source = 3 * (e_src * r.sending.i_phasor.conjugate()).real
+    p_statcom = r.statcom.dc_power_kW * 1000  # +80 W into the line plus its tie loss, over eta
+    assert r.dc_power_w == pytest.approx(p_source / 0.95 + p_statcom, rel=1e-12)
+    assert p_statcom == pytest.approx((r.statcom.P_kW * 1000 + 3 * 0.3 * r.statcom.I ** 2) / 0.95, rel=1e-9)
+    assert r.dc_current_a == pytest.approx(r.dc_power_w / 300.0)

@@ -170,6 +170,12 @@ class Readings:
         return self.dc_power_kW * 1000.0
 
     @property
+    def dc_current_a(self) -> float:
+        """The battery current this step (positive: discharging), from the DC power and the bus voltage."""
+        v_dc = self.settings.v_dc
+        return self.dc_power_kW * 1000.0 / v_dc if v_dc > 0 else 0.0
+
+    @property
     def converters_dc_power_kW(self) -> float:
         """What the battery gives the STATCOM and SSSC together (spec 4.6: the UPFC's shared DC bus)."""
         return self.statcom.dc_power_kW + self.sssc.dc_power_kW
