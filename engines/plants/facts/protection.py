@@ -4,7 +4,8 @@ Instantaneous overcurrent above 5 A rms held for one cycle (20 ms), overload abo
 120 s, DC undervoltage below 262.5 V and overvoltage above 400 V. A trip stops the inverter (it stops
 switching: an open circuit) and lights its protection lamp; the latch holds until its reset
 button, and nothing else, clears it ("Check whether any protection circuit is activated, and
-reset it"). Resetting while the cause persists trips it again at the next step.
+reset it"). Resetting while the cause persists trips it again at the next step. The overcurrent and
+overload timers count while their current is exceeded and start again from zero when it is not.
 
 The overload time is 120 s, not the spec's 60 s: with 60 s a bolted fault at the load (4.17 A, below
 the 5 A overcurrent) would trip the source inverter before MCB 1, whose C3 bimetal needs 83 s

@@ -130,11 +130,14 @@ class FactsRig:
             t_next = min([mcb.time_to_trip(mcb_i[n]) for n, mcb in self.mcbs.items()] +
                          [p.time_to_trip(conv_i[n], knobs.v_dc) for n, p in active.items()])
             run = min(t_next, remaining)
+            # advancing to the earliest trip instant, a hair past it so that rounding cannot leave
+            # the device that sets it just short of tripping
+            reach = run + (1e-12 if run == t_next else 0.0)
             for n, mcb in self.mcbs.items():
-                if mcb.advance(mcb_i[n], run + (1e-12 if run == t_next else 0.0)) is not None:
+                if mcb.advance(mcb_i[n], reach) is not None:
                     trips.append(TripEvent(mcb.name, mcb.trip_cause or "", self.time_s + run, mcb_i[n]))
             for n, p in active.items():
-                if p.advance(conv_i[n], knobs.v_dc, run + (1e-12 if run == t_next else 0.0)) is not None:
+                if p.advance(conv_i[n], knobs.v_dc, reach) is not None:
                     trips.append(TripEvent(n, p.cause or "", self.time_s + run, conv_i[n]))
             self.time_s += run
             remaining -= run
