@@ -70,9 +70,10 @@ class LoadingTable:
 
     @property
     def heading(self) -> str:
+        """"i. Inductive Loading = _____%" until noted, then "i. Inductive Loading = 100%"."""
         pct = BLANK if self.load_pct is None else f"{self.load_pct:g}"
-        return f"{ROMAN[self.number - 1] if self.number <= len(ROMAN) else self.number}. " \
-               f"{KIND_WORD[self.load_kind]} Loading = {pct}%"
+        numeral = ROMAN[self.number - 1] if self.number <= len(ROMAN) else str(self.number)
+        return f"{numeral}. {KIND_WORD[self.load_kind]} Loading = {pct}%"
 
     @property
     def column_titles(self) -> tuple[str, str]:
