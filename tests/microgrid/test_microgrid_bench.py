@@ -321,3 +321,13 @@ def test_the_wind_chain_follows_a_wind_record():
     assert not bench.wind_simulator.following_profile
     with pytest.raises(ConfigurationError, match="start at 0"):
         bench.wind_simulator.set_wind_profile([5.0, 10.0], [3.0, 4.0])
+
+
+def test_the_bus_is_a_dc_source_for_the_facts_benches():
+    from labpanel.engines.plants.dc_source import DCSource
+
+    bench = MicrogridBench(soc=0.5)
+    assert isinstance(bench.dc_bus, DCSource)
+    v = bench.dc_bus.voltage()
+    bench.dc_bus.draw(-400.0, 600.0)  # a STATCOM sinking power charges the bank ("negative: take it back")
+    assert bench.bank_meter.soc() > 0.5 and bench.dc_bus.voltage() > v
