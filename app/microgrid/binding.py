@@ -87,7 +87,8 @@ class BenchBinding:
     def apply_settings(self, values: dict) -> str:
         instructor = self.bench.instructor
         for action, args in ((instructor.preset, (values["preset"],)) if values.get("preset") else
-                             (instructor.set_conditions, (values["irradiance"], values["ambient_C"])),
+                             (instructor.set_conditions, (values["irradiance"], values["ambient_C"],
+                                                          values.get("cell_C"))),
                              (instructor.set_soc, (values["soc"],)),
                              (instructor.set_furling, (values["furling"],)),
                              (instructor.set_charger_limits, (values["charger_limits"],))):

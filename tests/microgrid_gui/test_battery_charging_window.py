@@ -324,3 +324,18 @@ def test_a_shaded_panel_gives_the_p_v_curve_a_second_hump(qtbot, make_window):
     click(qtbot, window.instructor.apply_button)
     v, i = window.curves.mpp()
     assert v * i == pytest.approx(800.0, abs=2.0)
+
+
+def test_five_panels_on_a_cold_morning_exceed_the_charger_input(qtbot, make_window):
+    window = make_window()
+    links = [(f"P{k}-", f"P{k + 1}+") for k in range(1, 5)]
+    patch(qtbot, window, links + [("P1+", "OUT+"), ("P5-", "OUT-")] + TO_CHARGER + TO_BANK)
+    assert window.curves.iv.data()[0][-1] == pytest.approx(540.0, abs=1.0)  # Voc at 25 °C: under 600 V
+    instructor = window.instructor
+    instructor.fix_cells.setChecked(True)
+    instructor.cell_temp.setValue(-10.0)  # spec G1: 600 V is crossed below -4.4 °C
+    click(qtbot, instructor.apply_button)
+    assert window.curves.iv.data()[0][-1] > 600.0
+    click(qtbot, window.charger.power.button())
+    click(qtbot, window.charger.reset)
+    assert window.charger.protection.value() and "600 V" in window.charger.protection_reason.text()

@@ -23,7 +23,8 @@ PRESETS = (
 
 class InstructorSettings(QGroupBox):
     # {"preset": bench preset or None, "irradiance": W/m², "ambient_C": °C, "soc": 0..1, "furling": bool,
-    #  "charger_limits": bool, "shaded_panel": 1..5 or None, "shade_irradiance": W/m²}
+    #  "charger_limits": bool, "shaded_panel": 1..5 or None, "shade_irradiance": W/m²,
+    #  "cell_C": °C or None (cells by NOCT)}
     applied = Signal(dict)
 
     def __init__(self, panel_count: int = 5, parent: QWidget | None = None) -> None:
@@ -37,6 +38,11 @@ class InstructorSettings(QGroupBox):
             self.preset.addItem(name)
         self.irradiance = self._spin("Irradiance", 0.0, 1200.0, 1000.0, 50.0, " W/m²", 0, sky=True)
         self.ambient = self._spin("Ambient temperature", -20.0, 50.0, 25.0, 1.0, " °C", 1, sky=True)
+        self.fix_cells = QCheckBox("Fix the cells' temperature")
+        self.fix_cells.setObjectName("Fix cell temperature")
+        self.fix_cells.setToolTip("Instead of the NOCT rule (ambient + 31 K at 1000 W/m²): a cold, bright "
+                                  "morning below -4.4 °C lifts five panels' open-circuit voltage over 600 V")
+        self.cell_temp = self._spin("Cell temperature", -40.0, 80.0, 25.0, 1.0, " °C", 1, sky=True)
         self.soc = self._spin("Starting state of charge", 0.0, 100.0, 50.0, 5.0, " %", 1)
         self.shade_panel = QComboBox()
         self.shade_panel.setObjectName("Shaded panel")
@@ -48,6 +54,7 @@ class InstructorSettings(QGroupBox):
         self.shade = self._spin("Shaded panel's irradiance", 0.0, 1200.0, 200.0, 50.0, " W/m²", 0)
         self.furling = QCheckBox("Furl the wind turbine above 13 m/s")
         self.furling.setObjectName("Furling")
+        self.fix_cells.toggled.connect(lambda _on: self.preset.setCurrentIndex(0) if not self._presetting else None)
         self.limits = QCheckBox("Charger's current and voltage limits (on in the rig)")
         self.limits.setObjectName("Charger limits")
         self.limits.setChecked(True)
@@ -60,6 +67,7 @@ class InstructorSettings(QGroupBox):
         form.addRow("Preset", self.preset)
         form.addRow("Irradiance", self.irradiance)
         form.addRow("Ambient temperature", self.ambient)
+        form.addRow(self.fix_cells, self.cell_temp)
         form.addRow("Starting state of charge", self.soc)
         form.addRow("Shaded panel", self.shade_panel)
         form.addRow("Shaded panel's irradiance", self.shade)
@@ -98,6 +106,7 @@ class InstructorSettings(QGroupBox):
         index = self.preset.currentIndex()
         return {"preset": PRESETS[index - 1][1] if index > 0 else None,
                 "irradiance": self.irradiance.value(), "ambient_C": self.ambient.value(),
+                "cell_C": self.cell_temp.value() if self.fix_cells.isChecked() else None,
                 "soc": self.soc.value() / 100.0, "furling": self.furling.isChecked(),
                 "charger_limits": self.limits.isChecked(),
                 "shaded_panel": self.shade_panel.currentIndex() or None, "shade_irradiance": self.shade.value()}
