@@ -55,6 +55,11 @@ class InstructorSettings(QGroupBox):
         self.furling = QCheckBox("Furl the wind turbine above 13 m/s")
         self.furling.setObjectName("Furling")
         self.fix_cells.toggled.connect(lambda _on: self.preset.setCurrentIndex(0) if not self._presetting else None)
+        # A value that does not apply is greyed out: the cells' temperature unless fixed, the shade unless a panel is.
+        self.cell_temp.setEnabled(False)
+        self.shade.setEnabled(False)
+        self.fix_cells.toggled.connect(self.cell_temp.setEnabled)
+        self.shade_panel.currentIndexChanged.connect(lambda k: self.shade.setEnabled(k > 0))
         self.limits = QCheckBox("Charger's current and voltage limits (on in the rig)")
         self.limits.setObjectName("Charger limits")
         self.limits.setChecked(True)
