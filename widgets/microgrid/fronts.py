@@ -56,6 +56,8 @@ class BreakerHandle(QPushButton):
     def show_state(self, state: str) -> None:
         if state not in ("on", "off", "tripped"):
             raise ValueError(f"an MCB is on, off or tripped, not {state!r}")
+        if state == self._state and self.text():
+            return  # shown already: restyling each frame would cost a stylesheet pass
         self._state = state
         self.setText({"on": "I  ON", "off": "O  OFF", "tripped": "TRIPPED"}[state])
         self.setToolTip({"on": "Closed: click to switch it off",
