@@ -1,0 +1,390 @@
+"""The FACTS bench windows: rig 1 ("Power quality with FACTS") and rig 2 ("Reactive power
+compensation with STATCOM"), laid out as the bench a student stands at.
+
+Top: the single-line diagram with live values. Then the inverters' power switches with their
+protection lamps and resets, the two multifunction meters and the STATCOM / SSSC displays; then
+the interface board, the kit with its seven-segment display, the MCB row and the load bank; last
+the oscilloscope and the event log. Warnings and trips show in the banner, at the part that
+tripped, and in the log, each with what to do.
+
+The simulated bench advances in 50 ms steps on a 40 ms GUI timer following the wall clock (a step
+costs well under 1 ms, so the GUI never stalls). Keyboard: 1-4 the interface board's SW1-SW4
+(hold to repeat), 5/6 the FPGA kit's SW5/SW6, Q W E R the DSP kit's SW1-SW4, S the select switch,
+X the kit's RESET, F1-F5 MCB 1-5.
+"""
+from __future__ import annotations
+
+import time
+
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QKeyEvent
+from PySide6.QtWidgets import (QComboBox, QFrame, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QMainWindow,
+                               QPlainTextEdit, QPushButton, QTabWidget, QVBoxLayout, QWidget)
+
+from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
+from labpanel.widgets.facts.bench_controls import HoldButton, Lamp, MCBHandle, ToggleSwitch
+from labpanel.widgets.facts.meter import MultifunctionMeter
+from labpanel.widgets.facts.scope import BenchScope
+from labpanel.widgets.facts.seven_segment import SevenSegmentDisplay
+from labpanel.widgets.facts.single_line import SingleLineDiagram
+
+TICK_MS = 40  # 25 frames/s
+MAX_CATCH_UP_S = 0.5  # after a long pause (a modal dialog) the bench does not race to catch up
+TITLES = {1: "Power quality with FACTS (rig 1: FPGA kit, MCB 1-5)",
+          2: "Reactive power compensation with STATCOM (rig 2: DSP kit, MCB 1-2)"}
+RIG2_NOTE = ("Steps 6-8 are not in the manual; the rig is pre-wired: source inverter -> MCB 1 -> line -> load, "
+             "STATCOM -> MCB 2 -> midpoint.")
+KEYS_RIG1 = {Qt.Key.Key_1: ("board", "SW1"), Qt.Key.Key_2: ("board", "SW2"), Qt.Key.Key_3: ("board", "SW3"),
+             Qt.Key.Key_4: ("board", "SW4"), Qt.Key.Key_5: ("kit", "SW5"), Qt.Key.Key_6: ("kit", "SW6")}
+KEYS_RIG2 = {Qt.Key.Key_1: ("board", "SW1"), Qt.Key.Key_2: ("board", "SW2"), Qt.Key.Key_3: ("board", "SW3"),
+             Qt.Key.Key_4: ("board", "SW4"), Qt.Key.Key_Q: ("kit", "SW1"), Qt.Key.Key_W: ("kit", "SW2"),
+             Qt.Key.Key_E: ("kit", "SW3"), Qt.Key.Key_R: ("kit", "SW4")}
+MCB_KEYS = {Qt.Key.Key_F1: 1, Qt.Key.Key_F2: 2, Qt.Key.Key_F3: 3, Qt.Key.Key_F4: 4, Qt.Key.Key_F5: 5}
+
+
+def _group(title: str, layout) -> QGroupBox:
+    box = QGroupBox(title)
+    box.setLayout(layout)
+    return box
+
+
+class DisplayPanel(QFrame):
+    """A converter's display: a few named values in red LED digits."""
+
+    def __init__(self, title: str, names: list[str], prefix: str) -> None:
+        super().__init__()
+        self.setObjectName(f"{prefix} display")
+        self.setStyleSheet("QFrame { background: #1c1c1c; border-radius: 6px; } QLabel { color: #e8e8e8; }"
+                           "QLabel[role='value'] { color: #ff4030; font-family: monospace; font-weight: bold;"
+                           " font-size: 12pt; }")
+        grid = QGridLayout(self)
+        grid.setContentsMargins(8, 4, 8, 4)
+        grid.setVerticalSpacing(1)
+        grid.addWidget(QLabel(f"<b>{title}</b>"), 0, 0, 1, 2)
+        self.values: dict[str, QLabel] = {}
+        for row, name in enumerate(names, start=1):
+            grid.addWidget(QLabel(name), row, 0)
+            value = QLabel("----")
+            value.setProperty("role", "value")
+            value.setObjectName(f"{prefix} {name}")
+            value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+            value.setMinimumWidth(110)
+            grid.addWidget(value, row, 1)
+            self.values[name] = value
+
+    def show_values(self, texts: dict[str, str]) -> None:
+        for name, text in texts.items():
+            if self.values[name].text() != text:
+                self.values[name].setText(text)
+
+
+class FactsBenchWindow(QMainWindow):
+    """One rig's bench. `realtime=False` leaves time to `advance(seconds)` (tests, screenshots)."""
+
+    def __init__(self, rig: int = 1, bench: FactsBench | None = None, realtime: bool = True,
+                 parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.bench = bench or FactsBench(rig)
+        self.rig = self.bench.rig
+        self.setObjectName(f"FACTS bench {self.rig}")
+        self.setWindowTitle(f"{TITLES[self.rig]} - LabPanel")
+        self.frames = 0  # redraws so far (the benchmark counts them)
+        self._build()
+        self.refresh()
+        self._wall = time.perf_counter()
+        self._owed_s = 0.0
+        self.timer = QTimer(self)
+        self.timer.setInterval(TICK_MS)
+        self.timer.timeout.connect(self._tick)
+        if realtime:
+            self.timer.start()
+        self.resize(1400, 960)
+
+    # -- layout ------------------------------------------------------------------------------------
+    def _build(self) -> None:
+        bench = self.bench
+        self.diagram = SingleLineDiagram(self.rig)
+        self.diagram.breakerClicked.connect(self._toggle_mcb)
+        self.banner = QLabel()
+        self.banner.setObjectName("warnings")
+        self.banner.setWordWrap(True)
+        self.banner.setTextFormat(Qt.TextFormat.RichText)
+
+        # inverters: power switch, running lamp, protection lamp, reset
+        power = QGridLayout()
+        self.power_switches: dict[str, ToggleSwitch] = {}
+        self.run_lamps: dict[str, Lamp] = {}
+        self.trip_lamps: dict[str, Lamp] = {}
+        self.reset_buttons: dict[str, QPushButton] = {}
+        power.addWidget(QLabel("power"), 0, 1)
+        power.addWidget(QLabel("run"), 0, 2)
+        power.addWidget(QLabel("protection"), 0, 3)
+        for row, state in enumerate(bench.snapshot().converters, start=1):
+            name = state.name
+            power.addWidget(QLabel(state.title), row, 0)
+            switch = ToggleSwitch(f"{name} power", ("OFF", "ON"))
+            switch.toggled.connect(lambda on, n=name: self._do(self.bench.set_power, n, on))
+            self.power_switches[name] = switch
+            power.addWidget(switch, row, 1)
+            self.run_lamps[name] = Lamp("#30e030")
+            power.addWidget(self.run_lamps[name], row, 2, Qt.AlignmentFlag.AlignCenter)
+            self.trip_lamps[name] = Lamp("#ff3020")
+            self.trip_lamps[name].setObjectName(f"{name} protection lamp")
+            power.addWidget(self.trip_lamps[name], row, 3, Qt.AlignmentFlag.AlignCenter)
+            reset = QPushButton("Reset")
+            reset.setObjectName(f"{name} reset")
+            reset.setToolTip(f"Reset the {state.title}'s protection circuit (step 2: check and reset)")
+            reset.clicked.connect(lambda _=False, n=name: self._do(self.bench.reset_protection, n))
+            self.reset_buttons[name] = reset
+            power.addWidget(reset, row, 4)
+        self.dc_label = QLabel()
+        self.dc_label.setObjectName("DC link")
+        power.addWidget(self.dc_label, len(self.power_switches) + 1, 0, 1, 5)
+
+        self.sending_meter = MultifunctionMeter("Sending-end meter", "sending")
+        self.receiving_meter = MultifunctionMeter("Receiving-end meter", "receiving")
+        self.statcom_display = DisplayPanel("STATCOM", ["I (A)", "P (kW)", "Q (kVAR)", "angle", "m"], "STATCOM")
+        displays = QHBoxLayout()
+        displays.addWidget(_group("Inverters", power))
+        displays.addWidget(self.sending_meter)
+        displays.addWidget(self.receiving_meter)
+        displays.addWidget(self.statcom_display)
+        self.sssc_display = None
+        if self.rig == 1:
+            self.sssc_display = DisplayPanel("SSSC", ["|Vse| (V)", "angle", "P (kW)", "Q (kVAR)", "Vse vs I"],
+                                             "SSSC")
+            displays.addWidget(self.sssc_display)
+
+        # interface board
+        board = QGridLayout()
+        self.buttons: dict[tuple[str, str], HoldButton] = {}
+        board_keys = {1: [("SW1", "magnitude +"), ("SW2", "magnitude -"), ("SW3", "SSSC angle +"),
+                          ("SW4", "SSSC angle -")],
+                      2: [("SW1", "source +"), ("SW2", "source -"), ("SW3", "STATCOM m +"),
+                          ("SW4", "STATCOM m -")]}[self.rig]
+        for col, (key, tip) in enumerate(board_keys):
+            board.addWidget(self._hold_button("board", key, tip, shortcut=str(col + 1)), 0, col)
+        if self.rig == 1:
+            self.select_switch = ToggleSwitch("select switch", ("select UP: source", "select DOWN: STATCOM"))
+            self.select_switch.setToolTip("Up: SW1/SW2 set the source inverter's magnitude; down: the STATCOM's (S)")
+            self.select_switch.toggled.connect(lambda down: self._do(self.bench.set_select, not down))
+            board.addWidget(self.select_switch, 1, 0, 1, 2)
+        else:
+            self.select_switch = None
+
+        # the kit
+        kit = QGridLayout()
+        self.kit_power = ToggleSwitch("kit power", ("OFF", "ON"))
+        self.kit_power.toggled.connect(lambda on: self._do(self.bench.set_power, "kit", on))
+        kit.addWidget(QLabel("power"), 0, 0)
+        kit.addWidget(self.kit_power, 0, 1)
+        self.kit_display = SevenSegmentDisplay(14)
+        self.kit_display.setObjectName("kit display")
+        kit.addWidget(self.kit_display, 1, 0, 1, 5)
+        self.kit_caption = QLabel()
+        self.kit_caption.setObjectName("kit caption")
+        kit.addWidget(self.kit_caption, 2, 0, 1, 5)
+        if self.rig == 1:
+            self.mode_selector = QComboBox()
+            self.mode_selector.setObjectName("mode selector")
+            self.mode_selector.addItems(["NONE", "STATCOM", "SSSC", "UPFC"])
+            self.mode_selector.setToolTip("The FPGA kit's operation: step 3 'select STATCOM / SSSC / UPFC operation'")
+            self.mode_selector.currentTextChanged.connect(lambda m: self._do(self.bench.set_mode, m))
+            kit.addWidget(QLabel("mode"), 0, 2)
+            kit.addWidget(self.mode_selector, 0, 3, 1, 2)
+            kit.addWidget(self._hold_button("kit", "SW5", "STATCOM angle +", shortcut="5"), 3, 0)
+            kit.addWidget(self._hold_button("kit", "SW6", "STATCOM angle -", shortcut="6"), 3, 1)
+        else:
+            self.mode_selector = None
+            for col, (key, letter) in enumerate(zip(("SW1", "SW2", "SW3", "SW4"), "QWER")):
+                tip = {"SW2": "menu: select STATCOM; STATCOM: angle +", "SW3": "STATCOM: angle -"}.get(key, "")
+                kit.addWidget(self._hold_button("kit", key, tip, shortcut=letter), 3, col)
+        reset = QPushButton("RESET")
+        reset.setObjectName("kit RESET")
+        reset.setToolTip("Every reference to its reset value (X)")
+        reset.clicked.connect(lambda _=False: self._do(self.bench.kit_reset))
+        kit.addWidget(reset, 3, 4)
+
+        # MCB row
+        mcbs = QHBoxLayout()
+        self.mcb_handles: dict[int, MCBHandle] = {}
+        for state in bench.snapshot().breakers:
+            handle = MCBHandle(state.name, state.caption)
+            handle.setToolTip(f"{state.name}: {state.caption} (F{state.number})")
+            handle.operated.connect(lambda pos, n=state.number: self._do(self.bench.operate_mcb, n, pos))
+            self.mcb_handles[state.number] = handle
+            mcbs.addWidget(handle)
+
+        # load bank and fault switch
+        load = QGridLayout()
+        self.load_selector = QComboBox()
+        self.load_selector.setObjectName("load bank")
+        self.load_selector.addItems([f"{pct} %" for pct in LOAD_STEPS])
+        self.load_selector.setCurrentText("100 %")
+        self.load_selector.currentTextChanged.connect(
+            lambda text: self._do(self.bench.set_load, float(text.split()[0])))
+        self.load_kind = ToggleSwitch("load kind", ("R-L (inductive)", "R-C (capacitive)"))
+        self.load_kind.toggled.connect(lambda rc: self._do(self.bench.set_load_kind, "RC" if rc else "RL"))
+        self.fault_selector = QComboBox()
+        self.fault_selector.setObjectName("fault switch")
+        self.fault_selector.addItems(["no fault", "3-phase short at R", "3-phase short at M"])
+        self.fault_selector.currentIndexChanged.connect(
+            lambda k: self._do(self.bench.set_fault, (None, "R", "M")[k]))
+        load.addWidget(QLabel("load bank"), 0, 0)
+        load.addWidget(self.load_selector, 0, 1)
+        load.addWidget(self.load_kind, 1, 0, 1, 2)
+        load.addWidget(QLabel("fault"), 2, 0)
+        load.addWidget(self.fault_selector, 2, 1)
+
+        controls = QHBoxLayout()
+        controls.addWidget(_group("Interface board", board))
+        controls.addWidget(_group("FPGA kit" if self.rig == 1 else "DSP kit", kit))
+        controls.addWidget(_group("MCB panel", mcbs))
+        controls.addWidget(_group("Load bank", load))
+
+        self.scope = BenchScope()
+        self.log = QPlainTextEdit()
+        self.log.setObjectName("event log")
+        self.log.setReadOnly(True)
+        self.tabs = QTabWidget()
+        self.tabs.addTab(self.scope, "Oscilloscope")
+        self.tabs.addTab(self.log, "Events")
+
+        central = QWidget()
+        layout = QVBoxLayout(central)
+        if self.rig == 2:
+            note = QLabel(RIG2_NOTE)
+            note.setObjectName("steps note")
+            layout.addWidget(note)
+        layout.addWidget(self.diagram, 3)
+        layout.addWidget(self.banner)
+        layout.addLayout(displays)
+        layout.addLayout(controls)
+        layout.addWidget(self.tabs, 3)
+        self.setCentralWidget(central)
+        self.statusBar()
+
+    def _hold_button(self, part: str, key: str, tip: str, shortcut: str) -> HoldButton:
+        button = HoldButton(key, f"{'board' if part == 'board' else 'kit'} {key}")
+        button.setToolTip(f"{tip} (key {shortcut}; hold to repeat)" if tip else f"key {shortcut}")
+        button.held.connect(lambda: self._do(self.bench.press, part, key))
+        button.let_go.connect(lambda: self._do(self.bench.release, part, key))
+        self.buttons[(part, key)] = button
+        return button
+
+    # -- actions -------------------------------------------------------------------------------------
+    def _do(self, action, *args) -> None:
+        """Apply a student's action to the bench; a refused one is said in the status line."""
+        from labpanel.hardware.errors import HardwareError
+
+        try:
+            action(*args)
+        except HardwareError as exc:
+            self.statusBar().showMessage(str(exc), 8000)
+        self.refresh()
+
+    def _toggle_mcb(self, number: int) -> None:
+        self._do(self.bench.operate_mcb, number, self.mcb_handles[number].next_position())
+
+    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802 (Qt override)
+        if event.isAutoRepeat():
+            return  # the bench repeats a held key itself
+        key = Qt.Key(event.key())
+        keys = KEYS_RIG1 if self.rig == 1 else KEYS_RIG2
+        if key in keys:
+            self._do(self.bench.press, *keys[key])
+        elif key in MCB_KEYS and MCB_KEYS[key] in self.mcb_handles:
+            self._toggle_mcb(MCB_KEYS[key])
+        elif key == Qt.Key.Key_S and self.select_switch is not None:
+            self.select_switch.toggle()
+        elif key == Qt.Key.Key_X:
+            self._do(self.bench.kit_reset)
+        else:
+            super().keyPressEvent(event)
+
+    def keyReleaseEvent(self, event: QKeyEvent) -> None:  # noqa: N802 (Qt override)
+        if event.isAutoRepeat():
+            return
+        keys = KEYS_RIG1 if self.rig == 1 else KEYS_RIG2
+        key = Qt.Key(event.key())
+        if key in keys:
+            self._do(self.bench.release, *keys[key])
+        else:
+            super().keyReleaseEvent(event)
+
+    # -- time and redraw -------------------------------------------------------------------------------
+    def _tick(self) -> None:
+        now = time.perf_counter()
+        self._owed_s = min(self._owed_s + now - self._wall, MAX_CATCH_UP_S)
+        self._wall = now
+        steps = self.bench.advance(self._owed_s)
+        self._owed_s -= steps * 0.05
+        self.refresh()
+
+    def advance(self, seconds: float) -> None:
+        """Let `seconds` of bench time pass at once (tests, screenshots), then redraw."""
+        self.bench.advance(seconds)
+        self.refresh()
+
+    def refresh(self) -> None:
+        s = self.bench.snapshot()
+        self.snapshot = s
+        self.frames += 1
+        self.diagram.show_snapshot(s)
+        d = s.displayed
+        self.sending_meter.show_reading(d.sending.V, d.sending.I, d.sending.P_kW, d.sending.Q_kVAR, d.sending.PF)
+        self.receiving_meter.show_reading(d.receiving.V, d.receiving.I, d.receiving.P_kW, d.receiving.Q_kVAR,
+                                          d.receiving.PF)
+        self.statcom_display.show_values({"I (A)": f"{d.statcom.I:.2f}", "P (kW)": f"{d.statcom.P_kW:.3f}",
+                                          "Q (kVAR)": f"{d.statcom.Q_kVAR:.3f}",
+                                          "angle": f"{s.kit.delta_st_deg:+.0f}°", "m": f"{s.kit.m_st * 100:.1f} %"})
+        if self.sssc_display is not None:
+            injecting = s.solved.sssc.state == "injecting"
+            self.sssc_display.show_values({
+                "|Vse| (V)": f"{d.sssc.amplitude_V:.1f}", "angle": f"{s.kit.theta_se_deg:+.0f}°",
+                "P (kW)": f"{d.sssc.P_kW:.3f}", "Q (kVAR)": f"{d.sssc.Q_kVAR:.3f}",
+                "Vse vs I": f"{s.solved.sssc.angle_to_current_deg:+.1f}°" if injecting else "---"})
+        self.dc_label.setText(f"DC link {s.dc_voltage:.1f} V")
+        for c in s.converters:
+            self.power_switches[c.name].show_position(c.power_on)
+            self.run_lamps[c.name].set_lit(c.running)
+            self.trip_lamps[c.name].set_lit(c.tripped)
+            self.trip_lamps[c.name].setToolTip(f"{c.title} protection: {c.trip_text}" if c.tripped
+                                               else f"{c.title} protection: not activated")
+        for b in s.breakers:
+            tip = f"{b.name}: {b.caption}; {b.current:.2f} A, bimetal at {b.heat * 100:.0f} % of its trip point"
+            if b.handle == "tripped":
+                tip += f"\nTRIPPED: {b.trip_text}\nPush the handle to OFF, then to ON."
+            self.mcb_handles[b.number].show_state(b.handle, b.heat, b.current, tip)
+        self.kit_power.show_position(s.kit.powered)
+        self.kit_display.setText(s.kit.display)
+        self.kit_caption.setText(s.kit.caption)
+        if self.select_switch is not None:
+            self.select_switch.show_position(not s.kit.select_up)
+        if self.mode_selector is not None and self.mode_selector.currentText() != s.kit.mode:
+            self.mode_selector.blockSignals(True)
+            self.mode_selector.setCurrentText(s.kit.mode)
+            self.mode_selector.blockSignals(False)
+        self.scope.show_phasors({"sending V": s.solved.sending.v_phasor, "sending I": s.solved.sending.i_phasor,
+                                 "receiving V": s.solved.receiving.v_phasor,
+                                 "receiving I": s.solved.receiving.i_phasor})
+        self._show_banner(s)
+        if s.message and self.statusBar().currentMessage() != s.message:
+            self.statusBar().showMessage(s.message, 10000)
+        if len(s.events) != getattr(self, "_events_shown", 0):
+            self._events_shown = len(s.events)
+            self.log.setPlainText("\n".join(f"t = {e.time_s:7.2f} s  {e.text}" for e in s.events))
+
+    def _show_banner(self, s: BenchSnapshot) -> None:
+        trips = s.trips()
+        lines = [f"<span style='color:#b00000'><b>TRIP</b> {t}</span>" for t in trips]
+        lines += [f"<b>Warning</b>: {w.text}" for w in s.warnings]
+        text = "<br>".join(lines)
+        if text != self.banner.text():
+            self.banner.setText(text)
+            self.banner.setStyleSheet("background: #fff0b0; padding: 4px;" if text else "")
+            self.banner.setVisible(bool(text))
+
+    def closeEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        self.timer.stop()
+        super().closeEvent(event)

@@ -1,0 +1,250 @@
+"""The rig's single-line diagram (spec 4.8) with live values and breaker states.
+
+Drawn on a fixed 1000 x 300 canvas scaled to the widget. Live parts are drawn dark, dead ones
+grey; a closed breaker is green, an open one white, a tripped one amber with "TRIP". A fault is
+a red flash at its node. Clicking a breaker operates it, as its handle in the MCB row does.
+"""
+from __future__ import annotations
+
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPolygonF
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from labpanel.hardware.sim.facts_bench import BenchSnapshot
+
+W, H = 1000.0, 300.0
+LIVE = QColor("#202020")
+DEAD = QColor("#b0b0b0")
+BREAKER_FILL = {"on": QColor("#30b030"), "off": QColor("#ffffff"), "tripped": QColor("#f0a800")}
+LIVE_VOLTS = 5.0
+
+
+class SingleLineDiagram(QWidget):
+    breakerClicked = Signal(int)  # the MCB number clicked
+
+    def __init__(self, rig: int, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setObjectName("single-line diagram")
+        self.rig = rig
+        self.snapshot: BenchSnapshot | None = None
+        self._breaker_boxes: dict[int, QRectF] = {}
+        self.setMinimumSize(640, 200)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
+
+    def show_snapshot(self, snapshot: BenchSnapshot) -> None:
+        self.snapshot = snapshot
+        self.update()
+
+    def sizeHint(self):  # noqa: N802 (Qt override)
+        from PySide6.QtCore import QSize
+
+        return QSize(1000, 270)
+
+    # -- geometry --------------------------------------------------------------------------------
+    def _scale(self) -> tuple[float, float, float]:
+        k = min(self.width() / W, self.height() / H)
+        return k, (self.width() - W * k) / 2, (self.height() - H * k) / 2
+
+    def mousePressEvent(self, event) -> None:  # noqa: N802 (Qt override)
+        k, dx, dy = self._scale()
+        point = QPointF((event.position().x() - dx) / k, (event.position().y() - dy) / k)
+        for number, box in self._breaker_boxes.items():
+            if box.adjusted(-6, -6, 6, 6).contains(point):
+                self.breakerClicked.emit(number)
+                return
+
+    def breaker_centre(self, number: int) -> QPointF:
+        """Where MCB `number` is drawn, in widget pixels (for tests and help)."""
+        k, dx, dy = self._scale()
+        c = self._breaker_boxes[number].center()
+        return QPointF(c.x() * k + dx, c.y() * k + dy)
+
+    # -- drawing ----------------------------------------------------------------------------------
+    def paintEvent(self, _event) -> None:  # noqa: N802 (Qt override)
+        p = QPainter(self)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.fillRect(self.rect(), QColor("#fbfbf6"))
+        k, dx, dy = self._scale()
+        p.translate(dx, dy)
+        p.scale(k, k)
+        font = QFont(self.font())
+        font.setPointSizeF(8.5)
+        p.setFont(font)
+        self._breaker_boxes.clear()
+        s = self.snapshot
+        if s is None:
+            p.end()
+            return
+        if self.rig == 1:
+            self._rig1(p, s)
+        else:
+            self._rig2(p, s)
+        p.end()
+
+    def _wire(self, p: QPainter, live: bool, *points: tuple[float, float]) -> None:
+        p.setPen(QPen(LIVE if live else DEAD, 3 if live else 2))
+        for a, b in zip(points, points[1:]):
+            p.drawLine(QPointF(*a), QPointF(*b))
+
+    def _breaker(self, p: QPainter, s: BenchSnapshot, number: int, x: float, y: float, vertical: bool = False) -> bool:
+        state = s.breaker(number).handle
+        box = QRectF(x - 14, y - 11, 28, 22) if not vertical else QRectF(x - 11, y - 14, 22, 28)
+        self._breaker_boxes[number] = box
+        p.setPen(QPen(QColor("#404040"), 1.5))
+        p.setBrush(BREAKER_FILL[state])
+        p.drawRect(box)
+        p.setPen(QColor("#000000"))
+        label = f"MCB{number}" + (" TRIP" if state == "tripped" else "")
+        if vertical:
+            p.drawText(QRectF(x + 14, y - 9, 80, 18), Qt.AlignmentFlag.AlignVCenter, label)
+        else:
+            p.drawText(QRectF(x - 40, y - 30, 80, 16), Qt.AlignmentFlag.AlignCenter, label)
+        return state == "on"
+
+    def _box(self, p: QPainter, rect: QRectF, title: str, lines: list[str], live: bool, tripped: bool = False) -> None:
+        p.setPen(QPen(QColor("#c00000") if tripped else (LIVE if live else DEAD), 2))
+        p.setBrush(QColor("#ffe4e0") if tripped else QColor("#eef3ff") if live else QColor("#f2f2f2"))
+        p.drawRoundedRect(rect, 4, 4)
+        p.setPen(QColor("#000000"))
+        bold = QFont(p.font())
+        bold.setBold(True)
+        normal = p.font()
+        p.setFont(bold)
+        p.drawText(QRectF(rect.left() + 2, rect.top() + 2, rect.width() - 4, 15), Qt.AlignmentFlag.AlignCenter, title)
+        p.setFont(normal)
+        for n, text in enumerate(lines):
+            p.drawText(QRectF(rect.left() + 2, rect.top() + 17 + 14 * n, rect.width() - 4, 14),
+                       Qt.AlignmentFlag.AlignCenter, text)
+
+    def _meter(self, p: QPainter, x: float, y: float, name: str) -> None:
+        p.setPen(QPen(QColor("#303030"), 1.5))
+        p.setBrush(QColor("#ffffff"))
+        p.drawEllipse(QPointF(x, y), 13, 13)
+        p.drawText(QRectF(x - 13, y - 8, 26, 16), Qt.AlignmentFlag.AlignCenter, name)
+
+    def _line(self, p: QPainter, x0: float, x1: float, y: float, live: bool, label: str) -> None:
+        """The π sections as a chain of inductor humps with shunt capacitors."""
+        self._wire(p, live, (x0, y), (x0 + 6, y))
+        n = 5
+        span = (x1 - x0 - 12) / n
+        pen = QPen(LIVE if live else DEAD, 2)
+        for k in range(n):
+            left = x0 + 6 + k * span
+            p.setPen(pen)
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            for hump in range(3):
+                p.drawArc(QRectF(left + 4 + hump * (span - 14) / 3, y - 7, (span - 14) / 3, 14), 0, 180 * 16)
+            p.drawLine(QPointF(left + span - 10, y), QPointF(left + span, y))
+            p.drawLine(QPointF(left + span, y), QPointF(left + span, y + 12))
+            p.drawLine(QPointF(left + span - 6, y + 12), QPointF(left + span + 6, y + 12))
+            p.drawLine(QPointF(left + span - 6, y + 16), QPointF(left + span + 6, y + 16))
+        p.setPen(QColor("#404040"))
+        p.drawText(QRectF(x0, y + 18, x1 - x0, 14), Qt.AlignmentFlag.AlignCenter, label)
+
+    def _fault(self, p: QPainter, x: float, y: float) -> None:
+        p.setPen(QPen(QColor("#e00000"), 2))
+        p.setBrush(QColor("#ffd000"))
+        bolt = QPolygonF([QPointF(x, y), QPointF(x + 10, y + 16), QPointF(x + 3, y + 16), QPointF(x + 12, y + 34),
+                          QPointF(x - 4, y + 12), QPointF(x + 3, y + 12), QPointF(x - 4, y)])
+        p.drawPolygon(bolt)
+        p.drawText(QRectF(x - 30, y + 34, 70, 14), Qt.AlignmentFlag.AlignCenter, "FAULT")
+
+    def _load_and_values(self, p: QPainter, s: BenchSnapshot, x: float, y: float, live: bool) -> None:
+        kind = "R-L" if s.load_kind == "RL" else "R-C"
+        self._wire(p, live, (x, y), (x + 50, y), (x + 50, y + 20))
+        self._box(p, QRectF(x + 10, y + 20, 80, 48), "Load", [f"{kind} {s.load_pct:.0f} %"], live)
+
+    def _rig1(self, p: QPainter, s: BenchSnapshot) -> None:
+        solved = s.solved
+        src = s.converter("source")
+        v_s_live = s.sending.V > LIVE_VOLTS
+        self._box(p, QRectF(10, 100, 110, 60), "Source inverter",
+                  [f"{s.sending.V:.1f} V", "running" if src.running else "tripped" if src.tripped else "stopped"],
+                  v_s_live, src.tripped)
+        self._wire(p, v_s_live, (120, 130), (200, 130))
+        self._meter(p, 160, 130, "SE")
+        on1 = self._breaker(p, s, 1, 320, 70)
+        self._wire(p, v_s_live, (200, 130), (200, 70), (306, 70))
+        series = s.solved.sssc.state
+        live_after = solved.sending.I > 1e-4 or s.receiving.V > LIVE_VOLTS
+        self._wire(p, v_s_live and on1, (334, 70), (450, 70), (450, 130))
+        on2 = self._breaker(p, s, 2, 240, 190)
+        self._wire(p, v_s_live, (200, 130), (200, 190), (226, 190))
+        # the series transformer: line winding between MCB 2 and MCB 3, inverter winding down to MCB 5
+        tr_live = v_s_live and on2
+        self._wire(p, tr_live, (254, 190), (300, 190))
+        p.setPen(QPen(LIVE if tr_live else DEAD, 2))
+        p.setBrush(Qt.BrushStyle.NoBrush)
+        p.drawEllipse(QPointF(320, 190), 16, 16)
+        p.drawEllipse(QPointF(320, 214), 16, 16)
+        on3 = self._breaker(p, s, 3, 400, 190)
+        self._wire(p, tr_live, (336, 190), (386, 190))
+        self._wire(p, live_after and on3, (414, 190), (450, 190), (450, 130))
+        p.setPen(QColor("#000000"))
+        p.drawText(QRectF(250, 150, 140, 14), Qt.AlignmentFlag.AlignCenter, f"series tr. 2:1 - {series}")
+        on5 = self._breaker(p, s, 5, 320, 258, vertical=True)
+        self._wire(p, tr_live, (320, 230), (320, 244))
+        sssc = s.converter("sssc")
+        self._wire(p, on5 and sssc.running, (320, 272), (320, 280), (370, 280))
+        self._box(p, QRectF(370, 250, 150, 46), "SSSC inverter",
+                  [f"|Vse| {s.displayed.sssc.amplitude_V:.1f} V  θ {s.kit.theta_se_deg:+.0f}°"], sssc.running, sssc.tripped)
+        # S' and the line
+        p.setPen(QColor("#000000"))
+        p.drawText(QRectF(420, 104, 60, 14), Qt.AlignmentFlag.AlignCenter, "S'")
+        line_live = s.receiving.V > LIVE_VOLTS or s.displayed.v_midpoint > LIVE_VOLTS
+        self._line(p, 450, 760, 130, line_live, f"10 π sections, 300 km    V_M {s.displayed.v_midpoint:.1f} V")
+        if s.fault == "M":
+            self._fault(p, 600, 90)
+        self._wire(p, line_live, (760, 130), (840, 130))
+        self._meter(p, 790, 130, "RE")
+        p.drawText(QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
+        self._load_and_values(p, s, 840, 130, line_live)
+        if s.fault == "R":
+            self._fault(p, 870, 60)
+        # the STATCOM at R through MCB 4
+        on4 = self._breaker(p, s, 4, 840, 210, vertical=True)
+        self._wire(p, line_live, (840, 130), (840, 196))
+        st = s.converter("statcom")
+        self._wire(p, on4 and st.running, (840, 224), (840, 250), (760, 250))
+        self._box(p, QRectF(610, 228, 150, 60), "STATCOM inverter",
+                  [f"I {s.displayed.statcom.I:.2f} A  Q {s.displayed.statcom.Q_kVAR:+.3f} kVAR",
+                   f"m {s.kit.m_st * 100:.1f} %  δ {s.kit.delta_st_deg:+.0f}°"], st.running, st.tripped)
+        p.setPen(QColor("#000000"))
+        p.drawText(QRectF(150, 30, 140, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
+        p.drawText(QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
+
+    def _rig2(self, p: QPainter, s: BenchSnapshot) -> None:
+        src = s.converter("source")
+        v_s_live = s.sending.V > LIVE_VOLTS
+        self._box(p, QRectF(10, 100, 110, 60), "Source inverter",
+                  [f"{s.sending.V:.1f} V", "running" if src.running else "tripped" if src.tripped else "stopped"],
+                  v_s_live, src.tripped)
+        self._wire(p, v_s_live, (120, 130), (226, 130))
+        self._meter(p, 170, 130, "SE")
+        on1 = self._breaker(p, s, 1, 240, 130)
+        line_live = s.receiving.V > LIVE_VOLTS or s.displayed.v_midpoint > LIVE_VOLTS
+        self._wire(p, v_s_live and on1, (254, 130), (290, 130))
+        p.setPen(QColor("#000000"))
+        p.drawText(QRectF(260, 104, 60, 14), Qt.AlignmentFlag.AlignCenter, "S'")
+        self._line(p, 290, 520, 130, line_live, "π1 ... π5 (150 km)")
+        self._line(p, 520, 760, 130, line_live, "π6 ... π10 (150 km)")
+        p.setPen(QColor("#000000"))
+        p.drawText(QRectF(470, 96, 100, 14), Qt.AlignmentFlag.AlignCenter, f"M  {s.displayed.v_midpoint:.1f} V")
+        if s.fault == "M":
+            self._fault(p, 540, 60)
+        on2 = self._breaker(p, s, 2, 520, 200, vertical=True)
+        self._wire(p, line_live, (520, 130), (520, 186))
+        st = s.converter("statcom")
+        self._wire(p, on2 and st.running, (520, 214), (520, 240), (440, 240))
+        self._box(p, QRectF(270, 220, 170, 62), "STATCOM (110:127 V)",
+                  [f"I {s.displayed.statcom.I:.2f} A  Q {s.displayed.statcom.Q_kVAR:+.3f} kVAR",
+                   f"m {s.kit.m_st * 100:.1f} %  δ {s.kit.delta_st_deg:+.0f}°"], st.running, st.tripped)
+        self._wire(p, line_live, (760, 130), (840, 130))
+        self._meter(p, 800, 130, "RE")
+        p.setPen(QColor("#000000"))
+        p.drawText(QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
+        self._load_and_values(p, s, 840, 130, line_live)
+        if s.fault == "R":
+            self._fault(p, 870, 60)
+        p.drawText(QRectF(130, 150, 100, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
+        p.drawText(QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
