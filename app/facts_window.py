@@ -10,7 +10,7 @@ tripped, and in the log, each with what to do.
 The simulated bench advances in 50 ms steps on a 40 ms GUI timer following the wall clock (a step
 costs well under 1 ms, so the GUI never stalls). Keyboard: 1-4 the interface board's SW1-SW4
 (hold to repeat), 5/6 the FPGA kit's SW5/SW6, Q W E R the DSP kit's SW1-SW4, S the select switch,
-X the kit's RESET, F1-F5 MCB 1-5.
+X the kit's RESET, F1-F5 MCB 1-5, N "Note down" (the "With" column while a converter is in).
 """
 from __future__ import annotations
 
@@ -18,9 +18,11 @@ import time
 
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import (QComboBox, QFrame, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QMainWindow,
-                               QPlainTextEdit, QPushButton, QTabWidget, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QComboBox, QFileDialog, QFrame, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
+                               QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QTabWidget, QVBoxLayout,
+                               QWidget)
 
+from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
 from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
 from labpanel.widgets.facts.bench_controls import HoldButton, Lamp, MCBHandle, ToggleSwitch
 from labpanel.widgets.facts.meter import MultifunctionMeter
@@ -248,6 +250,7 @@ class FactsBenchWindow(QMainWindow):
         self.log.setReadOnly(True)
         self.tabs = QTabWidget()
         self.tabs.addTab(self.scope, "Oscilloscope")
+        self.tabs.addTab(self._observations(), "Observation tables")
         self.tabs.addTab(self.log, "Events")
 
         central = QWidget()
@@ -263,6 +266,75 @@ class FactsBenchWindow(QMainWindow):
         layout.addWidget(self.tabs, 3)
         self.setCentralWidget(central)
         self.statusBar()
+
+    def _observations(self) -> QWidget:
+        """The manual's observation tables, filled by "Note down" from the meters as they read now."""
+        self.sheets = observation_sheets(self.rig)
+        self.sheet_selector = QComboBox()
+        self.sheet_selector.setObjectName("observation sheet")
+        self.sheet_selector.addItems(list(self.sheets))
+        self.sheet_selector.currentTextChanged.connect(lambda _: self._show_sheet())
+        without = QPushButton("Note down: Without")
+        without.setObjectName("note down without")
+        without.setToolTip("Store the meters' readings now in the 'Without' column of this loading's table (N)")
+        without.clicked.connect(lambda _=False: self.note_down("without"))
+        with_ = QPushButton("Note down: With")
+        with_.setObjectName("note down with")
+        with_.setToolTip("Store the meters' readings and the converters' angle and amplitude in the 'With' column")
+        with_.clicked.connect(lambda _=False: self.note_down("with"))
+        export = QPushButton("Export CSV...")
+        export.setObjectName("export csv")
+        export.clicked.connect(lambda _=False: self.export_csv())
+        self.sheet_text = QPlainTextEdit()
+        self.sheet_text.setObjectName("observation tables")
+        self.sheet_text.setReadOnly(True)
+        self.sheet_text.setStyleSheet("font-family: monospace;")
+        row = QHBoxLayout()
+        row.addWidget(QLabel("Observations:"))
+        row.addWidget(self.sheet_selector)
+        row.addWidget(without)
+        row.addWidget(with_)
+        row.addStretch(1)
+        row.addWidget(export)
+        page = QWidget()
+        layout = QVBoxLayout(page)
+        layout.addLayout(row)
+        layout.addWidget(self.sheet_text)
+        self._show_sheet()
+        return page
+
+    def current_sheet(self) -> ObservationSheet:
+        return self.sheets[self.sheet_selector.currentText()]
+
+    def note_down(self, column: str) -> None:
+        """"Note down": the displayed readings go into the chosen sheet's table of this loading."""
+        s = self.bench.snapshot()
+        if self.rig == 1 and s.kit.mode in self.sheets and self.sheet_selector.currentText() != s.kit.mode:
+            self.sheet_selector.setCurrentText(s.kit.mode)  # the page of the operation the kit runs
+        table = self.current_sheet().note_down(s.displayed, column)
+        self._show_sheet()
+        self.statusBar().showMessage(f"Noted the readings in '{table.heading}', column "
+                                     f"'{table.column_titles[0 if column == 'without' else 1]}'.", 6000)
+
+    def _show_sheet(self) -> None:
+        self.sheet_text.setPlainText(self.current_sheet().text())
+
+    def export_csv(self, path: str | None = None) -> bool:
+        """Write the chosen sheet as CSV (asks for a file name when none is given)."""
+        from labpanel.engines.datafiles import DataFileError
+
+        if path is None:
+            path, _ = QFileDialog.getSaveFileName(self, "Export observation tables", "observations.csv",
+                                                  "CSV (*.csv)")
+            if not path:
+                return False
+        try:
+            self.current_sheet().write_csv(path)
+        except (DataFileError, OSError) as exc:
+            QMessageBox.warning(self, "Cannot export", str(exc))
+            return False
+        self.statusBar().showMessage(f"Wrote the observation tables to {path}.", 6000)
+        return True
 
     def _hold_button(self, part: str, key: str, tip: str, shortcut: str) -> HoldButton:
         button = HoldButton(key, f"{'board' if part == 'board' else 'kit'} {key}")
@@ -299,6 +371,9 @@ class FactsBenchWindow(QMainWindow):
             self.select_switch.toggle()
         elif key == Qt.Key.Key_X:
             self._do(self.bench.kit_reset)
+        elif key == Qt.Key.Key_N:
+            self.note_down("with" if self.snapshot.displayed.statcom.connected
+                           or self.snapshot.solved.sssc.state == "injecting" else "without")
         else:
             super().keyPressEvent(event)
 

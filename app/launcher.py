@@ -62,8 +62,10 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
                    tool="explorer"),
     ]),
     ("FACTS and hybrid microgrid", [
-        Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC)."),
-        Experiment("Reactive power compensation with STATCOM", "Solar-panel based STATCOM at the line's midpoint."),
+        Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC).",
+                   tool="facts1"),
+        Experiment("Reactive power compensation with STATCOM", "Solar-panel based STATCOM at the line's midpoint.",
+                   tool="facts2"),
         Experiment("Hybrid microgrid setup", "Solar and wind sources, battery bank, inverter and DC bus."),
     ]),
 ]
@@ -232,6 +234,8 @@ class Launcher(QMainWindow):
             self.open_explorer()
         elif tool == "fuzzy_designer":
             self.open_fuzzy_designer()
+        elif tool in ("facts1", "facts2"):
+            self.open_facts_bench(int(tool[-1]))
         elif path := item.data(0, ROLE_PATH):
             self.open_path(path)
 
@@ -262,6 +266,14 @@ class Launcher(QMainWindow):
         self.fuzzy_designer = FuzzyDesigner(source, export_targets=self.export_targets)
         self.fuzzy_designer.show()
         return self.fuzzy_designer
+
+    def open_facts_bench(self, rig: int):
+        """The FACTS bench of rig 1 (STATCOM, SSSC, UPFC) or rig 2 (midpoint STATCOM), running in real time."""
+        from labpanel.app.facts_window import FactsBenchWindow
+
+        self.facts_bench = FactsBenchWindow(rig)
+        self.facts_bench.show()
+        return self.facts_bench
 
     def export_targets(self) -> list[tuple]:
         """(title, VI, running Simulation or None) of every open VI, for the designer's Export."""
