@@ -17,6 +17,14 @@ LIVE = QColor("#202020")
 DEAD = QColor("#b0b0b0")
 BREAKER_FILL = {"on": QColor("#30b030"), "off": QColor("#ffffff"), "tripped": QColor("#f0a800")}
 LIVE_VOLTS = 5.0
+# where each rig's breakers sit on the canvas: (x, y, drawn vertically)
+BREAKERS = {1: {1: (320, 70, False), 2: (240, 190, False), 3: (400, 190, False), 4: (840, 210, True),
+                5: (320, 258, True)},
+            2: {1: (240, 130, False), 2: (520, 200, True)}}
+
+
+def breaker_box(x: float, y: float, vertical: bool) -> QRectF:
+    return QRectF(x - 11, y - 14, 22, 28) if vertical else QRectF(x - 14, y - 11, 28, 22)
 
 
 class SingleLineDiagram(QWidget):
@@ -27,7 +35,7 @@ class SingleLineDiagram(QWidget):
         self.setObjectName("single-line diagram")
         self.rig = rig
         self.snapshot: BenchSnapshot | None = None
-        self._breaker_boxes: dict[int, QRectF] = {}
+        self._breaker_boxes = {n: breaker_box(*where) for n, where in BREAKERS[rig].items()}
         self.setMinimumSize(640, 200)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
 
@@ -70,7 +78,6 @@ class SingleLineDiagram(QWidget):
         font = QFont(self.font())
         font.setPointSizeF(8.5)
         p.setFont(font)
-        self._breaker_boxes.clear()
         s = self.snapshot
         if s is None:
             p.end()
@@ -86,10 +93,10 @@ class SingleLineDiagram(QWidget):
         for a, b in zip(points, points[1:]):
             p.drawLine(QPointF(*a), QPointF(*b))
 
-    def _breaker(self, p: QPainter, s: BenchSnapshot, number: int, x: float, y: float, vertical: bool = False) -> bool:
+    def _breaker(self, p: QPainter, s: BenchSnapshot, number: int) -> bool:
         state = s.breaker(number).handle
-        box = QRectF(x - 14, y - 11, 28, 22) if not vertical else QRectF(x - 11, y - 14, 22, 28)
-        self._breaker_boxes[number] = box
+        x, y, vertical = BREAKERS[self.rig][number]
+        box = self._breaker_boxes[number]
         p.setPen(QPen(QColor("#404040"), 1.5))
         p.setBrush(BREAKER_FILL[state])
         p.drawRect(box)
@@ -163,12 +170,12 @@ class SingleLineDiagram(QWidget):
                   v_s_live, src.tripped)
         self._wire(p, v_s_live, (120, 130), (200, 130))
         self._meter(p, 160, 130, "SE")
-        on1 = self._breaker(p, s, 1, 320, 70)
+        on1 = self._breaker(p, s, 1)
         self._wire(p, v_s_live, (200, 130), (200, 70), (306, 70))
         series = s.solved.sssc.state
         live_after = solved.sending.I > 1e-4 or s.receiving.V > LIVE_VOLTS
         self._wire(p, v_s_live and on1, (334, 70), (450, 70), (450, 130))
-        on2 = self._breaker(p, s, 2, 240, 190)
+        on2 = self._breaker(p, s, 2)
         self._wire(p, v_s_live, (200, 130), (200, 190), (226, 190))
         # the series transformer: line winding between MCB 2 and MCB 3, inverter winding down to MCB 5
         tr_live = v_s_live and on2
@@ -177,12 +184,12 @@ class SingleLineDiagram(QWidget):
         p.setBrush(Qt.BrushStyle.NoBrush)
         p.drawEllipse(QPointF(320, 190), 16, 16)
         p.drawEllipse(QPointF(320, 214), 16, 16)
-        on3 = self._breaker(p, s, 3, 400, 190)
+        on3 = self._breaker(p, s, 3)
         self._wire(p, tr_live, (336, 190), (386, 190))
         self._wire(p, live_after and on3, (414, 190), (450, 190), (450, 130))
         p.setPen(QColor("#000000"))
         p.drawText(QRectF(250, 150, 140, 14), Qt.AlignmentFlag.AlignCenter, f"series tr. 2:1 - {series}")
-        on5 = self._breaker(p, s, 5, 320, 258, vertical=True)
+        on5 = self._breaker(p, s, 5)
         self._wire(p, tr_live, (320, 230), (320, 244))
         sssc = s.converter("sssc")
         self._wire(p, on5 and sssc.running, (320, 272), (320, 280), (370, 280))
@@ -202,7 +209,7 @@ class SingleLineDiagram(QWidget):
         if s.fault == "R":
             self._fault(p, 870, 60)
         # the STATCOM at R through MCB 4
-        on4 = self._breaker(p, s, 4, 840, 210, vertical=True)
+        on4 = self._breaker(p, s, 4)
         self._wire(p, line_live, (840, 130), (840, 196))
         st = s.converter("statcom")
         self._wire(p, on4 and st.running, (840, 224), (840, 250), (760, 250))
@@ -221,7 +228,7 @@ class SingleLineDiagram(QWidget):
                   v_s_live, src.tripped)
         self._wire(p, v_s_live, (120, 130), (226, 130))
         self._meter(p, 170, 130, "SE")
-        on1 = self._breaker(p, s, 1, 240, 130)
+        on1 = self._breaker(p, s, 1)
         line_live = s.receiving.V > LIVE_VOLTS or s.displayed.v_midpoint > LIVE_VOLTS
         self._wire(p, v_s_live and on1, (254, 130), (290, 130))
         p.setPen(QColor("#000000"))
@@ -232,7 +239,7 @@ class SingleLineDiagram(QWidget):
         p.drawText(QRectF(470, 96, 100, 14), Qt.AlignmentFlag.AlignCenter, f"M  {s.displayed.v_midpoint:.1f} V")
         if s.fault == "M":
             self._fault(p, 540, 60)
-        on2 = self._breaker(p, s, 2, 520, 200, vertical=True)
+        on2 = self._breaker(p, s, 2)
         self._wire(p, line_live, (520, 130), (520, 186))
         st = s.converter("statcom")
         self._wire(p, on2 and st.running, (520, 214), (520, 240), (440, 240))

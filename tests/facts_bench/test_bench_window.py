@@ -1,0 +1,235 @@
+"""The bench windows worked as a student works them: clicking power switches, the kit's mode,
+the MCB handles and the push buttons (held to repeat, then tapped), reading the meters' digits,
+noting the readings down and exporting the tables. No bench API is called: only widgets."""
+import csv
+
+import pytest
+from PySide6.QtCore import Qt
+
+from labpanel.app.facts_window import FactsBenchWindow
+
+WAIT_S = 3.0  # what a student waits for the meter to settle after a press (six display time constants)
+
+
+@pytest.fixture
+def bench_window(qtbot):
+    def make(rig: int) -> FactsBenchWindow:
+        window = FactsBenchWindow(rig, realtime=False)
+        qtbot.addWidget(window)
+        window.show()
+        qtbot.waitExposed(window)
+        return window
+    return make
+
+
+def reading(window, name: str) -> float:
+    """The number a meter or display shows, e.g. 'sending V' -> 110.0, 'sending PF' '0.996 lead' -> 0.996."""
+    from PySide6.QtWidgets import QLabel
+
+    text = window.findChild(QLabel, name).text()
+    return float(text.split()[0].replace("°", "").replace("%", ""))
+
+
+def click(qtbot, window, widget_name: str, times: int = 1) -> None:
+    from PySide6.QtWidgets import QWidget
+
+    widget = window.findChild(QWidget, widget_name)
+    assert widget is not None, widget_name
+    for _ in range(times):
+        qtbot.mouseClick(widget, Qt.MouseButton.LeftButton)
+        window.advance(0.05)
+
+
+def choose(qtbot, window, combo_name: str, text: str) -> None:
+    """A combo box worked from the keyboard: Home, then Down until it shows `text`."""
+    from PySide6.QtWidgets import QComboBox
+
+    combo = window.findChild(QComboBox, combo_name)
+    combo.setFocus()
+    qtbot.keyClick(combo, Qt.Key.Key_Home)
+    for _ in range(combo.count()):
+        if combo.currentText() == text:
+            return
+        qtbot.keyClick(combo, Qt.Key.Key_Down)
+    assert combo.currentText() == text
+
+
+def adjust_sending_voltage(qtbot, window, target: float = 110.0) -> None:
+    """Hold SW1 until the meter nears 110 V, then tap SW1 (or SW2) until it reads 110.0."""
+    from PySide6.QtWidgets import QWidget
+
+    sw1 = window.findChild(QWidget, "board SW1")
+    qtbot.mousePress(sw1, Qt.MouseButton.LeftButton)
+    while reading(window, "sending V") < target - 6:
+        window.advance(0.5)
+    qtbot.mouseRelease(sw1, Qt.MouseButton.LeftButton)
+    window.advance(WAIT_S)
+    for _ in range(200):
+        v = reading(window, "sending V")
+        if abs(v - target) < 0.05:
+            return
+        click(qtbot, window, "board SW1" if v < target else "board SW2")
+        window.advance(WAIT_S)
+    raise AssertionError(f"the sending-end meter never read {target} V")
+
+
+def tap_to_angle(qtbot, window, up: str, down: str, angle: int, goal) -> None:
+    """Tap the angle keys to `angle` (the worked example's answer), then check, one press either
+    side, that the meters read no better there: the PF display's three digits cannot tell the
+    neighbours of the best angle apart (e.g. 1.000 from -4 to -6 degrees at rig 2, 100 %), so the
+    student is told the angle and confirms it on the meters."""
+    click(qtbot, window, up if angle > 0 else down, abs(angle))
+    window.advance(WAIT_S)
+    here = goal()
+    for key, back in ((up, down), (down, up)):
+        click(qtbot, window, key)
+        window.advance(WAIT_S)
+        assert goal() <= here
+        click(qtbot, window, back)
+        window.advance(WAIT_S)
+
+
+def pf_goal(window, both: bool):
+    def goal():
+        if both:
+            return min(reading(window, "sending PF"), reading(window, "receiving PF"))
+        return reading(window, "sending PF")
+    return goal
+
+
+def test_rig2_statcom_procedure_clicked_through_notes_tables_a_and_b(bench_window, qtbot, tmp_path):
+    window = bench_window(2)
+    click(qtbot, window, "source power")  # step 9
+    click(qtbot, window, "statcom power")
+    assert not window.trip_lamps["source"].lit and not window.trip_lamps["statcom"].lit  # step 10
+    assert "300.0 V" in window.dc_label.text()  # step 11
+    click(qtbot, window, "kit power")  # step 12: the DSP kit's menu, SW2 selects STATCOM
+    assert window.kit_display.text().startswith("SEL")
+    click(qtbot, window, "kit SW2")
+    assert "STATCOM operation" in window.kit_caption.text()
+    click(qtbot, window, "MCB 1")  # step 13
+    adjust_sending_voltage(qtbot, window)  # step 14
+    assert reading(window, "receiving V") == pytest.approx(81.3, abs=0.1)
+    click(qtbot, window, "note down without")
+    click(qtbot, window, "board SW3", 800)  # step 15: 80 % in 0.1 % presses
+    assert reading(window, "STATCOM m") == 80.0
+    click(qtbot, window, "MCB 2")  # step 16
+    window.advance(WAIT_S)
+    assert reading(window, "STATCOM I (A)") == pytest.approx(1.20, abs=0.01)
+    tap_to_angle(qtbot, window, "kit SW2", "kit SW3", -6, pf_goal(window, both=False))  # step 17
+    assert reading(window, "STATCOM angle") == -6
+    assert window.findChild(type(window.banner), "sending PF").text() == "1.000"
+    assert reading(window, "sending P") == pytest.approx(0.333, abs=0.0015)
+    assert reading(window, "receiving V") == pytest.approx(90.6, abs=0.1)
+    click(qtbot, window, "note down with")  # step 18
+    text = window.sheet_text.toPlainText()
+    assert "i. Inductive Loading = 100%" in text and "Phase Angle of STATCOM = -6°" in text
+    assert "0.308 kVAR." in text
+    out = tmp_path / "tables.csv"
+    assert window.export_csv(str(out))
+    rows = list(csv.reader(out.open()))
+    assert ["Voltage (V)", "110.0", "110.0"] in rows
+    table_b = rows[rows.index(["B) Voltage Regulation"]) + 3]
+    assert table_b == ["100%", "81.3 V", "90.6 V", "35.3 %", "21.4 %"]
+    click(qtbot, window, "MCB 2")  # step 19
+    click(qtbot, window, "MCB 1")
+    click(qtbot, window, "kit RESET")  # step 20
+    assert window.kit_display.text().startswith("SEL")
+    assert [h.state for h in window.mcb_handles.values()] == ["off", "off"]
+
+
+def test_rig1_upfc_procedure_clicked_through(bench_window, qtbot):
+    window = bench_window(1)
+    for name in ("source power", "statcom power", "sssc power", "kit power"):  # steps 1-3
+        click(qtbot, window, name)
+    choose(qtbot, window, "mode selector", "UPFC")
+    click(qtbot, window, "MCB 1")  # step 4
+    adjust_sending_voltage(qtbot, window)
+    click(qtbot, window, "note down without")
+    click(qtbot, window, "select switch")  # step 5: select switch down, SW1 to 95 %
+    click(qtbot, window, "board SW1", 950)
+    click(qtbot, window, "select switch")
+    assert reading(window, "STATCOM m") == 95.0
+    click(qtbot, window, "MCB 4")
+    tap_to_angle(qtbot, window, "kit SW5", "kit SW6", -17, pf_goal(window, both=True))  # step 6
+    assert reading(window, "STATCOM angle") == -17
+    for mcb in ("MCB 2", "MCB 3", "MCB 1", "MCB 5"):  # step 7
+        click(qtbot, window, mcb)
+    window.advance(WAIT_S)
+    for _ in range(90):  # step 8: SW4 from 90 degrees until the receiving end reaches the sending end
+        if reading(window, "receiving V") >= reading(window, "sending V"):
+            break
+        click(qtbot, window, "board SW4")
+        window.advance(WAIT_S)
+    assert reading(window, "SSSC angle") == pytest.approx(57.3, abs=1.0)
+    assert reading(window, "receiving V") == pytest.approx(110.0, abs=0.4)
+    assert reading(window, "SSSC |Vse| (V)") == 49.0
+    assert "overload" in window.banner.text()  # G25: 2.7-2.8 A in the line
+    click(qtbot, window, "note down with")  # step 9
+    assert "Amplitude of SSSC = 49.0 V" in window.sheet_text.toPlainText()
+
+
+def test_the_keyboard_works_the_bench_and_a_trip_shows_where_it_happens(bench_window, qtbot):
+    window = bench_window(2)
+    for name in ("source power", "statcom power", "kit power"):
+        click(qtbot, window, name)
+    qtbot.keyClick(window, Qt.Key.Key_W)  # the DSP kit's SW2: STATCOM operation
+    qtbot.keyClick(window, Qt.Key.Key_F1)  # MCB 1
+    assert window.mcb_handles[1].state == "on"
+    qtbot.keyPress(window, Qt.Key.Key_1)  # hold the interface board's SW1 ...
+    window.advance(10)
+    qtbot.keyRelease(window, Qt.Key.Key_1)  # ... and let go
+    assert reading(window, "sending V") > 90
+    choose(qtbot, window, "fault switch", "3-phase short at M")
+    window.advance(0.1)
+    assert window.trip_lamps["source"].lit
+    assert "overcurrent" in window.trip_lamps["source"].toolTip()
+    assert "TRIP" in window.banner.text() and "Source inverter protection" in window.banner.text()
+    assert "Press its Reset" in window.log.toPlainText() or "press its Reset" in window.log.toPlainText()
+    click(qtbot, window, "source reset")  # the fault is still there: it trips again
+    window.advance(0.1)
+    assert window.trip_lamps["source"].lit
+
+
+def test_a_tripped_mcb_handle_sits_between_on_and_off_and_resets_through_off(bench_window, qtbot):
+    window = bench_window(1)
+    for name in ("source power", "kit power"):
+        click(qtbot, window, name)
+    click(qtbot, window, "MCB 1")
+    adjust_sending_voltage(qtbot, window)
+    choose(qtbot, window, "fault switch", "3-phase short at R")
+    window.advance(90)
+    handle = window.mcb_handles[1]
+    assert handle.state == "tripped" and "thermal" in handle.toolTip()
+    assert "MCB 1 tripped" in window.banner.text()
+    choose(qtbot, window, "fault switch", "no fault")
+    click(qtbot, window, "MCB 1")  # tripped -> OFF
+    assert handle.state == "off"
+    click(qtbot, window, "MCB 1")  # OFF -> ON
+    window.advance(WAIT_S)
+    assert handle.state == "on" and reading(window, "sending V") == pytest.approx(110.0, abs=0.1)
+    assert "TRIP" not in window.banner.text()
+
+
+def test_clicking_a_breaker_on_the_single_line_diagram_operates_it(bench_window, qtbot):
+    window = bench_window(1)
+    point = window.diagram.breaker_centre(4).toPoint()
+    qtbot.mouseClick(window.diagram, Qt.MouseButton.LeftButton, pos=point)
+    window.advance(0.05)
+    assert window.mcb_handles[4].state == "on"
+
+
+def test_the_launcher_opens_both_benches(qtbot):
+    from labpanel.app.launcher import Launcher
+
+    launcher = Launcher()
+    qtbot.addWidget(launcher)
+    items = launcher.experiment_items()
+    for title, rig in (("Power quality with FACTS", 1), ("Reactive power compensation with STATCOM", 2)):
+        item = items[title]
+        assert not item.isDisabled() and "coming" not in item.text(1)
+        launcher._activated(item, 0)
+        window = launcher.facts_bench
+        qtbot.addWidget(window)
+        assert window.rig == rig and window.isVisible() and window.timer.isActive()
+        window.close()
