@@ -19,8 +19,8 @@ import time
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import (QComboBox, QFileDialog, QFrame, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
-                               QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QTabWidget, QVBoxLayout,
-                               QWidget)
+                               QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy, QTabWidget,
+                               QVBoxLayout, QWidget)
 
 from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
 from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
@@ -70,7 +70,7 @@ class DisplayPanel(QFrame):
             value.setProperty("role", "value")
             value.setObjectName(f"{prefix} {name}")
             value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-            value.setMinimumWidth(110)
+            value.setFixedWidth(116)  # a changing reading never re-lays the panel out
             grid.addWidget(value, row, 1)
             self.values[name] = value
 
@@ -111,6 +111,11 @@ class FactsBenchWindow(QMainWindow):
         self.banner.setObjectName("warnings")
         self.banner.setWordWrap(True)
         self.banner.setTextFormat(Qt.TextFormat.RichText)
+        self.banner.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
+        # a fixed height: warnings coming and going (their numbers change every step) never re-lay the window out
+        self.banner.setFixedHeight(4 * self.banner.fontMetrics().lineSpacing() + 10)
+        self.banner.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self.banner.setStyleSheet("background: #fff0b0; padding: 4px;")
 
         # inverters: power switch, running lamp, protection lamp, reset
         power = QGridLayout()
@@ -185,6 +190,7 @@ class FactsBenchWindow(QMainWindow):
         kit.addWidget(self.kit_display, 1, 0, 1, 5)
         self.kit_caption = QLabel()
         self.kit_caption.setObjectName("kit caption")
+        self.kit_caption.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Preferred)
         kit.addWidget(self.kit_caption, 2, 0, 1, 5)
         if self.rig == 1:
             self.mode_selector = QComboBox()
@@ -455,10 +461,10 @@ class FactsBenchWindow(QMainWindow):
         lines = [f"<span style='color:#b00000'><b>TRIP</b> {t}</span>" for t in trips]
         lines += [f"<b>Warning</b>: {w.text}" for w in s.warnings]
         text = "<br>".join(lines)
+        if not text:
+            text = "<span style='color:#606060'>No warnings: every current and voltage is within its rating.</span>"
         if text != self.banner.text():
             self.banner.setText(text)
-            self.banner.setStyleSheet("background: #fff0b0; padding: 4px;" if text else "")
-            self.banner.setVisible(bool(text))
 
     def closeEvent(self, event) -> None:  # noqa: N802 (Qt override)
         self.timer.stop()

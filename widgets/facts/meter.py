@@ -41,7 +41,7 @@ class MultifunctionMeter(QFrame):
             value.setProperty("role", "value")
             value.setObjectName(f"{prefix} {name}")
             value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-            value.setMinimumWidth(132)
+            value.setFixedWidth(150)  # a changing reading never re-lays the meter out
             self.values[name] = value
             grid.addWidget(value, row, 1)
             grid.addWidget(QLabel(unit), row, 2)

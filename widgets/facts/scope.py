@@ -15,7 +15,8 @@ from PySide6.QtWidgets import QWidget
 
 FREQUENCY = 50.0
 PHASE_COLOURS = ("#ff3030", "#f0d000", "#3070ff")  # R, Y, B as the bench leads are coloured
-T = np.linspace(0.0, 2.0 / FREQUENCY, 241)  # two cycles
+T = np.linspace(0.0, 2.0 / FREQUENCY, 161)  # two cycles, 80 points a cycle
+T_MS = T * 1000.0
 
 
 def three_phase(phasor: complex, t: np.ndarray = T) -> np.ndarray:
@@ -49,16 +50,25 @@ class BenchScope(pg.GraphicsLayoutWidget):
                 else:
                     plot.setLabel("bottom", "t (ms)")
                 key = f"{end.split()[0].lower()} {quantity}"
-                pens = [pg.mkPen(c, width=1.6) for c in PHASE_COLOURS]
-                self.curves[key] = [plot.plot(T * 1000, np.zeros_like(T), pen=pen) for pen in pens]
+                curves = [pg.PlotCurveItem(T_MS, np.zeros_like(T), pen=pg.mkPen(c, width=1.6), skipFiniteCheck=True)
+                          for c in PHASE_COLOURS]
+                for curve in curves:
+                    plot.addItem(curve)
+                self.curves[key] = curves
                 self.plots[key] = plot
+        self._shown: dict[str, complex] = {}
 
     def show_phasors(self, phasors: dict[str, complex]) -> None:
         """`phasors` keyed "sending V", "sending I", "receiving V", "receiving I" (rms, phase a)."""
         for key, curves in self.curves.items():
-            values = three_phase(phasors.get(key, 0j))
+            phasor = phasors.get(key, 0j)
+            old = self._shown.get(key)
+            if old is not None and abs(phasor - old) <= 1e-4 * max(abs(old), 1e-3):
+                continue  # unchanged to the pixel: no redraw (a steady bench costs nothing)
+            self._shown[key] = phasor
+            values = three_phase(phasor)
             for curve, y in zip(curves, values):
-                curve.setData(T * 1000, y)
+                curve.setData(T_MS, y)
             peak = float(np.abs(values).max()) if values.size else 0.0
             limit = 200.0 if key.endswith("V") else 4.0
             while peak > limit * 0.98:  # a fault current or an open-winding overvoltage still fits

@@ -47,6 +47,7 @@ class SevenSegmentDisplay(QWidget):
         super().__init__(parent)
         self._digits = digits
         self._text = ""
+        self._geometry: tuple[tuple[int, int], list] | None = None  # the digits' polygons at this size
         self.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
         self.setMinimumHeight(40)
 
@@ -67,16 +68,25 @@ class SevenSegmentDisplay(QWidget):
         painter.fillRect(self.rect(), BACKGROUND)
         shown = cells(self._text)[-self._digits:]
         shown = [(" ", False)] * (self._digits - len(shown)) + shown
-        h = self.height() - 10.0
-        w = min((self.width() - 12.0) / self._digits, h * 0.62)
-        x0 = (self.width() - w * self._digits) / 2
+        size = (self.width(), self.height())
+        if self._geometry is None or self._geometry[0] != size:
+            h = self.height() - 10.0
+            w = min((self.width() - 12.0) / self._digits, h * 0.62)
+            x0 = (self.width() - w * self._digits) / 2
+            self._geometry = (size, [self._digit_shapes(x0 + k * w, 5.0, w * 0.78, h) for k in range(self._digits)])
         painter.setPen(Qt.PenStyle.NoPen)
-        for k, (ch, dot) in enumerate(shown):
-            self._digit(painter, x0 + k * w, 5.0, w * 0.78, h, segments_of(ch), dot)
+        for (ch, dot), (shapes, dot_centre, dot_radius) in zip(shown, self._geometry[1]):
+            lit = segments_of(ch)
+            for name, poly in shapes.items():
+                painter.setBrush(LIT if name in lit else UNLIT)
+                painter.drawPolygon(poly)
+            painter.setBrush(LIT if dot else UNLIT)
+            painter.drawEllipse(dot_centre, dot_radius, dot_radius)
         painter.end()
 
     @staticmethod
-    def _digit(painter: QPainter, x: float, y: float, w: float, h: float, lit: str, dot: bool) -> None:
+    def _digit_shapes(x: float, y: float, w: float, h: float):
+        """The seven segments' polygons and the decimal point of one digit cell."""
         t = max(2.0, w * 0.16)  # segment thickness
         slant = w * 0.12
         half = h / 2
@@ -94,8 +104,4 @@ class SevenSegmentDisplay(QWidget):
         shapes = {"a": bar(left, top, right, top), "g": bar(left, mid, right, mid), "d": bar(left, bottom, right, bottom),
                   "f": bar(left, top, left, mid), "b": bar(right, top, right, mid),
                   "e": bar(left, mid, left, bottom), "c": bar(right, mid, right, bottom)}
-        for name, poly in shapes.items():
-            painter.setBrush(LIT if name in lit else UNLIT)
-            painter.drawPolygon(poly)
-        painter.setBrush(LIT if dot else UNLIT)
-        painter.drawEllipse(QPointF(x + w + t * 0.6, bottom), t * 0.55, t * 0.55)
+        return shapes, QPointF(x + w + t * 0.6, bottom), t * 0.55
