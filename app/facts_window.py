@@ -113,7 +113,7 @@ class FactsBenchWindow(QMainWindow):
         self.banner.setTextFormat(Qt.TextFormat.RichText)
         self.banner.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         # a fixed height: warnings coming and going (their numbers change every step) never re-lay the window out
-        self.banner.setFixedHeight(4 * self.banner.fontMetrics().lineSpacing() + 10)
+        self.banner.setFixedHeight(3 * self.banner.fontMetrics().lineSpacing() + 10)
         self.banner.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
         self.banner.setStyleSheet("background: #fff0b0; padding: 4px;")
 
@@ -255,6 +255,7 @@ class FactsBenchWindow(QMainWindow):
         self.log.setObjectName("event log")
         self.log.setReadOnly(True)
         self.tabs = QTabWidget()
+        self.tabs.setMinimumHeight(250)
         self.tabs.addTab(self.scope, "Oscilloscope")
         self.tabs.addTab(self._observations(), "Observation tables")
         self.tabs.addTab(self.log, "Events")

@@ -238,7 +238,8 @@ class FpgaKit(Controller):
         if not self.powered:
             return "FPGA kit off"
         value = self._caption_of_value()
-        return f"{self.mode.title() if self.mode != 'NONE' else 'No'} operation" + (f"; {value}" if value else "")
+        what = "No operation selected (source only)" if self.mode == "NONE" else f"{self.mode} operation"
+        return what + (f"; {value}" if value else "")
 
 
 class DspKit(Controller):

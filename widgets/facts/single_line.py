@@ -36,7 +36,7 @@ class SingleLineDiagram(QWidget):
         self.rig = rig
         self.snapshot: BenchSnapshot | None = None
         self._breaker_boxes = {n: breaker_box(*where) for n, where in BREAKERS[rig].items()}
-        self.setMinimumSize(640, 200)
+        self.setMinimumSize(640, 240)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
 
     def show_snapshot(self, snapshot: BenchSnapshot) -> None:
