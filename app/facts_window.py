@@ -18,14 +18,14 @@ import time
 
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import (QComboBox, QFileDialog, QFrame, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
+from PySide6.QtWidgets import (QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
                                QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy, QTabWidget,
                                QVBoxLayout, QWidget)
 
 from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
 from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
 from labpanel.widgets.facts.bench_controls import HoldButton, Lamp, MCBHandle, ToggleSwitch
-from labpanel.widgets.facts.meter import MultifunctionMeter
+from labpanel.widgets.facts.meter import LedReadout, MultifunctionMeter
 from labpanel.widgets.facts.scope import BenchScope
 from labpanel.widgets.facts.seven_segment import SevenSegmentDisplay
 from labpanel.widgets.facts.single_line import SingleLineDiagram
@@ -48,36 +48,6 @@ def _group(title: str, layout) -> QGroupBox:
     box = QGroupBox(title)
     box.setLayout(layout)
     return box
-
-
-class DisplayPanel(QFrame):
-    """A converter's display: a few named values in red LED digits."""
-
-    def __init__(self, title: str, names: list[str], prefix: str) -> None:
-        super().__init__()
-        self.setObjectName(f"{prefix} display")
-        self.setStyleSheet("QFrame { background: #1c1c1c; border-radius: 6px; } QLabel { color: #e8e8e8; }"
-                           "QLabel[role='value'] { color: #ff4030; font-family: monospace; font-weight: bold;"
-                           " font-size: 12pt; }")
-        grid = QGridLayout(self)
-        grid.setContentsMargins(8, 4, 8, 4)
-        grid.setVerticalSpacing(1)
-        grid.addWidget(QLabel(f"<b>{title}</b>"), 0, 0, 1, 2)
-        self.values: dict[str, QLabel] = {}
-        for row, name in enumerate(names, start=1):
-            grid.addWidget(QLabel(name), row, 0)
-            value = QLabel("----")
-            value.setProperty("role", "value")
-            value.setObjectName(f"{prefix} {name}")
-            value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-            value.setFixedWidth(116)  # a changing reading never re-lays the panel out
-            grid.addWidget(value, row, 1)
-            self.values[name] = value
-
-    def show_values(self, texts: dict[str, str]) -> None:
-        for name, text in texts.items():
-            if self.values[name].text() != text:
-                self.values[name].setText(text)
 
 
 class FactsBenchWindow(QMainWindow):
@@ -115,7 +85,7 @@ class FactsBenchWindow(QMainWindow):
         # a fixed height: warnings coming and going (their numbers change every step) never re-lay the window out
         self.banner.setFixedHeight(3 * self.banner.fontMetrics().lineSpacing() + 10)
         self.banner.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
-        self.banner.setStyleSheet("background: #fff0b0; padding: 4px;")
+        self._banner_alert: bool | None = None
 
         # inverters: power switch, running lamp, protection lamp, reset
         power = QGridLayout()
@@ -150,7 +120,8 @@ class FactsBenchWindow(QMainWindow):
 
         self.sending_meter = MultifunctionMeter("Sending-end meter", "sending")
         self.receiving_meter = MultifunctionMeter("Receiving-end meter", "receiving")
-        self.statcom_display = DisplayPanel("STATCOM", ["I (A)", "P (kW)", "Q (kVAR)", "angle", "m"], "STATCOM")
+        self.statcom_display = LedReadout("STATCOM", [(n, "") for n in ("I (A)", "P (kW)", "Q (kVAR)", "angle", "m")],
+                                          "STATCOM")
         displays = QHBoxLayout()
         displays.addWidget(_group("Inverters", power))
         displays.addWidget(self.sending_meter)
@@ -158,8 +129,8 @@ class FactsBenchWindow(QMainWindow):
         displays.addWidget(self.statcom_display)
         self.sssc_display = None
         if self.rig == 1:
-            self.sssc_display = DisplayPanel("SSSC", ["|Vse| (V)", "angle", "P (kW)", "Q (kVAR)", "Vse vs I"],
-                                             "SSSC")
+            self.sssc_display = LedReadout("SSSC", [(n, "") for n in ("|Vse| (V)", "angle", "P (kW)", "Q (kVAR)",
+                                                                      "Vse vs I")], "SSSC")
             displays.addWidget(self.sssc_display)
 
         # interface board
@@ -462,8 +433,12 @@ class FactsBenchWindow(QMainWindow):
         lines = [f"<span style='color:#b00000'><b>TRIP</b> {t}</span>" for t in trips]
         lines += [f"<b>Warning</b>: {w.text}" for w in s.warnings]
         text = "<br>".join(lines)
-        if not text:
+        alert = bool(text)
+        if not alert:
             text = "<span style='color:#606060'>No warnings: every current and voltage is within its rating.</span>"
+        if alert != self._banner_alert:  # restyling is slow: only when warnings come or go
+            self._banner_alert = alert
+            self.banner.setStyleSheet(f"background: {'#fff0b0' if alert else '#f4f4f0'}; padding: 4px;")
         if text != self.banner.text():
             self.banner.setText(text)
 

@@ -18,7 +18,6 @@ from __future__ import annotations
 import math
 import threading
 from dataclasses import dataclass
-from typing import Protocol
 
 from labpanel.engines.plants.dc_source import DCSource, StiffDCSupply
 from labpanel.engines.plants.facts import EndReading, Readings, RigParams, RigSettings, RigWarning, for_rig

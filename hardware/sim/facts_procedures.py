@@ -186,6 +186,10 @@ _STEP5_DO = _then(_with(set_statcom_magnitude, 0.95), _mcbs((4, "on")))
 _STATCOM_ANGLE = ("Adjust the angle of STATCOM using the switches SW5 and SW6 on the FPGA kit to make the sending and "
                   "receiving end power factor to unity.")
 _SSSC_SEQUENCE = "Switch on MCB 2 and MCB 3, switch off MCB 1 and then switch on MCB 5."
+_SSSC_ANGLE = ("Adjust the angle of SSSC using the switches SW3 and SW4 on the interface board to make the sending "
+               "and receiving end voltage equal.")
+_NOTE_BOTH = "Note down the voltage, current, power factor, active power and reactive power at the sending end"
+_ALL_OFF = "Switch off all the MCBs and reset the FPGA kit and repeat the procedure for different loading conditions."
 _SSSC_DO = _mcbs((2, "on"), (3, "on"), (1, "off"), (5, "on"))
 
 PROCEDURES: dict[tuple[int, str], list[Step]] = {
@@ -196,8 +200,7 @@ PROCEDURES: dict[tuple[int, str], list[Step]] = {
         Step(4, _STEP4, _STEP4_DO),
         Step(5, _STEP5, _STEP5_DO),
         Step(6, _STATCOM_ANGLE, _with(adjust_statcom_angle)),
-        Step(7, "Note down the voltage, current, power factor, active power and reactive power at the sending end "
-                "and receiving end and the STATCOM angle.", _note("with")),
+        Step(7, f"{_NOTE_BOTH} and receiving end and the STATCOM angle.", _note("with")),
         Step(8, "Switch off MCB 1 and MCB 4, reset the FPGA kit and repeat the procedure for different loading "
                 "conditions.", _then(_mcbs((1, "off"), (4, "off")), lambda b, n: b.kit_reset())),
     ],
@@ -207,12 +210,9 @@ PROCEDURES: dict[tuple[int, str], list[Step]] = {
         Step(3, "Turn on the FPGA kit and select SSSC operation.", _kit_on("SSSC")),
         Step(4, _STEP4, _STEP4_DO),
         Step(5, _SSSC_SEQUENCE, _SSSC_DO),
-        Step(6, "Adjust the angle of SSSC using the switches SW3 and SW4 on the interface board to make the sending "
-                "and receiving end voltage equal.", _with(adjust_sssc_angle)),
-        Step(7, "Note down the voltage, current, power factor, active power and reactive power at the sending end "
-                "and the receiving end and the SSSC angle.", _note("with")),
-        Step(8, "Switch off all the MCBs and reset the FPGA kit and repeat the procedure for different loading "
-                "conditions.", _all_off),
+        Step(6, _SSSC_ANGLE, _with(adjust_sssc_angle)),
+        Step(7, f"{_NOTE_BOTH} and the receiving end and the SSSC angle.", _note("with")),
+        Step(8, _ALL_OFF, _all_off),
     ],
     (1, "upfc"): [
         Step(1, "Turn on the power switch of source inverter, STATCOM inverter and SSSC inverter.",
@@ -223,12 +223,10 @@ PROCEDURES: dict[tuple[int, str], list[Step]] = {
         Step(5, _STEP5, _STEP5_DO),
         Step(6, _STATCOM_ANGLE, _with(adjust_statcom_angle)),
         Step(7, _SSSC_SEQUENCE, _SSSC_DO),
-        Step(8, "Adjust the angle of SSSC using the switches SW3 and SW4 on the interface board to make the sending "
-                "and receiving end voltage equal.", _with(adjust_sssc_angle)),
-        Step(9, "Note down the voltage, current, power factor, active power and reactive power at the sending end "
-                "and the receiving end, STATCOM angle and the SSSC angle.", _note("with")),
-        Step(10, "Switch off all the MCBs and reset the FPGA kit and repeat the procedure for different loading "
-                 "conditions.", _all_off),
+        Step(8, _SSSC_ANGLE.replace("switches SW3 and SW4", "switches S3 and S4 (SW3, SW4)"),
+             _with(adjust_sssc_angle)),
+        Step(9, f"{_NOTE_BOTH} and the receiving end, STATCOM angle and the SSSC angle.", _note("with")),
+        Step(10, _ALL_OFF, _all_off),
     ],
     (2, "statcom"): [
         Step(9, "Turn on the power supply to source, battery charger and STATCOM.", _power_on("source", "statcom")),

@@ -77,6 +77,25 @@ def test_rig1_statcom_steps_1_to_8(load):
     assert (s.kit.m_src, s.kit.m_st, s.kit.delta_st_deg, s.kit.theta_se_deg) == (0.0, 0.0, 0.0, 90.0)
 
 
+@pytest.mark.parametrize("load", [100, 80, 60])
+def test_rig1_statcom_with_capacitive_loading(load):
+    """G9: the same procedure on the R-C load bank; its table is headed "Capacitive Loading"."""
+    from labpanel.engines.plants.facts.tables import ObservationSheet
+
+    bench = FactsBench(1)
+    notes = run_procedure(bench, "statcom", load_pct=load, load_kind="RC")
+    assert_end(notes["without"].sending, spec.WITHOUT[("RC", load)][0])
+    assert_end(notes["without"].receiving, spec.WITHOUT[("RC", load)][1])
+    delta, sending, receiving, q_st, p_st = spec.RIG1_STATCOM_RC[load]
+    r = notes["with"]
+    assert r.statcom.angle_deg == pytest.approx(delta, abs=DEG)
+    assert_end(r.sending, sending)
+    assert_end(r.receiving, receiving)
+    assert (r.statcom.Q_kVAR, r.statcom.P_kW) == pytest.approx((q_st, p_st), abs=KW)
+    sheet = ObservationSheet.blank(1, "STATCOM")
+    assert sheet.note_down(r, "with").heading == f"i. Capacitive Loading = {load}%"
+
+
 SSSC_TOL = (V + 0.15, I, KW + 0.003, KW + 0.003, PF + 0.002)
 
 

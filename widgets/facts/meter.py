@@ -18,40 +18,54 @@ def pf_text(pf: float, q_kvar: float, p_kw: float) -> str:
     return pf_label(pf, q_kvar) + (" REV" if p_kw < -0.0005 else "")
 
 
-class MultifunctionMeter(QFrame):
-    """One end's meter. Value labels are named "<prefix> V", "<prefix> I", ... for tests and help."""
+class LedReadout(QFrame):
+    """A dark panel of named readings in red LED digits (a meter, or a converter's display).
 
-    def __init__(self, title: str, prefix: str, parent: QWidget | None = None) -> None:
+    The value labels are named "<prefix> <name>" ("sending V", "STATCOM angle") for tests and help;
+    each has a fixed width, so a changing reading never re-lays the window out.
+    """
+
+    def __init__(self, title: str, rows, prefix: str, value_width: int = 116, point_size: int = 12,
+                 parent: QWidget | None = None) -> None:
         super().__init__(parent)
-        self.setObjectName(f"{prefix} meter")
+        self.setObjectName(f"{prefix} {'meter' if self.__class__ is not LedReadout else 'display'}")
         self.setFrameShape(QFrame.Shape.StyledPanel)
         self.setStyleSheet("QFrame { background: #1c1c1c; border-radius: 6px; }"
                            "QLabel { color: #e8e8e8; background: transparent; }"
-                           "QLabel[role='value'] { color: #ff4030; font-family: monospace; font-size: 15pt;"
-                           " font-weight: bold; }")
+                           "QLabel[role='value'] { color: #ff4030; font-family: monospace; "
+                           f"font-size: {point_size}pt; font-weight: bold; }}")
         grid = QGridLayout(self)
         grid.setContentsMargins(10, 6, 10, 6)
         grid.setVerticalSpacing(1)
-        heading = QLabel(f"<b>{title}</b>")
-        grid.addWidget(heading, 0, 0, 1, 3)
+        grid.addWidget(QLabel(f"<b>{title}</b>"), 0, 0, 1, 3)
         self.values: dict[str, QLabel] = {}
-        for row, (name, unit) in enumerate(ROWS, start=1):
+        for row, (name, unit) in enumerate(rows, start=1):
             grid.addWidget(QLabel(name), row, 0)
             value = QLabel("----")
             value.setProperty("role", "value")
             value.setObjectName(f"{prefix} {name}")
             value.setAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
-            value.setFixedWidth(150)  # a changing reading never re-lays the meter out
+            value.setFixedWidth(value_width)
             self.values[name] = value
             grid.addWidget(value, row, 1)
-            grid.addWidget(QLabel(unit), row, 2)
+            if unit:
+                grid.addWidget(QLabel(unit), row, 2)
 
-    def show_reading(self, v: float, i: float, p_kw: float, q_kvar: float, pf: float) -> None:
-        texts = {"V": f"{v:.1f}", "I": f"{i:.2f}", "P": f"{p_kw:.3f}", "Q": f"{q_kvar:.3f}",
-                 "PF": pf_text(pf, q_kvar, p_kw) if i >= 0.005 else "---"}
+    def show_values(self, texts: dict[str, str]) -> None:
         for name, text in texts.items():
             if self.values[name].text() != text:
                 self.values[name].setText(text)
 
     def text_of(self, name: str) -> str:
         return self.values[name].text()
+
+
+class MultifunctionMeter(LedReadout):
+    """One end's meter: V, I, P, Q, PF."""
+
+    def __init__(self, title: str, prefix: str, parent: QWidget | None = None) -> None:
+        super().__init__(title, ROWS, prefix, value_width=150, point_size=15, parent=parent)
+
+    def show_reading(self, v: float, i: float, p_kw: float, q_kvar: float, pf: float) -> None:
+        self.show_values({"V": f"{v:.1f}", "I": f"{i:.2f}", "P": f"{p_kw:.3f}", "Q": f"{q_kvar:.3f}",
+                          "PF": pf_text(pf, q_kvar, p_kw) if i >= 0.005 else "---"})

@@ -161,13 +161,25 @@ class SingleLineDiagram(QWidget):
         self._wire(p, live, (x, y), (x + 50, y), (x + 50, y + 20))
         self._box(p, QRectF(x + 10, y + 20, 80, 48), "Load", [f"{kind} {s.load_pct:.0f} %"], live)
 
-    def _rig1(self, p: QPainter, s: BenchSnapshot) -> None:
-        solved = s.solved
+    def _source(self, p: QPainter, s: BenchSnapshot) -> bool:
+        """The source inverter's box; True if the sending end is live."""
         src = s.converter("source")
-        v_s_live = s.sending.V > LIVE_VOLTS
+        live = s.sending.V > LIVE_VOLTS
         self._box(p, QRectF(10, 100, 110, 60), "Source inverter",
                   [f"{s.sending.V:.1f} V", "running" if src.running else "tripped" if src.tripped else "stopped"],
-                  v_s_live, src.tripped)
+                  live, src.tripped)
+        return live
+
+    def _statcom(self, p: QPainter, s: BenchSnapshot, breaker_on: bool, wire, rect: QRectF, title: str) -> None:
+        """The STATCOM's box and its lead from its breaker."""
+        st = s.converter("statcom")
+        self._wire(p, breaker_on and st.running, *wire)
+        self._box(p, rect, title, [f"I {s.displayed.statcom.I:.2f} A  Q {s.displayed.statcom.Q_kVAR:+.3f} kVAR",
+                                   f"m {s.kit.m_st * 100:.1f} %  δ {s.kit.delta_st_deg:+.0f}°"], st.running, st.tripped)
+
+    def _rig1(self, p: QPainter, s: BenchSnapshot) -> None:
+        solved = s.solved
+        v_s_live = self._source(p, s)
         self._wire(p, v_s_live, (120, 130), (200, 130))
         self._meter(p, 160, 130, "SE")
         on1 = self._breaker(p, s, 1)
@@ -211,21 +223,13 @@ class SingleLineDiagram(QWidget):
         # the STATCOM at R through MCB 4
         on4 = self._breaker(p, s, 4)
         self._wire(p, line_live, (840, 130), (840, 196))
-        st = s.converter("statcom")
-        self._wire(p, on4 and st.running, (840, 224), (840, 250), (760, 250))
-        self._box(p, QRectF(610, 228, 150, 60), "STATCOM inverter",
-                  [f"I {s.displayed.statcom.I:.2f} A  Q {s.displayed.statcom.Q_kVAR:+.3f} kVAR",
-                   f"m {s.kit.m_st * 100:.1f} %  δ {s.kit.delta_st_deg:+.0f}°"], st.running, st.tripped)
+        self._statcom(p, s, on4, ((840, 224), (840, 250), (760, 250)), QRectF(610, 228, 150, 60), "STATCOM inverter")
         p.setPen(QColor("#000000"))
         p.drawText(QRectF(150, 30, 140, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
         p.drawText(QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
 
     def _rig2(self, p: QPainter, s: BenchSnapshot) -> None:
-        src = s.converter("source")
-        v_s_live = s.sending.V > LIVE_VOLTS
-        self._box(p, QRectF(10, 100, 110, 60), "Source inverter",
-                  [f"{s.sending.V:.1f} V", "running" if src.running else "tripped" if src.tripped else "stopped"],
-                  v_s_live, src.tripped)
+        v_s_live = self._source(p, s)
         self._wire(p, v_s_live, (120, 130), (226, 130))
         self._meter(p, 170, 130, "SE")
         on1 = self._breaker(p, s, 1)
@@ -241,11 +245,8 @@ class SingleLineDiagram(QWidget):
             self._fault(p, 540, 60)
         on2 = self._breaker(p, s, 2)
         self._wire(p, line_live, (520, 130), (520, 186))
-        st = s.converter("statcom")
-        self._wire(p, on2 and st.running, (520, 214), (520, 240), (440, 240))
-        self._box(p, QRectF(270, 220, 170, 62), "STATCOM (110:127 V)",
-                  [f"I {s.displayed.statcom.I:.2f} A  Q {s.displayed.statcom.Q_kVAR:+.3f} kVAR",
-                   f"m {s.kit.m_st * 100:.1f} %  δ {s.kit.delta_st_deg:+.0f}°"], st.running, st.tripped)
+        self._statcom(p, s, on2, ((520, 214), (520, 240), (440, 240)), QRectF(270, 220, 170, 62),
+                      "STATCOM (110:127 V)")
         self._wire(p, line_live, (760, 130), (840, 130))
         self._meter(p, 800, 130, "RE")
         p.setPen(QColor("#000000"))
