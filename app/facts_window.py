@@ -18,12 +18,13 @@ import time
 
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import (QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
-                               QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy, QTabWidget,
-                               QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QListWidget,
+                               QListWidgetItem, QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy,
+                               QTabWidget, QVBoxLayout, QWidget)
 
 from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
 from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
+from labpanel.hardware.sim.facts_procedures import ProcedureTracker
 from labpanel.widgets.facts.bench_controls import HoldButton, Lamp, MCBHandle, ToggleSwitch
 from labpanel.widgets.facts.meter import LedReadout, MultifunctionMeter
 from labpanel.widgets.facts.scope import BenchScope
@@ -228,6 +229,7 @@ class FactsBenchWindow(QMainWindow):
         self.tabs = QTabWidget()
         self.tabs.setMinimumHeight(250)
         self.tabs.addTab(self.scope, "Oscilloscope")
+        self.tabs.addTab(self._procedure_page(), "Procedure")
         self.tabs.addTab(self._observations(), "Observation tables")
         self.tabs.addTab(self.log, "Events")
 
@@ -244,6 +246,63 @@ class FactsBenchWindow(QMainWindow):
         layout.addWidget(self.tabs, 3)
         self.setCentralWidget(central)
         self.statusBar()
+
+    def _procedure_page(self) -> QWidget:
+        """The manual's steps with their numbers; the current one is marked, the done ones ticked."""
+        names = ("statcom", "sssc", "upfc") if self.rig == 1 else ("statcom",)
+        self.trackers = {name: ProcedureTracker(self.bench.params, name) for name in names}
+        self.procedure_selector = QComboBox()
+        self.procedure_selector.setObjectName("procedure")
+        self.procedure_selector.addItems([name.upper() for name in names])
+        self.procedure_selector.currentTextChanged.connect(lambda _: self._show_steps(force=True))
+        self.step_list = QListWidget()
+        self.step_list.setObjectName("procedure steps")
+        self.step_list.setWordWrap(True)
+        page = QWidget()
+        layout = QVBoxLayout(page)
+        row = QHBoxLayout()
+        row.addWidget(QLabel("Procedure:"))
+        row.addWidget(self.procedure_selector)
+        row.addStretch(1)
+        layout.addLayout(row)
+        layout.addWidget(self.step_list)
+        self._steps_shown: tuple | None = None
+        return page
+
+    def current_tracker(self) -> ProcedureTracker:
+        return self.trackers[self.procedure_selector.currentText().lower()]
+
+    def _noted(self, s: BenchSnapshot) -> frozenset[str]:
+        """The columns already noted for the loading on the bench now, in the procedure's sheet."""
+        sheet = self.sheets.get(self.procedure_selector.currentText(), self.current_sheet())
+        for table in sheet.tables:
+            if table.load_pct == s.load_pct and table.load_kind == s.load_kind:
+                return frozenset(table.values)
+        return frozenset()
+
+    def _show_steps(self, force: bool = False) -> None:
+        s = self.snapshot
+        if self.rig == 1 and s.kit.mode != "NONE" and s.kit.mode != getattr(self, "_mode_followed", None):
+            self._mode_followed = s.kit.mode  # the step list follows the kit's mode when it changes
+            self.procedure_selector.setCurrentText(s.kit.mode)
+        tracker = self.current_tracker()
+        current = tracker.update(s, self._noted(s))
+        shown = (tracker.name, current, tracker.rounds)
+        if shown == self._steps_shown and not force:
+            return
+        self._steps_shown = shown
+        self.step_list.clear()
+        for k, step in enumerate(tracker.steps):
+            mark = "\u2713" if k < current else "\u25b6" if k == current else "  "
+            item = QListWidgetItem(f"{mark} {step.number}. {step.text}")
+            if k == current:
+                font = item.font()
+                font.setBold(True)
+                item.setFont(font)
+            elif k > current:
+                item.setForeground(Qt.GlobalColor.darkGray)
+            self.step_list.addItem(item)
+        self.step_list.scrollToItem(self.step_list.item(current))
 
     def _observations(self) -> QWidget:
         """The manual's observation tables, filled by "Note down" from the meters as they read now."""
@@ -291,6 +350,7 @@ class FactsBenchWindow(QMainWindow):
             self.sheet_selector.setCurrentText(s.kit.mode)  # the page of the operation the kit runs
         table = self.current_sheet().note_down(s.displayed, column)
         self._show_sheet()
+        self._show_steps()
         self.statusBar().showMessage(f"Noted the readings in '{table.heading}', column "
                                      f"'{table.column_titles[0 if column == 'without' else 1]}'.", 6000)
 
@@ -422,6 +482,8 @@ class FactsBenchWindow(QMainWindow):
                                  "receiving V": s.solved.receiving.v_phasor,
                                  "receiving I": s.solved.receiving.i_phasor})
         self._show_banner(s)
+        if hasattr(self, "trackers"):
+            self._show_steps()
         if s.message and self.statusBar().currentMessage() != s.message:
             self.statusBar().showMessage(s.message, 10000)
         if len(s.events) != getattr(self, "_events_shown", 0):

@@ -214,3 +214,43 @@ def test_the_dc_link_is_any_object_with_voltage_and_draw():
     assert notes["without"].sending.V == pytest.approx(110.0, abs=V)
     assert bench.snapshot().kit.m_src == pytest.approx(110 * math.sqrt(6) / 320, abs=0.001)
     assert battery.drawn_j > 0  # the source's P_S / 0.95 for the seconds it ran
+
+
+@pytest.mark.parametrize("rig, name", [(1, "statcom"), (1, "sssc"), (1, "upfc"), (2, "statcom")])
+def test_the_step_tracker_follows_each_step_and_starts_the_next_loading_again(rig, name):
+    from labpanel.hardware.sim.facts_procedures import REPEAT_FROM, ProcedureTracker
+
+    bench = FactsBench(rig)
+    tracker = ProcedureTracker(bench.params, name)
+    steps = procedure(rig, name)
+    notes: dict = {}
+
+    def noted():
+        return frozenset(k for k in ("without", "with") if k in notes)
+
+    bench.set_load(80)
+    assert tracker.update(bench.snapshot(), noted()) == 0
+    for k, step in enumerate(steps[:-1]):
+        step.do(bench, notes)
+        bench.advance(3)
+        # done steps are passed (a step already satisfied, as "no protection lit", passes at once)
+        assert tracker.update(bench.snapshot(), noted()) >= k + 1, f"after step {step.number}"
+    steps[-1].do(bench, notes)
+    bench.advance(3)
+    tracker.update(bench.snapshot(), noted())
+    assert tracker.current_step.number == REPEAT_FROM[(rig, name)] and tracker.rounds == 1
+
+
+def test_the_tracker_waits_at_a_step_not_yet_done():
+    from labpanel.hardware.sim.facts_procedures import ProcedureTracker
+
+    bench = FactsBench(1)
+    tracker = ProcedureTracker(bench.params, "statcom")
+    run_procedure(bench, "statcom", through_step=5)  # MCB 4 closed at the reset angle 0
+    bench.advance(3)
+    tracker.update(bench.snapshot(), frozenset({"without"}))
+    assert tracker.current_step.number == 6  # the angle is not yet the one the PF meters lead to
+    bench.tap("kit", "SW6", 17)
+    bench.advance(3)
+    tracker.update(bench.snapshot(), frozenset({"without"}))
+    assert tracker.current_step.number == 7

@@ -233,3 +233,22 @@ def test_the_launcher_opens_both_benches(qtbot):
         qtbot.addWidget(window)
         assert window.rig == rig and window.isVisible() and window.timer.isActive()
         window.close()
+
+
+def test_the_procedure_tab_marks_the_current_step_and_ticks_the_done_ones(bench_window, qtbot):
+    window = bench_window(1)
+    steps = window.step_list
+    assert steps.item(0).text().startswith("\u25b6 1.")  # nothing done yet: step 1 is current
+    for name in ("source power", "statcom power", "kit power"):
+        click(qtbot, window, name)
+    choose(qtbot, window, "mode selector", "STATCOM")
+    window.advance(0.1)
+    assert [steps.item(k).text()[0] for k in range(4)] == ["\u2713", "\u2713", "\u2713", "\u25b6"]
+    click(qtbot, window, "MCB 1")
+    adjust_sending_voltage(qtbot, window)
+    assert steps.item(3).text().startswith("\u25b6 4.")  # 110 V, but not yet noted down
+    click(qtbot, window, "note down without")
+    assert steps.item(4).text().startswith("\u25b6 5.")
+    choose(qtbot, window, "mode selector", "SSSC")
+    window.advance(0.1)
+    assert window.procedure_selector.currentText() == "SSSC"  # the list follows the kit's mode
