@@ -71,7 +71,7 @@ class FactsBenchWindow(QMainWindow):
         self.timer.timeout.connect(self._tick)
         if realtime:
             self.timer.start()
-        self.resize(1400, 960)
+        self.resize(1400, 980)
 
     # -- layout ------------------------------------------------------------------------------------
     def _build(self) -> None:

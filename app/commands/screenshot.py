@@ -78,7 +78,7 @@ def _checked_out(text: str) -> Path:
     return out
 
 
-BENCH_SIZE = (1400, 960)
+BENCH_SIZE = (1400, 980)
 BENCH_STATES = {"facts1": "upfc", "facts2": "statcom"}
 
 
