@@ -138,6 +138,72 @@ def test_rig2_statcom_procedure_clicked_through_notes_tables_a_and_b(bench_windo
     assert [h.state for h in window.mcb_handles.values()] == ["off", "off"]
 
 
+def test_rig1_statcom_procedure_clicked_through(bench_window, qtbot):
+    window = bench_window(1)
+    for name in ("source power", "statcom power", "kit power"):  # steps 1-3
+        click(qtbot, window, name)
+    choose(qtbot, window, "mode selector", "STATCOM")
+    click(qtbot, window, "MCB 1")  # step 4
+    adjust_sending_voltage(qtbot, window)
+    assert reading(window, "receiving V") == pytest.approx(81.3, abs=0.1)
+    click(qtbot, window, "note down without")
+    qtbot.keyClick(window, Qt.Key.Key_S)  # step 5: the select switch down (keyboard), SW1 to 95 %
+    assert window.select_switch.isChecked()
+    click(qtbot, window, "board SW1", 950)
+    qtbot.keyClick(window, Qt.Key.Key_S)
+    assert reading(window, "STATCOM m") == 95.0
+    click(qtbot, window, "MCB 4")
+    tap_to_angle(qtbot, window, "kit SW5", "kit SW6", -17, pf_goal(window, both=True))  # step 6
+    for end in ("sending", "receiving"):
+        assert window.findChild(type(window.banner), f"{end} PF").text() == "0.996 lead"
+    assert reading(window, "sending P") == pytest.approx(0.447, abs=0.0015)
+    assert reading(window, "receiving V") == pytest.approx(107.5, abs=0.1)
+    assert reading(window, "STATCOM Q (kVAR)") == pytest.approx(0.448, abs=0.0015)
+    click(qtbot, window, "note down with")  # step 7
+    text = window.sheet_text.toPlainText()
+    assert "Phase Angle of STATCOM = -17°" in text and "0.448 kVAR." in text
+    click(qtbot, window, "MCB 1")  # step 8
+    click(qtbot, window, "MCB 4")
+    click(qtbot, window, "kit RESET")
+    assert window.step_list.item(3).text().startswith("\u25b6 4.")  # round two begins at step 4
+
+
+def test_rig1_sssc_procedure_clicked_through(bench_window, qtbot):
+    window = bench_window(1)
+    for name in ("source power", "sssc power", "kit power"):  # steps 1-3
+        click(qtbot, window, name)
+    choose(qtbot, window, "mode selector", "SSSC")
+    click(qtbot, window, "MCB 1")  # step 4
+    adjust_sending_voltage(qtbot, window)
+    click(qtbot, window, "note down without")
+    click(qtbot, window, "MCB 2")  # step 5
+    click(qtbot, window, "MCB 3")
+    click(qtbot, window, "MCB 1")
+    window.advance(2 * WAIT_S)  # a 55 V drop: the meter takes a little longer to settle
+    assert "inverter winding is open" in window.banner.text()  # G17, between MCB 1 off and MCB 5 on
+    assert reading(window, "receiving V") == pytest.approx(26.3, abs=0.1)
+    click(qtbot, window, "MCB 5")
+    window.advance(2 * WAIT_S)
+    assert reading(window, "receiving V") == pytest.approx(88.1, abs=0.1)  # spec 6.5: at the reset angle 90
+    crossed = None
+    for _ in range(90):  # step 6: SW4 until the receiving end reaches the sending end
+        if reading(window, "receiving V") >= reading(window, "sending V"):
+            crossed = reading(window, "SSSC angle")
+            break
+        click(qtbot, window, "board SW4")
+        window.advance(WAIT_S)
+    assert crossed == pytest.approx(41.3, abs=1.0)
+    assert reading(window, "sending I") == pytest.approx(1.84, abs=0.02)
+    assert reading(window, "receiving P") == pytest.approx(0.572, abs=0.004)
+    click(qtbot, window, "note down with")  # step 7
+    text = window.sheet_text.toPlainText()
+    assert "Amplitude of SSSC = 49.0 V" in text and "Phase Angle of SSSC = 41°" in text
+    for mcb in ("MCB 2", "MCB 3", "MCB 5"):  # step 8
+        click(qtbot, window, mcb)
+    click(qtbot, window, "kit RESET")
+    assert all(h.state == "off" for h in window.mcb_handles.values())
+
+
 def test_rig1_upfc_procedure_clicked_through(bench_window, qtbot):
     window = bench_window(1)
     for name in ("source power", "statcom power", "sssc power", "kit power"):  # steps 1-3
