@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import time
 
-from PySide6.QtCore import Qt, QTimer
+from PySide6.QtCore import QEvent, Qt, QTimer
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import (QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout, QLabel, QListWidget,
-                               QListWidgetItem, QMainWindow, QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy,
-                               QTabWidget, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QApplication, QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
+                               QListWidget, QListWidgetItem, QMainWindow, QMessageBox, QPlainTextEdit, QPushButton,
+                               QSizePolicy, QTabWidget, QVBoxLayout, QWidget)
 
 from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
 from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
@@ -71,6 +71,7 @@ class FactsBenchWindow(QMainWindow):
         self.timer.timeout.connect(self._tick)
         if realtime:
             self.timer.start()
+        QApplication.instance().installEventFilter(self)
         self.resize(1400, 980)
 
     # -- layout ------------------------------------------------------------------------------------
@@ -396,11 +397,32 @@ class FactsBenchWindow(QMainWindow):
     def _toggle_mcb(self, number: int) -> None:
         self._do(self.bench.operate_mcb, number, self.mcb_handles[number].next_position())
 
-    def keyPressEvent(self, event: QKeyEvent) -> None:  # noqa: N802 (Qt override)
-        if event.isAutoRepeat():
-            return  # the bench repeats a held key itself
+    def eventFilter(self, watched, event) -> bool:  # noqa: N802 (Qt override)
+        """The bench's keys work wherever the focus is in this window: a focused combo box would
+        otherwise take "1" as a search for "10 %" and change the load bank."""
+        kind = event.type()
+        if kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) and isinstance(watched, QWidget) \
+                and watched.window() is self and self._bench_key(event, kind == QEvent.Type.KeyPress):
+            return True
+        if kind == QEvent.Type.WindowDeactivate and watched is self:
+            self.bench.release_all()  # a key held while the window lost the keyboard is let go
+        return super().eventFilter(watched, event)
+
+    def _bench_key(self, event: QKeyEvent, pressed: bool) -> bool:
+        """Act on a bench key; False if the key is not one of the bench's."""
         key = Qt.Key(event.key())
+        if event.modifiers() & (Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.AltModifier):
+            return False
         keys = KEYS_RIG1 if self.rig == 1 else KEYS_RIG2
+        bench_keys = set(keys) | set(MCB_KEYS) | {Qt.Key.Key_S, Qt.Key.Key_X, Qt.Key.Key_N}
+        if key not in bench_keys:
+            return False
+        if event.isAutoRepeat():
+            return True  # the bench repeats a held key itself
+        if not pressed:
+            if key in keys:
+                self._do(self.bench.release, *keys[key])
+            return True
         if key in keys:
             self._do(self.bench.press, *keys[key])
         elif key in MCB_KEYS and MCB_KEYS[key] in self.mcb_handles:
@@ -412,18 +434,7 @@ class FactsBenchWindow(QMainWindow):
         elif key == Qt.Key.Key_N:
             self.note_down("with" if self.snapshot.displayed.statcom.connected
                            or self.snapshot.solved.sssc.state == "injecting" else "without")
-        else:
-            super().keyPressEvent(event)
-
-    def keyReleaseEvent(self, event: QKeyEvent) -> None:  # noqa: N802 (Qt override)
-        if event.isAutoRepeat():
-            return
-        keys = KEYS_RIG1 if self.rig == 1 else KEYS_RIG2
-        key = Qt.Key(event.key())
-        if key in keys:
-            self._do(self.bench.release, *keys[key])
-        else:
-            super().keyReleaseEvent(event)
+        return True
 
     # -- time and redraw -------------------------------------------------------------------------------
     def _tick(self) -> None:
@@ -506,4 +517,6 @@ class FactsBenchWindow(QMainWindow):
 
     def closeEvent(self, event) -> None:  # noqa: N802 (Qt override)
         self.timer.stop()
+        QApplication.instance().removeEventFilter(self)
+        self.bench.release_all()
         super().closeEvent(event)

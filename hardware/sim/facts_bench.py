@@ -183,6 +183,11 @@ class FactsBench:
         with self._lock:
             self._keys.release(f"{part}:{key}")
 
+    def release_all(self) -> None:
+        """Let go of every held key (the window lost the keyboard, or closed)."""
+        with self._lock:
+            self._keys.release_all()
+
     def tap(self, part: str, key: str, times: int = 1) -> None:
         """`times` separate presses of a key, as a student taps it."""
         for _ in range(int(times)):

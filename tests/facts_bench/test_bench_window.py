@@ -318,3 +318,23 @@ def test_the_procedure_tab_marks_the_current_step_and_ticks_the_done_ones(bench_
     choose(qtbot, window, "mode selector", "SSSC")
     window.advance(0.1)
     assert window.procedure_selector.currentText() == "SSSC"  # the list follows the kit's mode
+
+
+def test_bench_keys_work_wherever_the_focus_is_and_a_held_key_lets_go_when_the_window_does(bench_window, qtbot):
+    window = bench_window(1)
+    click(qtbot, window, "kit power")
+    window.load_selector.setFocus()
+    qtbot.keyClick(window.load_selector, Qt.Key.Key_1)  # SW1, not a search for "10 %" in the load bank
+    window.advance(0.05)
+    assert window.load_selector.currentText() == "100 %"
+    assert window.bench.snapshot().kit.m_src == pytest.approx(0.001)
+    qtbot.keyPress(window.load_selector, Qt.Key.Key_5)  # hold the FPGA kit's SW5 ...
+    window.advance(1.0)
+    held = window.bench.snapshot().kit.delta_st_deg
+    assert held > 1
+    from PySide6.QtCore import QEvent
+    from PySide6.QtWidgets import QApplication
+
+    QApplication.sendEvent(window, QEvent(QEvent.Type.WindowDeactivate))  # ... and the window loses the keyboard
+    window.advance(1.0)
+    assert window.bench.snapshot().kit.delta_st_deg == held
