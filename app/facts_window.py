@@ -18,12 +18,14 @@ import time
 
 from PySide6.QtCore import QEvent, Qt, QTimer
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import (QApplication, QComboBox, QFileDialog, QGridLayout, QGroupBox, QHBoxLayout, QLabel,
-                               QListWidget, QListWidgetItem, QMainWindow, QMessageBox, QPlainTextEdit, QPushButton,
-                               QSizePolicy, QTabWidget, QVBoxLayout, QWidget)
+from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDoubleSpinBox, QFileDialog, QGridLayout,
+                               QGroupBox, QHBoxLayout, QLabel, QLineEdit, QListWidget, QListWidgetItem, QMainWindow,
+                               QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy, QTabWidget, QVBoxLayout,
+                               QWidget)
 
 from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
-from labpanel.hardware.sim.facts_bench import LOAD_STEPS, BenchSnapshot, FactsBench
+from labpanel.engines.plants.dc_source import StiffDCSupply
+from labpanel.hardware.sim.facts_bench import LOAD_STEPS, MAX_DC_VOLTS, BenchSnapshot, FactsBench
 from labpanel.hardware.sim.facts_procedures import ProcedureTracker
 from labpanel.widgets.facts.bench_controls import HoldButton, Lamp, MCBHandle, ToggleSwitch
 from labpanel.widgets.facts.meter import LedReadout, MultifunctionMeter
@@ -118,7 +120,21 @@ class FactsBenchWindow(QMainWindow):
             power.addWidget(reset, row, 4)
         self.dc_label = QLabel()
         self.dc_label.setObjectName("DC link")
-        power.addWidget(self.dc_label, len(self.power_switches) + 1, 0, 1, 5)
+        power.addWidget(self.dc_label, len(self.power_switches) + 1, 0, 1, 2)
+        self.dc_supply = None
+        if isinstance(bench.dc_source, StiffDCSupply):  # a battery bank sets its own voltage
+            self.dc_supply = QDoubleSpinBox()
+            self.dc_supply.setObjectName("DC supply")
+            self.dc_supply.setRange(0.0, MAX_DC_VOLTS)
+            self.dc_supply.setDecimals(0)
+            self.dc_supply.setSuffix(" V")
+            self.dc_supply.setValue(bench.dc_source.voltage())
+            self.dc_supply.setToolTip("The stiff DC supply standing in for the 300 V battery bank: below 269.4 V the "
+                                      "source cannot reach 110 V, below 262.5 V every inverter trips")
+            self.dc_supply.valueChanged.connect(lambda v: self._do(self.bench.set_dc_supply, v))
+            power.addWidget(QLabel("DC supply"), len(self.power_switches) + 1, 2, 1, 2,
+                            Qt.AlignmentFlag.AlignRight)
+            power.addWidget(self.dc_supply, len(self.power_switches) + 1, 4)
 
         self.sending_meter = MultifunctionMeter("Sending-end meter", "sending")
         self.receiving_meter = MultifunctionMeter("Receiving-end meter", "receiving")
@@ -401,7 +417,8 @@ class FactsBenchWindow(QMainWindow):
         """The bench's keys work wherever the focus is in this window: a focused combo box would
         otherwise take "1" as a search for "10 %" and change the load bank."""
         kind = event.type()
-        if kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) and isinstance(watched, QWidget) \
+        typing = isinstance(watched, (QAbstractSpinBox, QLineEdit))  # digits typed into the DC supply stay there
+        if kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease) and isinstance(watched, QWidget) and not typing \
                 and watched.window() is self and self._bench_key(event, kind == QEvent.Type.KeyPress):
             return True
         if kind == QEvent.Type.WindowDeactivate and watched is self:

@@ -1,7 +1,9 @@
-"""`labpanel screenshot (FILE.lpvi | --example NAME) [--run] [--view panel|diagram] --out FILE.png`.
+"""`labpanel screenshot (FILE.lpvi | --example NAME | --bench facts1|facts2) [--run] [--view panel|diagram]
+--out FILE.png`.
 
-Renders a VI's front panel or block diagram offscreen to a PNG, after a run if asked: the
-README's pictures and a quick look at a VI on a machine without a screen.
+Renders a VI's front panel or block diagram offscreen to a PNG, after a run if asked, or a FACTS
+bench window after its procedure: the README's pictures and a quick look on a machine without a
+screen.
 """
 from __future__ import annotations
 
@@ -15,8 +17,9 @@ DEFAULT_SIZE = (1000, 760)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("screenshot", help="render a VI's front panel or block diagram to a PNG",
-                       description="Render a VI window offscreen to a PNG, optionally after running it.")
+    p = sub.add_parser("screenshot", help="render a VI's front panel or block diagram, or a FACTS bench, to a PNG",
+                       description="Render a VI window offscreen to a PNG, optionally after running it, or a FACTS "
+                                   "bench window after its procedure.")
     p.add_argument("vi", nargs="?", metavar="FILE.lpvi", help="the VI to draw")
     p.add_argument("--example", metavar="NAME", help="draw a built-in example instead of a file")
     p.add_argument("--bench", choices=tuple(BENCH_STATES), metavar="{" + ",".join(BENCH_STATES) + "}",

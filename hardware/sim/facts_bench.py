@@ -32,12 +32,14 @@ EVENT_MEMORY = 50
 MAX_DC_VOLTS = 600.0
 
 CONVERTER_TITLES = {"source": "Source inverter", "statcom": "STATCOM inverter", "sssc": "SSSC inverter"}
-CAUSE_HELP = {
-    "overcurrent": "more than 5 A for one cycle",
-    "overload": "more than 3 A (1.2 x its 2.5 A rating) for 120 s",
-    "DC undervoltage": "the DC link is below 262.5 V",
-    "DC overvoltage": "the DC link is above 400 V",
-}
+
+
+def cause_help(cause: str, limits) -> str:
+    """What a converter protection's cause means, in the limits it was set to (spec 7.2)."""
+    return {"overcurrent": f"more than {limits.overcurrent_a:g} A for {limits.overcurrent_s * 1000:g} ms",
+            "overload": f"more than {limits.overload_a:g} A for {limits.overload_s:g} s",
+            "DC undervoltage": f"the DC link is below {limits.dc_min_v:g} V",
+            "DC overvoltage": f"the DC link is above {limits.dc_max_v:g} V"}.get(cause, cause)
 
 
 @dataclass(frozen=True)
@@ -361,7 +363,8 @@ class FactsBench:
             text = f"{trip.device} tripped ({why}). Remove the cause, then push the handle to OFF and back to ON."
         else:
             title = CONVERTER_TITLES[trip.device]
-            why = f"{trip.cause} ({CAUSE_HELP.get(trip.cause, trip.cause)}; {trip.current_a:.2f} A)"
+            limits = self._rig.protections[trip.device].limits
+            why = f"{trip.cause} ({cause_help(trip.cause, limits)}; {trip.current_a:.2f} A)"
             self._trip_text[trip.device] = why
             text = f"{title} protection tripped: {why}. Remove the cause, then press its Reset."
         self._message = text

@@ -338,3 +338,19 @@ def test_bench_keys_work_wherever_the_focus_is_and_a_held_key_lets_go_when_the_w
     QApplication.sendEvent(window, QEvent(QEvent.Type.WindowDeactivate))  # ... and the window loses the keyboard
     window.advance(1.0)
     assert window.bench.snapshot().kit.delta_st_deg == held
+
+
+def test_the_dc_supply_can_be_turned_down_until_the_source_saturates(bench_window, qtbot):
+    window = bench_window(2)
+    for name in ("source power", "kit power"):
+        click(qtbot, window, name)
+    click(qtbot, window, "MCB 1")
+    adjust_sending_voltage(qtbot, window)
+    spin = window.dc_supply
+    spin.selectAll()
+    qtbot.keyClicks(spin.lineEdit(), "265")  # typed digits go to the box, not to the interface board's SW2
+    qtbot.keyClick(spin.lineEdit(), Qt.Key.Key_Return)
+    window.advance(WAIT_S)
+    assert window.bench.dc_source.voltage() == 265.0
+    assert reading(window, "sending V") == pytest.approx(110.0 * 265 / 300, abs=0.15)
+    assert "DC link 265.0 V" in window.dc_label.text()
