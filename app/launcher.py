@@ -268,12 +268,19 @@ class Launcher(QMainWindow):
         return self.fuzzy_designer
 
     def open_facts_bench(self, rig: int):
-        """The FACTS bench of rig 1 (STATCOM, SSSC, UPFC) or rig 2 (midpoint STATCOM), running in real time."""
+        """The FACTS bench of rig 1 (STATCOM, SSSC, UPFC) or rig 2 (midpoint STATCOM), running in real
+        time; a bench already open comes to the front (one bench per rig, as in the lab)."""
         from labpanel.app.facts_window import FactsBenchWindow
 
-        self.facts_bench = FactsBenchWindow(rig)
-        self.facts_bench.show()
-        return self.facts_bench
+        if not hasattr(self, "facts_benches"):
+            self.facts_benches: dict[int, FactsBenchWindow] = {}  # rig -> its window, kept alive here
+        window = self.facts_benches.get(rig)
+        if window is None or not window.isVisible():
+            window = self.facts_benches[rig] = FactsBenchWindow(rig)
+        window.show()
+        window.raise_()
+        self.facts_bench = window
+        return window
 
     def export_targets(self) -> list[tuple]:
         """(title, VI, running Simulation or None) of every open VI, for the designer's Export."""

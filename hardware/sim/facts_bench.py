@@ -365,11 +365,26 @@ class FactsBench:
             title = CONVERTER_TITLES[trip.device]
             limits = self._rig.protections[trip.device].limits
             why = f"{trip.cause} ({cause_help(trip.cause, limits)}; {trip.current_a:.2f} A)"
+            why += self._likely_mistake(trip.device)
             self._trip_text[trip.device] = why
             text = f"{title} protection tripped: {why}. Remove the cause, then press its Reset."
         self._message = text
         self._events.append(Event(trip.at_s, trip.device, text))
         del self._events[:-EVENT_MEMORY]
+
+    def _likely_mistake(self, device: str) -> str:
+        """The student's mistake behind a converter trip, when the bench can tell (spec 7.3)."""
+        if device not in ("source", "statcom") or not self._rig.mcbs[self.params.breakers.statcom].closed:
+            return ""
+        refs = self.controller.references
+        if refs.m_st < 0.05:
+            return ("; the STATCOM's breaker was closed with its modulation index at "
+                    f"{refs.m_st * 100:.1f} %: its EMF is near 0 V and it shorts the line through its reactor. "
+                    "Raise the index first (step 5 / step 15), then close the breaker")
+        if device == "statcom" and abs(refs.delta_st_deg) > 45:
+            return (f"; the STATCOM angle {refs.delta_st_deg:+.0f}° is far from the line voltage's, so its EMF "
+                    "drives a large current through the reactor: bring the angle back toward 0° to -25°")
+        return ""
 
     def _warnings(self, r: Readings) -> tuple[RigWarning, ...]:
         found = list(r.warnings)

@@ -105,6 +105,7 @@ def test_closing_the_statcom_breaker_at_m_0_on_rig_2_trips_both_inverters():
     s = bench.snapshot()
     assert s.converter("source").tripped and s.converter("statcom").tripped
     assert {e.where for e in s.events} == {"source", "statcom"}
+    assert "Raise the index first" in s.converter("statcom").trip_text  # the mistake, named
 
 
 def test_closing_the_statcom_breaker_at_m_0_on_rig_1_overloads_it_until_its_protection_trips():
@@ -131,6 +132,7 @@ def test_a_statcom_angle_far_off_trips_the_statcom(angle, current):
     s = bench.snapshot()
     assert s.converter("statcom").tripped and not s.converter("source").tripped
     assert f"{current:.2f} A" in s.converter("statcom").trip_text and "overcurrent" in s.converter("statcom").trip_text
+    assert "bring the angle back" in s.converter("statcom").trip_text
     assert s.solved.statcom.I == 0.0  # a tripped inverter stops: no current
 
 

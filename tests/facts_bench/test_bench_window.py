@@ -298,6 +298,10 @@ def test_the_launcher_opens_both_benches(qtbot):
         window = launcher.facts_bench
         qtbot.addWidget(window)
         assert window.rig == rig and window.isVisible() and window.timer.isActive()
+        launcher._activated(item, 0)  # a second double-click brings the same bench to the front
+        assert launcher.facts_bench is window
+    assert all(w.isVisible() for w in launcher.facts_benches.values())  # opening rig 2 kept rig 1 open
+    for window in launcher.facts_benches.values():
         window.close()
 
 
