@@ -34,6 +34,7 @@ from labpanel.widgets.facts.seven_segment import SevenSegmentDisplay
 from labpanel.widgets.facts.single_line import SingleLineDiagram
 
 TICK_MS = 40  # 25 frames/s
+BANNER_LINES = 3
 MAX_CATCH_UP_S = 0.5  # after a long pause (a modal dialog) the bench does not race to catch up
 TITLES = {1: "Power quality with FACTS (rig 1: FPGA kit, MCB 1-5)",
           2: "Reactive power compensation with STATCOM (rig 2: DSP kit, MCB 1-2)"}
@@ -87,7 +88,7 @@ class FactsBenchWindow(QMainWindow):
         self.banner.setTextFormat(Qt.TextFormat.RichText)
         self.banner.setAlignment(Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft)
         # a fixed height: warnings coming and going (their numbers change every step) never re-lay the window out
-        self.banner.setFixedHeight(3 * self.banner.fontMetrics().lineSpacing() + 10)
+        self.banner.setFixedHeight(BANNER_LINES * self.banner.fontMetrics().lineSpacing() + 10)
         self.banner.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
         self._banner_alert: bool | None = None
 
@@ -522,6 +523,9 @@ class FactsBenchWindow(QMainWindow):
         trips = s.trips()
         lines = [f"<span style='color:#b00000'><b>TRIP</b> {t}</span>" for t in trips]
         lines += [f"<b>Warning</b>: {w.text}" for w in s.warnings]
+        if len(lines) > BANNER_LINES:  # the banner has a fixed height: the rest are on the parts and in Events
+            lines = lines[:BANNER_LINES - 1] + [f"... and {len(lines) - BANNER_LINES + 1} more: see the parts' "
+                                                "tooltips and the Events tab"]
         text = "<br>".join(lines)
         alert = bool(text)
         if not alert:
