@@ -20,10 +20,10 @@ from PySide6.QtCore import QEvent, Qt, QTimer
 from PySide6.QtGui import QKeyEvent
 from PySide6.QtWidgets import (QAbstractSpinBox, QApplication, QComboBox, QDoubleSpinBox, QFileDialog, QGridLayout,
                                QGroupBox, QHBoxLayout, QLabel, QLineEdit, QListWidget, QListWidgetItem, QMainWindow,
-                               QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy, QTabWidget, QVBoxLayout,
-                               QWidget)
+                               QMessageBox, QPlainTextEdit, QPushButton, QSizePolicy, QTableWidget,
+                               QTableWidgetItem, QTabWidget, QVBoxLayout, QWidget)
 
-from labpanel.engines.plants.facts.tables import ObservationSheet, observation_sheets
+from labpanel.engines.plants.facts.tables import REGULATION_HEADER, ObservationSheet, observation_sheets
 from labpanel.engines.plants.dc_source import StiffDCSupply
 from labpanel.hardware.sim.facts_bench import LOAD_STEPS, MAX_DC_VOLTS, BenchSnapshot, FactsBench
 from labpanel.hardware.sim.facts_procedures import ProcedureTracker
@@ -340,10 +340,13 @@ class FactsBenchWindow(QMainWindow):
         export = QPushButton("Export CSV...")
         export.setObjectName("export csv")
         export.clicked.connect(lambda _=False: self.export_csv())
-        self.sheet_text = QPlainTextEdit()
-        self.sheet_text.setObjectName("observation tables")
-        self.sheet_text.setReadOnly(True)
-        self.sheet_text.setStyleSheet("font-family: monospace;")
+        self.sheet_table = QTableWidget()
+        self.sheet_table.setObjectName("observation tables")
+        self.sheet_table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self.sheet_table.horizontalHeader().hide()
+        self.sheet_table.verticalHeader().hide()
+        self.sheet_table.setShowGrid(False)
+        self.sheet_table.verticalHeader().setDefaultSectionSize(self.fontMetrics().height() + 6)
         row = QHBoxLayout()
         row.addWidget(QLabel("Observations:"))
         row.addWidget(self.sheet_selector)
@@ -354,7 +357,7 @@ class FactsBenchWindow(QMainWindow):
         page = QWidget()
         layout = QVBoxLayout(page)
         layout.addLayout(row)
-        layout.addWidget(self.sheet_text)
+        layout.addWidget(self.sheet_table)
         self._show_sheet()
         return page
 
@@ -373,7 +376,32 @@ class FactsBenchWindow(QMainWindow):
                                      f"'{table.column_titles[0 if column == 'without' else 1]}'.", 6000)
 
     def _show_sheet(self) -> None:
-        self.sheet_text.setPlainText(self.current_sheet().text())
+        """The page as the manual prints it: headings across, then Quantity / Without / With rows."""
+        rows = self.current_sheet().csv_rows()
+        table = self.sheet_table
+        table.clearSpans()
+        table.setRowCount(len(rows))
+        table.setColumnCount(max(len(r) for r in rows))
+        for r, row in enumerate(rows):
+            heading = len(row) == 1
+            for c in range(table.columnCount()):
+                item = QTableWidgetItem(row[c] if c < len(row) else "")
+                if heading or (row and row[0] in ("Quantity", REGULATION_HEADER[0])):
+                    font = item.font()
+                    font.setBold(True)
+                    item.setFont(font)
+                if c and not heading:
+                    item.setTextAlignment(Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter)
+                table.setItem(r, c, item)
+            if heading:
+                table.setSpan(r, 0, 1, table.columnCount())
+        table.resizeColumnsToContents()
+
+    def sheet_lines(self) -> list[str]:
+        """The observation table as shown, one line per row (its cells joined by two spaces)."""
+        t = self.sheet_table
+        return ["  ".join(t.item(r, c).text() for c in range(t.columnCount()) if t.item(r, c).text())
+                for r in range(t.rowCount())]
 
     def export_csv(self, path: str | None = None) -> bool:
         """Write the chosen sheet as CSV (asks for a file name when none is given)."""

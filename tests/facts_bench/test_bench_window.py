@@ -122,7 +122,7 @@ def test_rig2_statcom_procedure_clicked_through_notes_tables_a_and_b(bench_windo
     assert reading(window, "sending P") == pytest.approx(0.333, abs=0.0015)
     assert reading(window, "receiving V") == pytest.approx(90.6, abs=0.1)
     click(qtbot, window, "note down with")  # step 18
-    text = window.sheet_text.toPlainText()
+    text = "\n".join(window.sheet_lines())
     assert "i. Inductive Loading = 100%" in text and "Phase Angle of STATCOM = -6°" in text
     assert "0.308 kVAR." in text
     out = tmp_path / "tables.csv"
@@ -160,7 +160,7 @@ def test_rig1_statcom_procedure_clicked_through(bench_window, qtbot):
     assert reading(window, "receiving V") == pytest.approx(107.5, abs=0.1)
     assert reading(window, "STATCOM Q (kVAR)") == pytest.approx(0.448, abs=0.0015)
     click(qtbot, window, "note down with")  # step 7
-    text = window.sheet_text.toPlainText()
+    text = "\n".join(window.sheet_lines())
     assert "Phase Angle of STATCOM = -17°" in text and "0.448 kVAR." in text
     click(qtbot, window, "MCB 1")  # step 8
     click(qtbot, window, "MCB 4")
@@ -196,7 +196,7 @@ def test_rig1_sssc_procedure_clicked_through(bench_window, qtbot):
     assert reading(window, "sending I") == pytest.approx(1.84, abs=0.02)
     assert reading(window, "receiving P") == pytest.approx(0.572, abs=0.004)
     click(qtbot, window, "note down with")  # step 7
-    text = window.sheet_text.toPlainText()
+    text = "\n".join(window.sheet_lines())
     assert "Amplitude of SSSC = 49.0 V" in text and "Phase Angle of SSSC = 41°" in text
     for mcb in ("MCB 2", "MCB 3", "MCB 5"):  # step 8
         click(qtbot, window, mcb)
@@ -232,7 +232,7 @@ def test_rig1_upfc_procedure_clicked_through(bench_window, qtbot):
     assert reading(window, "SSSC |Vse| (V)") == 49.0
     assert "overload" in window.banner.text()  # G25: 2.7-2.8 A in the line
     click(qtbot, window, "note down with")  # step 9
-    assert "Amplitude of SSSC = 49.0 V" in window.sheet_text.toPlainText()
+    assert "Amplitude of SSSC = 49.0 V" in "\n".join(window.sheet_lines())
 
 
 def test_the_keyboard_works_the_bench_and_a_trip_shows_where_it_happens(bench_window, qtbot):
