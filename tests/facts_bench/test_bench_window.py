@@ -358,3 +358,27 @@ def test_the_dc_supply_can_be_turned_down_until_the_source_saturates(bench_windo
     assert window.bench.dc_source.voltage() == 265.0
     assert reading(window, "sending V") == pytest.approx(110.0 * 265 / 300, abs=0.15)
     assert "DC link 265.0 V" in window.dc_label.text()
+
+
+def test_the_oscilloscope_shows_the_power_factor_angle_as_the_shift_of_current_behind_voltage(bench_window, qtbot):
+    import numpy as np
+
+    window = bench_window(2)
+    for name in ("source power", "kit power"):
+        click(qtbot, window, name)
+    click(qtbot, window, "MCB 1")
+    adjust_sending_voltage(qtbot, window)
+
+    def phase_deg(curve):  # the phase of a sampled 50 Hz wave, from its projection on cos and sin
+        t_ms, y = curve.getData()
+        t_ms, y = t_ms[:-1], y[:-1]  # two whole cycles: the last sample repeats the first
+        w = 2 * np.pi * 50 * t_ms / 1000
+        return np.degrees(np.arctan2(-np.dot(y, np.sin(w)), np.dot(y, np.cos(w))))
+
+    for end, pf in (("sending", 0.759), ("receiving", 0.800)):  # spec 6.2, 100 % R-L: both lagging
+        v_a, i_a = window.scope.curves[f"{end} V"][0], window.scope.curves[f"{end} I"][0]
+        lag = (phase_deg(v_a) - phase_deg(i_a)) % 360
+        assert lag == pytest.approx(np.degrees(np.arccos(pf)), abs=0.2)
+        v_b = window.scope.curves[f"{end} V"][1]
+        assert (phase_deg(v_a) - phase_deg(v_b)) % 360 == pytest.approx(120, abs=0.1)  # phase b 120° behind
+        assert np.abs(v_a.getData()[1]).max() == pytest.approx(reading(window, f"{end} V") * np.sqrt(2), rel=0.002)
