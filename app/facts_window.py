@@ -514,7 +514,7 @@ class FactsBenchWindow(QMainWindow):
                 "|Vse| (V)": f"{d.sssc.amplitude_V:.1f}", "angle": f"{s.kit.theta_se_deg:+.0f}°",
                 "P (kW)": f"{d.sssc.P_kW:.3f}", "Q (kVAR)": f"{d.sssc.Q_kVAR:.3f}",
                 "Vse vs I": f"{s.solved.sssc.angle_to_current_deg:+.1f}°" if injecting else "---"})
-        self.dc_label.setText(f"DC link {s.dc_voltage:.1f} V")
+        self.dc_label.setText(f"DC link {s.dc_voltage:.1f} V, {s.solved.dc_current_a:+.2f} A")
         for c in s.converters:
             self.power_switches[c.name].show_position(c.power_on)
             self.run_lamps[c.name].set_lit(c.running)
