@@ -256,6 +256,7 @@ class DspKit(Controller):
     def __init__(self) -> None:
         super().__init__()
         self.statcom_selected = False
+        self._selecting_press = False  # the press that chose STATCOM does not go on to move the angle
 
     def on_reset(self) -> None:
         self.statcom_selected = False
@@ -270,10 +271,13 @@ class DspKit(Controller):
         return None
 
     def kit_action(self, key: str, repeat_index: int) -> str | None:
+        if repeat_index == 0:
+            self._selecting_press = False
+        elif self._selecting_press:
+            return None  # SW2 still held from choosing STATCOM in the menu
         if not self.statcom_selected:
             if key == "SW2":
-                if repeat_index == 0:
-                    self.statcom_selected = True
+                self.statcom_selected = self._selecting_press = True
                 return None
             return f"{key} has no use in the DSP kit's mode menu: press SW2 to select STATCOM operation"
         if key in ("SW2", "SW3"):

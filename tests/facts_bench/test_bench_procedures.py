@@ -167,6 +167,11 @@ def test_the_dsp_kit_menu_sw2_selects_statcom_then_sw2_sw3_move_the_angle():
     bench.tap("kit", "SW3", 3)
     bench.tap("kit", "SW2")
     assert bench.snapshot().kit.delta_st_deg == -2
+    bench.kit_reset()
+    bench.press("kit", "SW2")  # held on from the menu: it selects STATCOM and does not go on to the angle
+    bench.advance(2)
+    bench.release("kit", "SW2")
+    assert bench.snapshot().kit.mode == "STATCOM" and bench.snapshot().kit.delta_st_deg == 0
 
 
 def test_a_converter_outside_the_kit_mode_outputs_nothing():
