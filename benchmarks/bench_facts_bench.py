@@ -6,7 +6,8 @@ breaker heats.
 Targets (issue 11): one bench step (key repeats, solve, breakers, protections, display filter)
 <= 1 ms; the window at >= 20 frames/s with no GUI stall over 50 ms while SW2 is held (repeating
 at 10 presses/s) and MCB 1 heats on a load-end fault. Each line prints a reference measured in the
-same run: the bare network solve for the step, the 40 ms frame clock for the window.
+same run: the bare network solve for the step; for the window, the longest stall of the same event
+loop with no window open (what the machine itself costs).
 """
 from __future__ import annotations
 
@@ -46,22 +47,13 @@ def bench_step(steps: int = 2000) -> tuple[float, float]:
     return step, solve
 
 
-def window_frames(seconds: float = 5.0) -> tuple[float, float, float]:
+def longest_stall(seconds: float) -> float:
+    """Spin the Qt event loop for `seconds`; the longest gap between ticks of a 1 ms timer."""
     from PySide6.QtCore import QCoreApplication, QTimer
 
-    from labpanel.app.facts_window import TICK_MS, FactsBenchWindow
-    from labpanel.app.launcher import application
-
-    app = application()
-    window = FactsBenchWindow(bench=heating_bench(), realtime=True)
-    window.show()
-    warm = time.perf_counter() + 1.0
-    while time.perf_counter() < warm:  # the first paints lay the whole window out once
-        QCoreApplication.processEvents()
-        time.sleep(0.0005)
     stalls, last = [0.0], [time.perf_counter()]
 
-    def tick():  # a 1 ms timer: the longest gap between its ticks is the GUI's longest stall
+    def tick():
         now = time.perf_counter()
         stalls[0] = max(stalls[0], now - last[0])
         last[0] = now
@@ -69,29 +61,48 @@ def window_frames(seconds: float = 5.0) -> tuple[float, float, float]:
     timer = QTimer()
     timer.timeout.connect(tick)
     timer.start(1)
-    frames0, heat0 = window.frames, window.bench.snapshot().breaker(1).heat
-    start = time.perf_counter()
-    last[0] = start
+    start = last[0] = time.perf_counter()
     while time.perf_counter() - start < seconds:
         QCoreApplication.processEvents()
         time.sleep(0.0005)
-    elapsed = time.perf_counter() - start
-    fps = (window.frames - frames0) / elapsed
+    timer.stop()
+    return stalls[0]
+
+
+def window_frames(seconds: float = 5.0) -> tuple[float, float, float]:
+    """(frames/s, longest stall, an idle event loop's longest stall) with the bench heating."""
+    from PySide6.QtCore import QCoreApplication
+
+    from labpanel.app.facts_window import FactsBenchWindow
+    from labpanel.app.launcher import application
+
+    app = application()
+    idle = longest_stall(seconds)  # the machine's own hiccups, with no window open
+    window = FactsBenchWindow(bench=heating_bench(), realtime=True)
+    window.show()
+    warm = time.perf_counter() + 1.0
+    while time.perf_counter() < warm:  # the first paints lay the whole window out once
+        QCoreApplication.processEvents()
+        time.sleep(0.0005)
+    frames0, heat0 = window.frames, window.bench.snapshot().breaker(1).heat
+    start = time.perf_counter()
+    stall = longest_stall(seconds)
+    fps = (window.frames - frames0) / (time.perf_counter() - start)
     heated = window.bench.snapshot().breaker(1).heat - heat0
     assert heated > 0, "the breaker did not heat: the benchmark measured an idle bench"
     window.close()
     del app
-    return fps, stalls[0], 1000.0 / TICK_MS
+    return fps, stall, idle
 
 
 def main() -> None:
     step, solve = bench_step()
     print(f"one FACTS bench step (SW2 repeating, solve, 5 MCBs, protections, display filter): {step * 1e6:.0f} us "
           f"(target <= 1000 us; reference: one bare network solve {solve * 1e6:.1f} us, ratio {step / solve:.1f})")
-    fps, stall, clock = window_frames()
-    print(f"FACTS bench window, SW2 held and MCB 1 heating on a fault: {fps:.1f} frames/s, longest GUI stall "
-          f"{stall * 1000:.1f} ms (targets >= 20 frames/s, stall <= 50 ms; reference: the frame clock's "
-          f"{clock:.0f} frames/s)")
+    fps, stall, idle = window_frames()
+    print(f"FACTS bench window, SW2 held and MCB 1 heating on a fault: {fps:.1f} frames/s (its clock: 25), longest "
+          f"GUI stall {stall * 1000:.1f} ms (targets >= 20 frames/s, stall <= 50 ms; reference: the idle event "
+          f"loop's longest stall {idle * 1000:.1f} ms)")
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ a red flash at its node. Clicking a breaker operates it, as its handle in the MC
 from __future__ import annotations
 
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPolygonF
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from labpanel.hardware.sim.facts_bench import BenchSnapshot
@@ -36,6 +36,9 @@ class SingleLineDiagram(QWidget):
         self.rig = rig
         self.snapshot: BenchSnapshot | None = None
         self._breaker_boxes = {n: breaker_box(*where) for n, where in BREAKERS[rig].items()}
+        self._cached: QPixmap | None = None
+        self._cached_key: tuple | None = None
+        self._static_pass = True
         self.setMinimumSize(640, 240)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
 
@@ -68,27 +71,61 @@ class SingleLineDiagram(QWidget):
         return QPointF(c.x() * k + dx, c.y() * k + dy)
 
     # -- drawing ----------------------------------------------------------------------------------
-    def paintEvent(self, _event) -> None:  # noqa: N802 (Qt override)
-        p = QPainter(self)
+    # Two passes: the drawing (wires, breakers, boxes, the line) is cached in a pixmap until a breaker,
+    # a converter, the load or what is live changes; the values are drawn over it on every frame.
+    def _static_key(self, s: BenchSnapshot) -> tuple:
+        return (self.width(), self.height(), self.devicePixelRatioF(), tuple(b.handle for b in s.breakers),
+                tuple((c.running, c.tripped) for c in s.converters), s.fault, s.load_kind, s.load_pct,
+                s.solved.sssc.state, s.sending.V > LIVE_VOLTS, s.receiving.V > LIVE_VOLTS,
+                s.displayed.v_midpoint > LIVE_VOLTS, s.solved.sending.I > 1e-4)
+
+    def _begin(self, p: QPainter) -> None:
         p.setRenderHint(QPainter.RenderHint.Antialiasing)
-        p.fillRect(self.rect(), QColor("#fbfbf6"))
         k, dx, dy = self._scale()
         p.translate(dx, dy)
         p.scale(k, k)
         font = QFont(self.font())
         font.setPointSizeF(8.5)
         p.setFont(font)
-        s = self.snapshot
-        if s is None:
-            p.end()
-            return
+
+    def _draw(self, p: QPainter, s: BenchSnapshot, static: bool) -> None:
+        self._static_pass = static
         if self.rig == 1:
             self._rig1(p, s)
         else:
             self._rig2(p, s)
+
+    def paintEvent(self, _event) -> None:  # noqa: N802 (Qt override)
+        s = self.snapshot
+        if s is None:
+            QPainter(self).fillRect(self.rect(), QColor("#fbfbf6"))
+            return
+        key = self._static_key(s)
+        if key != self._cached_key:
+            ratio = self.devicePixelRatioF()
+            self._cached = QPixmap(int(self.width() * ratio), int(self.height() * ratio))
+            self._cached.setDevicePixelRatio(ratio)
+            self._cached.fill(QColor("#fbfbf6"))
+            painter = QPainter(self._cached)
+            self._begin(painter)
+            self._draw(painter, s, static=True)
+            painter.end()
+            self._cached_key = key
+        p = QPainter(self)
+        p.drawPixmap(0, 0, self._cached)
+        self._begin(p)
+        self._draw(p, s, static=False)
         p.end()
 
+    def _text(self, p: QPainter, rect: QRectF, align, text: str) -> None:
+        """A value: drawn on every frame, over the cached drawing."""
+        if not self._static_pass:
+            p.setPen(QColor("#000000"))
+            p.drawText(rect, align, text)
+
     def _wire(self, p: QPainter, live: bool, *points: tuple[float, float]) -> None:
+        if not self._static_pass:
+            return
         p.setPen(QPen(LIVE if live else DEAD, 3 if live else 2))
         for a, b in zip(points, points[1:]):
             p.drawLine(QPointF(*a), QPointF(*b))
@@ -97,6 +134,8 @@ class SingleLineDiagram(QWidget):
         state = s.breaker(number).handle
         x, y, vertical = BREAKERS[self.rig][number]
         box = self._breaker_boxes[number]
+        if not self._static_pass:
+            return state == "on"
         p.setPen(QPen(QColor("#404040"), 1.5))
         p.setBrush(BREAKER_FILL[state])
         p.drawRect(box)
@@ -109,6 +148,11 @@ class SingleLineDiagram(QWidget):
         return state == "on"
 
     def _box(self, p: QPainter, rect: QRectF, title: str, lines: list[str], live: bool, tripped: bool = False) -> None:
+        if not self._static_pass:
+            for n, text in enumerate(lines):
+                self._text(p, QRectF(rect.left() + 2, rect.top() + 17 + 14 * n, rect.width() - 4, 14),
+                           Qt.AlignmentFlag.AlignCenter, text)
+            return
         p.setPen(QPen(QColor("#c00000") if tripped else (LIVE if live else DEAD), 2))
         p.setBrush(QColor("#ffe4e0") if tripped else QColor("#eef3ff") if live else QColor("#f2f2f2"))
         p.drawRoundedRect(rect, 4, 4)
@@ -119,11 +163,10 @@ class SingleLineDiagram(QWidget):
         p.setFont(bold)
         p.drawText(QRectF(rect.left() + 2, rect.top() + 2, rect.width() - 4, 15), Qt.AlignmentFlag.AlignCenter, title)
         p.setFont(normal)
-        for n, text in enumerate(lines):
-            p.drawText(QRectF(rect.left() + 2, rect.top() + 17 + 14 * n, rect.width() - 4, 14),
-                       Qt.AlignmentFlag.AlignCenter, text)
 
     def _meter(self, p: QPainter, x: float, y: float, name: str) -> None:
+        if not self._static_pass:
+            return
         p.setPen(QPen(QColor("#303030"), 1.5))
         p.setBrush(QColor("#ffffff"))
         p.drawEllipse(QPointF(x, y), 13, 13)
@@ -131,6 +174,8 @@ class SingleLineDiagram(QWidget):
 
     def _line(self, p: QPainter, x0: float, x1: float, y: float, live: bool, label: str) -> None:
         """The π sections as a chain of inductor humps with shunt capacitors."""
+        if not self._static_pass:
+            return
         self._wire(p, live, (x0, y), (x0 + 6, y))
         n = 5
         span = (x1 - x0 - 12) / n
@@ -149,6 +194,8 @@ class SingleLineDiagram(QWidget):
         p.drawText(QRectF(x0, y + 18, x1 - x0, 14), Qt.AlignmentFlag.AlignCenter, label)
 
     def _fault(self, p: QPainter, x: float, y: float) -> None:
+        if not self._static_pass:
+            return
         p.setPen(QPen(QColor("#e00000"), 2))
         p.setBrush(QColor("#ffd000"))
         bolt = QPolygonF([QPointF(x, y), QPointF(x + 10, y + 16), QPointF(x + 3, y + 16), QPointF(x + 12, y + 34),
@@ -192,15 +239,15 @@ class SingleLineDiagram(QWidget):
         # the series transformer: line winding between MCB 2 and MCB 3, inverter winding down to MCB 5
         tr_live = v_s_live and on2
         self._wire(p, tr_live, (254, 190), (300, 190))
-        p.setPen(QPen(LIVE if tr_live else DEAD, 2))
-        p.setBrush(Qt.BrushStyle.NoBrush)
-        p.drawEllipse(QPointF(320, 190), 16, 16)
-        p.drawEllipse(QPointF(320, 214), 16, 16)
+        if self._static_pass:
+            p.setPen(QPen(LIVE if tr_live else DEAD, 2))
+            p.setBrush(Qt.BrushStyle.NoBrush)
+            p.drawEllipse(QPointF(320, 190), 16, 16)
+            p.drawEllipse(QPointF(320, 214), 16, 16)
         on3 = self._breaker(p, s, 3)
         self._wire(p, tr_live, (336, 190), (386, 190))
         self._wire(p, live_after and on3, (414, 190), (450, 190), (450, 130))
-        p.setPen(QColor("#000000"))
-        p.drawText(QRectF(250, 150, 140, 14), Qt.AlignmentFlag.AlignCenter, f"series tr. 2:1 - {series}")
+        self._text(p, QRectF(250, 150, 140, 14), Qt.AlignmentFlag.AlignCenter, f"series tr. 2:1 - {series}")
         on5 = self._breaker(p, s, 5)
         self._wire(p, tr_live, (320, 230), (320, 244))
         sssc = s.converter("sssc")
@@ -208,15 +255,15 @@ class SingleLineDiagram(QWidget):
         self._box(p, QRectF(370, 250, 150, 46), "SSSC inverter",
                   [f"|Vse| {s.displayed.sssc.amplitude_V:.1f} V  θ {s.kit.theta_se_deg:+.0f}°"], sssc.running, sssc.tripped)
         # S' and the line
-        p.setPen(QColor("#000000"))
-        p.drawText(QRectF(420, 104, 60, 14), Qt.AlignmentFlag.AlignCenter, "S'")
+        self._text(p, QRectF(420, 104, 60, 14), Qt.AlignmentFlag.AlignCenter, "S'")
         line_live = s.receiving.V > LIVE_VOLTS or s.displayed.v_midpoint > LIVE_VOLTS
-        self._line(p, 450, 760, 130, line_live, f"10 π sections, 300 km    V_M {s.displayed.v_midpoint:.1f} V")
+        self._line(p, 450, 760, 130, line_live, "10 π sections, 300 km")
+        self._text(p, QRectF(560, 96, 100, 14), Qt.AlignmentFlag.AlignCenter, f"M  {s.displayed.v_midpoint:.1f} V")
         if s.fault == "M":
             self._fault(p, 600, 90)
         self._wire(p, line_live, (760, 130), (840, 130))
         self._meter(p, 790, 130, "RE")
-        p.drawText(QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
+        self._text(p, QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
         self._load_and_values(p, s, 840, 130, line_live)
         if s.fault == "R":
             self._fault(p, 870, 60)
@@ -224,9 +271,8 @@ class SingleLineDiagram(QWidget):
         on4 = self._breaker(p, s, 4)
         self._wire(p, line_live, (840, 130), (840, 196))
         self._statcom(p, s, on4, ((840, 224), (840, 250), (760, 250)), QRectF(610, 228, 150, 60), "STATCOM inverter")
-        p.setPen(QColor("#000000"))
-        p.drawText(QRectF(150, 30, 140, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
-        p.drawText(QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
+        self._text(p, QRectF(150, 30, 140, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
+        self._text(p, QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
 
     def _rig2(self, p: QPainter, s: BenchSnapshot) -> None:
         v_s_live = self._source(p, s)
@@ -235,12 +281,10 @@ class SingleLineDiagram(QWidget):
         on1 = self._breaker(p, s, 1)
         line_live = s.receiving.V > LIVE_VOLTS or s.displayed.v_midpoint > LIVE_VOLTS
         self._wire(p, v_s_live and on1, (254, 130), (290, 130))
-        p.setPen(QColor("#000000"))
-        p.drawText(QRectF(260, 104, 60, 14), Qt.AlignmentFlag.AlignCenter, "S'")
+        self._text(p, QRectF(260, 104, 60, 14), Qt.AlignmentFlag.AlignCenter, "S'")
         self._line(p, 290, 520, 130, line_live, "π1 ... π5 (150 km)")
         self._line(p, 520, 760, 130, line_live, "π6 ... π10 (150 km)")
-        p.setPen(QColor("#000000"))
-        p.drawText(QRectF(470, 96, 100, 14), Qt.AlignmentFlag.AlignCenter, f"M  {s.displayed.v_midpoint:.1f} V")
+        self._text(p, QRectF(470, 96, 100, 14), Qt.AlignmentFlag.AlignCenter, f"M  {s.displayed.v_midpoint:.1f} V")
         if s.fault == "M":
             self._fault(p, 540, 60)
         on2 = self._breaker(p, s, 2)
@@ -249,10 +293,9 @@ class SingleLineDiagram(QWidget):
                       "STATCOM (110:127 V)")
         self._wire(p, line_live, (760, 130), (840, 130))
         self._meter(p, 800, 130, "RE")
-        p.setPen(QColor("#000000"))
-        p.drawText(QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
+        self._text(p, QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
         self._load_and_values(p, s, 840, 130, line_live)
         if s.fault == "R":
             self._fault(p, 870, 60)
-        p.drawText(QRectF(130, 150, 100, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
-        p.drawText(QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
+        self._text(p, QRectF(130, 150, 100, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
+        self._text(p, QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
