@@ -312,9 +312,10 @@ class FactsBench:
             r = self._result.readings
             c = self.controller
             refs = c.references
+            through = self._rig.breaker_currents(r)
             breakers = tuple(
                 BreakerState(n, f"MCB {n}", self._breaker_caption(n), mcb.handle.lower(), mcb.theta,
-                             self._rig.breaker_currents(r)[n] if mcb.closed else 0.0,
+                             through[n] if mcb.closed else 0.0,
                              self._trip_text.get(f"MCB {n}", "") if mcb.handle == TRIPPED else "")
                 for n, mcb in sorted(self._rig.mcbs.items()))
             converters = tuple(
