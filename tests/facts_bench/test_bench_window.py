@@ -54,6 +54,17 @@ def choose(qtbot, window, combo_name: str, text: str) -> None:
     assert combo.currentText() == text
 
 
+def start_rig1(qtbot, window, inverters: tuple[str, ...], mode: str) -> None:
+    """Steps 1-4 on rig 1: power on, the kit's mode, MCB 1, 110 V, note down the "Without" column."""
+    for name in (*(f"{unit} power" for unit in inverters), "kit power"):
+        click(qtbot, window, name)
+    choose(qtbot, window, "mode selector", mode)
+    click(qtbot, window, "MCB 1")
+    adjust_sending_voltage(qtbot, window)
+    assert reading(window, "receiving V") == pytest.approx(81.3, abs=0.1)
+    click(qtbot, window, "note down without")
+
+
 def adjust_sending_voltage(qtbot, window, target: float = 110.0) -> None:
     """Hold SW1 until the meter nears 110 V, then tap SW1 (or SW2) until it reads 110.0."""
     from PySide6.QtWidgets import QWidget
@@ -140,13 +151,7 @@ def test_rig2_statcom_procedure_clicked_through_notes_tables_a_and_b(bench_windo
 
 def test_rig1_statcom_procedure_clicked_through(bench_window, qtbot):
     window = bench_window(1)
-    for name in ("source power", "statcom power", "kit power"):  # steps 1-3
-        click(qtbot, window, name)
-    choose(qtbot, window, "mode selector", "STATCOM")
-    click(qtbot, window, "MCB 1")  # step 4
-    adjust_sending_voltage(qtbot, window)
-    assert reading(window, "receiving V") == pytest.approx(81.3, abs=0.1)
-    click(qtbot, window, "note down without")
+    start_rig1(qtbot, window, ("source", "statcom"), "STATCOM")  # steps 1-4
     qtbot.keyClick(window, Qt.Key.Key_S)  # step 5: the select switch down (keyboard), SW1 to 95 %
     assert window.select_switch.isChecked()
     click(qtbot, window, "board SW1", 950)
@@ -170,12 +175,7 @@ def test_rig1_statcom_procedure_clicked_through(bench_window, qtbot):
 
 def test_rig1_sssc_procedure_clicked_through(bench_window, qtbot):
     window = bench_window(1)
-    for name in ("source power", "sssc power", "kit power"):  # steps 1-3
-        click(qtbot, window, name)
-    choose(qtbot, window, "mode selector", "SSSC")
-    click(qtbot, window, "MCB 1")  # step 4
-    adjust_sending_voltage(qtbot, window)
-    click(qtbot, window, "note down without")
+    start_rig1(qtbot, window, ("source", "sssc"), "SSSC")  # steps 1-4
     click(qtbot, window, "MCB 2")  # step 5
     click(qtbot, window, "MCB 3")
     click(qtbot, window, "MCB 1")
@@ -206,12 +206,7 @@ def test_rig1_sssc_procedure_clicked_through(bench_window, qtbot):
 
 def test_rig1_upfc_procedure_clicked_through(bench_window, qtbot):
     window = bench_window(1)
-    for name in ("source power", "statcom power", "sssc power", "kit power"):  # steps 1-3
-        click(qtbot, window, name)
-    choose(qtbot, window, "mode selector", "UPFC")
-    click(qtbot, window, "MCB 1")  # step 4
-    adjust_sending_voltage(qtbot, window)
-    click(qtbot, window, "note down without")
+    start_rig1(qtbot, window, ("source", "statcom", "sssc"), "UPFC")  # steps 1-4
     click(qtbot, window, "select switch")  # step 5: select switch down, SW1 to 95 %
     click(qtbot, window, "board SW1", 950)
     click(qtbot, window, "select switch")

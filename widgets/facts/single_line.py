@@ -224,6 +224,15 @@ class SingleLineDiagram(QWidget):
         self._box(p, rect, title, [f"I {s.displayed.statcom.I:.2f} A  Q {s.displayed.statcom.Q_kVAR:+.3f} kVAR",
                                    f"m {s.kit.m_st * 100:.1f} %  δ {s.kit.delta_st_deg:+.0f}°"], st.running, st.tripped)
 
+    def _receiving_end(self, p: QPainter, s: BenchSnapshot, live: bool, meter_x: float) -> None:
+        """R: the receiving-end meter, the load bank and a fault there."""
+        self._wire(p, live, (760, 130), (840, 130))
+        self._meter(p, meter_x, 130, "RE")
+        self._text(p, QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
+        self._load_and_values(p, s, 840, 130, live)
+        if s.fault == "R":
+            self._fault(p, 870, 60)
+
     def _rig1(self, p: QPainter, s: BenchSnapshot) -> None:
         solved = s.solved
         v_s_live = self._source(p, s)
@@ -261,12 +270,7 @@ class SingleLineDiagram(QWidget):
         self._text(p, QRectF(560, 96, 100, 14), Qt.AlignmentFlag.AlignCenter, f"M  {s.displayed.v_midpoint:.1f} V")
         if s.fault == "M":
             self._fault(p, 600, 90)
-        self._wire(p, line_live, (760, 130), (840, 130))
-        self._meter(p, 790, 130, "RE")
-        self._text(p, QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
-        self._load_and_values(p, s, 840, 130, line_live)
-        if s.fault == "R":
-            self._fault(p, 870, 60)
+        self._receiving_end(p, s, line_live, meter_x=790)
         # the STATCOM at R through MCB 4
         on4 = self._breaker(p, s, 4)
         self._wire(p, line_live, (840, 130), (840, 196))
@@ -291,11 +295,6 @@ class SingleLineDiagram(QWidget):
         self._wire(p, line_live, (520, 130), (520, 186))
         self._statcom(p, s, on2, ((520, 214), (520, 240), (440, 240)), QRectF(270, 220, 170, 62),
                       "STATCOM (110:127 V)")
-        self._wire(p, line_live, (760, 130), (840, 130))
-        self._meter(p, 800, 130, "RE")
-        self._text(p, QRectF(740, 96, 110, 14), Qt.AlignmentFlag.AlignCenter, f"R  {s.receiving.V:.1f} V")
-        self._load_and_values(p, s, 840, 130, line_live)
-        if s.fault == "R":
-            self._fault(p, 870, 60)
+        self._receiving_end(p, s, line_live, meter_x=800)
         self._text(p, QRectF(130, 150, 100, 14), Qt.AlignmentFlag.AlignCenter, f"I_S {s.sending.I:.2f} A")
         self._text(p, QRectF(760, 150, 80, 14), Qt.AlignmentFlag.AlignCenter, f"I_R {s.receiving.I:.2f} A")
