@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import re
 import sys
+from pathlib import Path
 
 from labpanel.app import commands as app_commands
 from labpanel.app.errors import UserError
@@ -17,6 +19,8 @@ def build_parser() -> argparse.ArgumentParser:
         description="LabPanel: a virtual lab bench. Run `labpanel` with no command to open the launcher "
                     "(examples, experiments, recent files); give a command below to work from the command line.",
         epilog="With no COMMAND, labpanel opens the launcher window. `labpanel COMMAND --help` describes a command.")
+    parser.add_argument("--record", metavar="FILE", help="the lab notebook the app keeps your steps and readings in "
+                        "(default: notebook.sqlite in your user data folder)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(app_commands.__path__), key=lambda m: m.name):
         importlib.import_module(f"labpanel.app.commands.{info.name}").add_parser(sub)
@@ -41,6 +45,8 @@ def _parsers(parser: argparse.ArgumentParser):
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if getattr(args, "record", None) and args.command is None:
+        os.environ["LABPANEL_NOTEBOOK"] = str(Path(args.record).expanduser().resolve())
     if not getattr(args, "func", None):
         if args.command is None:
             return _open_launcher()

@@ -107,6 +107,7 @@ class Launcher(QMainWindow):
         self.setObjectName("Launcher")
         self.setAcceptDrops(True)
         self.open_vis: list = []  # the VIControllers of open VIs
+        self.notebook_path = None  # the lab notebook's file; None: $LABPANEL_NOTEBOOK or the user data folder
         self.tree = QTreeWidget()
         self.tree.setObjectName("experiments")
         self.tree.setHeaderLabels(["Experiment", "Aim"])
@@ -225,6 +226,27 @@ class Launcher(QMainWindow):
 
     # -- opening -----------------------------------------------------------------------------
     def _activated(self, item: QTreeWidgetItem, _column: int) -> None:
+        group = item.parent().text(0) if item.parent() is not None else None
+        self._open_item(item)
+        if group is not None:
+            self.start_procedure(group)
+
+    def start_procedure(self, group: str):
+        """Follow the group's procedure (its pane in every window of the experiment); None: it has none yet."""
+        from labpanel.app.procedure_session import PROCEDURE_OF_GROUP, ProcedureSession
+
+        procedure_id = PROCEDURE_OF_GROUP.get(group)
+        if procedure_id is None:
+            return None
+        session = getattr(self, "procedure_session", None)
+        if session is None or session.procedure.id != procedure_id:
+            if session is not None:
+                session.close()
+            self.procedure_session = ProcedureSession(procedure_id, notebook_path=self.notebook_path, parent=self)
+        self.procedure_session.refresh()
+        return self.procedure_session
+
+    def _open_item(self, item: QTreeWidgetItem) -> None:
         tool = item.data(0, ROLE_TOOL)
         if tool == "daq_assistant":
             self.open_daq_assistant()

@@ -2,6 +2,9 @@
 import os
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+# The lab notebook the app writes while tests click through procedures: never the user's own.
+os.environ.setdefault("LABPANEL_NOTEBOOK", os.path.join(__import__("tempfile").mkdtemp(prefix="labpanel-test-"),
+                                                        "notebook.sqlite"))
 
 
 from hypothesis import settings  # noqa: E402

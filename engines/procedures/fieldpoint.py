@@ -81,6 +81,7 @@ PROCEDURE = Procedure(
     title="Compact FieldPoint: hardware and software configuration",
     experiment="Compact FieldPoint",
     state_kind="workbench",
+    extra={"aim": 'To study and understand the Compact Field Point hardware and software configuration.'},
     source="Experiment on NI myDAQ (Compact Field Point), Connections 1-2, Hardware Procedure 1-6, "
            "Software Procedure 1-8",
     steps=(

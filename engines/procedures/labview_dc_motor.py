@@ -29,10 +29,12 @@ def _loop_placed(w: Workbench) -> Verdict:
 
 def _constant_problems(vi, names, controls=()) -> list[str]:
     out = []
+    missing = [name for name in names if labelled(vi, name, "Constant") is None]
+    if missing:
+        out.append(f"create Constants labelled {', '.join(missing)}")
     for name in names:
         block = labelled(vi, name, "Constant")
         if block is None:
-            out.append(f"create a Constant labelled {name}")
             continue
         value = block.params.get("value")
         if not isinstance(value, float):
@@ -165,6 +167,7 @@ PROCEDURE = Procedure(
     title="Procedure in LabVIEW: DC motor simulation",
     experiment="DC motor simulation in LabVIEW",
     state_kind="workbench",
+    extra={"aim": 'To use LabVIEW and Simulink to simulate the response of a dc motor based on a mathematical model derived from the physical model of the actual system, and then its speed control using PID, Fuzzy and Fuzzy PID Controller.'},
     source="DC MOTOR SIMULATION ..., PROCEDURE IN LABVIEW, Steps 1-9",
     steps=(
         Step("1", "Open a new VI: a blank front panel and, behind it, an empty block diagram.", _a_vi_is_open,

@@ -108,6 +108,7 @@ PROCEDURE = Procedure(
     title="Experiment on NI myDAQ: acquire an analog or digital signal",
     experiment="NI myDAQ",
     state_kind="workbench",
+    extra={"aim": 'To acquire Analog/Digital signal by interfacing NI myDAQ with LABVIEW.'},
     source="Experiment on NI myDAQ, Procedure 1-11",
     steps=(
         Step("1", "Connect NI myDAQ to the PC by USB and switch on the RPS.", _step1,

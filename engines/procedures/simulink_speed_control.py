@@ -161,6 +161,7 @@ PROCEDURE = Procedure(
     title="Procedure in Simulink: DC motor speed control (PID, fuzzy, fuzzy-PID)",
     experiment="DC motor speed control in Simulink",
     state_kind="workbench",
+    extra={"aim": 'To use LabVIEW and Simulink to simulate the response of a dc motor based on a mathematical model derived from the physical model of the actual system, and then its speed control using PID, Fuzzy and Fuzzy PID Controller.'},
     source="Procedure in Simulink, steps 1-12",
     steps=(
         Step("1", "Model the DC motor according to the above equations.", _step1,

@@ -104,8 +104,15 @@ class Entry:
 
 
 def default_notebook_path() -> Path:
-    """The student's notebook in the platform's user data folder (e.g. ~/.local/share/labpanel)."""
+    """$LABPANEL_NOTEBOOK (`labpanel --record FILE` sets it), else the notebook in the platform's user
+    data folder (~/.local/share/labpanel on Linux, %LOCALAPPDATA%\\labpanel on Windows)."""
+    import os
+
     import platformdirs
+
+    chosen = os.environ.get("LABPANEL_NOTEBOOK")
+    if chosen:
+        return Path(chosen).expanduser()
     return Path(platformdirs.user_data_dir("labpanel", appauthor=False)) / "notebook.sqlite"
 
 
@@ -211,6 +218,14 @@ class Notebook:
             cur = self._db.execute("INSERT INTO record (experiment, title, started_at, mode, student_name, roll_number) "
                                    "VALUES (?, ?, ?, ?, ?, ?)", (experiment, title, at, mode, name, roll))
         return Record(cur.lastrowid, experiment, title, at, mode, name, roll)
+
+    def sign_record(self, record_id: int) -> None:
+        """Put the student's name and roll number on a record (typed after the record began)."""
+        student = self.student()
+        if student is None:
+            raise NotebookError("type your name and roll number first")
+        with self._transaction():
+            self._db.execute("UPDATE record SET student_name = ?, roll_number = ? WHERE id = ?", (*student, record_id))
 
     def add(self, record_id: int, kind: str, *, step: str | None = None, table_name: str | None = None,
             row_key: str | None = None, column_key: str | None = None, value: float | None = None,

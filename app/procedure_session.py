@@ -1,0 +1,281 @@
+"""A procedure followed in the app: the tracker, the notebook record, and a Procedure pane in each window.
+
+The launcher starts one session when the student opens an experiment. From then on every window of
+the experiment (the VI windows, including new VIs the procedure opens, the Configuration Explorer,
+the Fuzzy Logic Designer) carries a Procedure pane, and a timer snapshots the work (`snapshot_workbench`)
+a few times a second and hands it to the tracker: the checks are cheap and cached, so the pane
+follows the bench. Each tick, answer and mistake goes into the notebook at once.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QApplication, QDockWidget, QMainWindow, QWidget
+
+from labpanel.engines.procedures import Event, Procedure, Progress, Tracker, procedure as find_procedure
+from labpanel.engines.procedures.workbench import (DAQState, FieldPointState, FuzzyDesignerState, OpenVI, RunRecord,
+                                                   Workbench)
+from labpanel.engines.record import Notebook, NotebookError, default_notebook_path
+from labpanel.widgets.procedure.pane import ProcedurePane
+
+REFRESH_MS = 250
+# The launcher's experiment groups and the procedure each one follows.
+PROCEDURE_OF_GROUP = {
+    "DC motor simulation in LabVIEW": "labview_dc_motor",
+    "DC motor speed control in Simulink": "simulink_speed_control",
+    "NI myDAQ": "mydaq",
+    "Compact FieldPoint": "fieldpoint",
+}
+
+
+class RunLog(QObject):
+    """The runs made in this session: which VI, with which block parameters, finished or not."""
+
+    def __init__(self, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.runs: list[RunRecord] = []
+        self._watched: set[int] = set()
+
+    def watch(self, controller) -> None:
+        if id(controller) in self._watched:
+            return
+        self._watched.add(id(controller))
+        controller.runFinished.connect(lambda outcome, c=controller: self._finished(c, outcome))
+
+    def _finished(self, controller, outcome) -> None:
+        params = {b.id: dict(b.params) for b in controller.vi.diagram.blocks}
+        self.runs.append(RunRecord(controller.vi.name, params, getattr(outcome, "status", "done") == "done"))
+
+
+def _open_controllers() -> list:
+    from labpanel.app.vi_window import VIController
+
+    return [c for c in VIController._open if not getattr(c, "_closing", False)]
+
+
+def _top_level(kind: type) -> list:
+    return [w for w in QApplication.topLevelWidgets() if isinstance(w, kind)]
+
+
+def snapshot_workbench(run_log: RunLog, designer_exports: list[str]) -> Workbench:
+    """What the procedure checks see of the app now."""
+    vis = []
+    for controller in _open_controllers():
+        run_log.watch(controller)
+        views = frozenset(name for name, window in (("panel", controller.panel_window),
+                                                    ("diagram", controller.diagram_window)) if window.isVisible())
+        front = "diagram" if controller.diagram_window.isActiveWindow() else "panel"
+        vis.append(OpenVI(controller.vi, views, front, bool(controller.modified)))
+    return Workbench(vis=tuple(vis), runs=tuple(run_log.runs), fuzzy=_fuzzy_state(designer_exports),
+                     daq=_daq_state(), fieldpoint=_fieldpoint_state())
+
+
+def _fuzzy_state(exports: list[str]) -> FuzzyDesignerState:
+    from labpanel.widgets.fuzzy import FuzzyDesigner
+
+    designers = [d for d in _top_level(FuzzyDesigner) if d.isVisible()]
+    if not designers:
+        return FuzzyDesignerState(False, None, tuple(exports))
+    return FuzzyDesignerState(True, designers[-1].fis, tuple(exports))
+
+
+def _daq_state() -> DAQState:
+    from labpanel.hardware.sim.mydaq import simulated_device
+    from labpanel.widgets.daq import DAQAssistant
+
+    device = simulated_device("myDAQ1")
+    supply = device.bench.power_supply
+    wiring = {"AI0+": "RPS+", "AI0-": "RPS-"} if device.bench.source_of(0) is supply else {}
+    return DAQState("myDAQ1", True, supply.output_on, supply.voltage, wiring,
+                    any(d.isVisible() for d in _top_level(DAQAssistant)))
+
+
+def _fieldpoint_state() -> FieldPointState:
+    from labpanel.widgets.explorer import ConfigurationExplorer
+
+    explorers = [e for e in _top_level(ConfigurationExplorer) if e.isVisible()]
+    if not explorers:
+        return FieldPointState()
+    explorer = explorers[-1]
+    systems = []
+    for system in explorer.systems:
+        modules = getattr(system, "modules", None) or {}
+        systems.append({"address": system.host, "port": system.port, "modules": [str(m) for m in modules.values()]
+                        if isinstance(modules, dict) else list(modules), "reachable": bool(modules)})
+    panel = explorer.test_panel
+    tested = frozenset({panel.point}) if panel is not None and panel.last is not None else frozenset()
+    return FieldPointState(True, any(s["reachable"] for s in systems), tuple(systems),
+                           panel.point if panel is not None else None, tested)
+
+
+class ProcedureSession(QObject):
+    """One experiment's procedure in the app."""
+    progressChanged = Signal(object)  # Progress
+
+    def __init__(self, procedure: Procedure | str, *, notebook_path: str | Path | None = None,
+                 snapshot: Callable[[], Any] | None = None, mode: str = "practice",
+                 parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.procedure = find_procedure(procedure) if isinstance(procedure, str) else procedure
+        self.notebook_path = Path(notebook_path) if notebook_path else default_notebook_path()
+        self.run_log = RunLog(self)
+        self.exports: list[str] = []
+        self._snapshot = snapshot or (lambda: snapshot_workbench(self.run_log, self.exports))
+        self.tracker = Tracker(self.procedure, mode=mode)
+        self.tracker.listeners.append(self._write_event)
+        self.panes: list[ProcedurePane] = []
+        self._notebook: Notebook | None = None
+        self.record_id: int | None = None
+        self.notebook_problem = ""
+        self._timer = QTimer(self)
+        self._timer.setInterval(REFRESH_MS)
+        self._timer.timeout.connect(self.refresh)
+        self._timer.start()
+
+    # -- panes ---------------------------------------------------------------------------------
+    def attach(self, window: QWidget) -> ProcedurePane:
+        """Give `window` a Procedure pane (a dock on the right of a main window)."""
+        existing = window.findChild(ProcedurePane)
+        if existing is not None and existing in self.panes:
+            return existing
+        pane = ProcedurePane(self.procedure)
+        pane.mode_box.setCurrentText(self.tracker.mode.capitalize())
+        pane.confirmRequested.connect(self.confirm)
+        pane.modeChanged.connect(self.set_mode)
+        pane.studentChanged.connect(self.set_student)
+        pane.noteRequested.connect(self.note_down)
+        student = self._student()
+        if student:
+            pane.set_student(*student)
+        if isinstance(window, QMainWindow):
+            dock = QDockWidget("Procedure", window)
+            dock.setObjectName("Procedure dock")
+            dock.setWidget(pane)
+            dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                             | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+                             | QDockWidget.DockWidgetFeature.DockWidgetClosable)
+            window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
+        elif window.layout() is not None:
+            window.layout().addWidget(pane)
+        self.panes.append(pane)
+        pane.destroyed.connect(lambda _=None, p=pane: self.panes.remove(p) if p in self.panes else None)
+        pane.show_progress(self.tracker.progress)
+        return pane
+
+    def attach_everywhere(self) -> None:
+        """A pane in every VI window and tool window that is open now."""
+        from labpanel.widgets.explorer import ConfigurationExplorer
+        from labpanel.widgets.fuzzy import FuzzyDesigner
+
+        for controller in _open_controllers():
+            for window in (controller.panel_window, controller.diagram_window):
+                self.attach(window)
+        for window in _top_level(FuzzyDesigner) + _top_level(ConfigurationExplorer):
+            if window.isVisible():
+                self.attach(window)
+
+    # -- following the student -----------------------------------------------------------------
+    def refresh(self) -> Progress:
+        self.attach_everywhere()
+        progress = self.tracker.update(self._snapshot())
+        self._show(progress)
+        return progress
+
+    def _show(self, progress: Progress) -> None:
+        for pane in list(self.panes):
+            pane.mode = self.tracker.mode
+            pane.show_progress(progress)
+            pane.lock_mode(bool(progress.done))
+            pane.show_message(self.notebook_problem)
+        self.progressChanged.emit(progress)
+
+    def confirm(self, label: str, answer: str = "") -> None:
+        verdict = self.tracker.confirm(label, answer or None)
+        progress = self.refresh()
+        if not verdict.done and verdict.problem and self.tracker.mode == "practice":
+            for pane in self.panes:
+                pane.problem.setText(f"Not yet: {verdict.problem}")
+                pane.problem.setVisible(True)
+        return progress
+
+    def set_mode(self, mode: str) -> None:
+        if self.tracker.events:
+            return  # chosen before the first step, as an exam starts
+        self.tracker = Tracker(self.procedure, mode=mode)
+        self.tracker.listeners.append(self._write_event)
+        self.refresh()
+
+    # -- the notebook --------------------------------------------------------------------------
+    def notebook(self) -> Notebook | None:
+        if self._notebook is None and not self.notebook_problem:
+            try:
+                self._notebook = Notebook.open(self.notebook_path)
+            except NotebookError as exc:
+                self.notebook_problem = f"Your steps are not being kept: {exc}"
+        return self._notebook
+
+    def _student(self) -> tuple[str, str] | None:
+        notebook = self.notebook()
+        return notebook.student() if notebook else None
+
+    def set_student(self, name: str, roll: str) -> None:
+        notebook = self.notebook()
+        if notebook is None or not name.strip() or not roll.strip():
+            return
+        try:
+            notebook.set_student(name, roll)
+            if self.record_id is not None:
+                notebook.sign_record(self.record_id)
+        except NotebookError as exc:
+            self.notebook_problem = str(exc)
+
+    def _record(self) -> int | None:
+        notebook = self.notebook()
+        if notebook is not None and self.record_id is None:
+            self.record_id = notebook.start_record(self.procedure.id, self.procedure.title, mode=self.tracker.mode).id
+        return self.record_id
+
+    def _settings(self) -> dict[str, Any]:
+        controllers = _open_controllers()
+        if not controllers:
+            return {}
+        vi = controllers[-1].vi
+        sim = vi.simulation
+        return {"vi": vi.name, "solver": sim.solver, "step_size": sim.step_size, "final_time": sim.final_time}
+
+    def _write_event(self, event: Event) -> None:
+        record = self._record()
+        if record is None:
+            return
+        kind = {"done": "step", "answer": "answer"}.get(event.kind, "event")
+        try:
+            self._notebook.add(record, kind, step=event.step, text=event.text, settings=self._settings())
+        except NotebookError as exc:
+            self.notebook_problem = f"Your steps are not being kept: {exc}"
+
+    def note_down(self) -> None:
+        """Keep the settings of the moment: the front VI's controls, constants and loop settings."""
+        record = self._record()
+        controllers = _open_controllers()
+        if record is None or not controllers:
+            return
+        vi = controllers[-1].vi
+        readings = {b.name: float(b.params["value"]) for b in vi.diagram.blocks
+                    if b.type in ("Control", "Constant") and isinstance(b.params.get("value"), (int, float))}
+        try:
+            self._notebook.add(record, "note", step=self.tracker.progress.current, text=vi.name,
+                               settings=self._settings(), readings=readings)
+        except NotebookError as exc:
+            self.notebook_problem = str(exc)
+            return
+        for pane in self.panes:
+            pane.show_message(f"Noted in your notebook: {vi.name}, {len(readings)} values")
+
+    def close(self) -> None:
+        self._timer.stop()
+        if self._notebook is not None:
+            self._notebook.close()
+            self._notebook = None
+

@@ -1,0 +1,124 @@
+"""The Procedure pane in the app, used as a student uses it: steps tick as the work is done, in the notebook at once."""
+from __future__ import annotations
+
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtTest import QTest
+
+from labpanel.app.launcher import Launcher
+from labpanel.app.vi_window import VIController
+from labpanel.engines.examples import example_path
+from labpanel.engines.record import Notebook
+from labpanel.widgets.procedure.pane import ProcedurePane
+
+
+@pytest.fixture
+def launcher(qtbot, tmp_path):
+    window = Launcher()
+    window.notebook_path = tmp_path / "notebook.sqlite"
+    qtbot.addWidget(window)
+    window.show()
+    qtbot.waitExposed(window)
+    yield window
+    session = getattr(window, "procedure_session", None)
+    for controller in list(VIController._open):
+        controller.modified = False
+        controller.close()
+    if session is not None:
+        session.close()
+
+
+def double_click(qtbot, launcher, title: str) -> None:
+    """Pick the experiment in the launcher and open it (Enter, as a double-click does)."""
+    item = launcher.experiment_items()[title]
+    launcher.tree.setCurrentItem(item)
+    launcher.tree.setFocus()
+    QTest.keyClick(launcher.tree, Qt.Key.Key_Return)
+
+
+def controller_of(name: str) -> VIController:
+    return next(c for c in VIController._open if c.vi.path is not None and c.vi.path.stem == name)
+
+
+def pane_of(window) -> ProcedurePane:
+    pane = window.findChild(ProcedurePane)
+    assert pane is not None, f"{window.windowTitle()} has no Procedure pane"
+    return pane
+
+
+def test_the_labview_procedure_followed_through_the_windows(qtbot, launcher) -> None:
+    double_click(qtbot, launcher, "DC motor (Step 8)")
+    qtbot.waitUntil(lambda: any(c.vi.path and c.vi.path.stem == "dc_motor" for c in VIController._open), timeout=5000)
+    motor = controller_of("dc_motor")
+    session = launcher.procedure_session
+    assert session.procedure.id == "labview_dc_motor"
+    pane = pane_of(motor.panel_window)
+    assert pane_of(motor.diagram_window) is not pane  # one pane per window, one session behind both
+    pane.name.setText("Asha Raman")
+    pane.roll.setText("21EE042")
+    pane.roll.editingFinished.emit()
+
+    motor.tile_action.trigger() if hasattr(motor, "tile_action") else motor.tile()  # Ctrl+T: both windows
+    qtbot.waitUntil(lambda: pane.step_marks()["3"] == "done", timeout=5000)
+    assert pane.step_marks()["4"] == "current"  # the motor VI has no Vapp constant of its own
+    problem = pane.findChild(type(pane.problem), "Procedure problem")
+    assert "Vapp" in problem.text()
+
+    # Steps 4-7: the subsystems the motor is made of, opened as the student opens them
+    launcher.open_path(example_path("electrical_subsystem"))
+    qtbot.waitUntil(lambda: pane.step_marks()["7"] == "done", timeout=10000)
+    assert pane.step_marks()["8"] == "current"
+
+    # Step 8: Run (Ctrl+R) in the motor's window
+    motor.panel_window.activateWindow()
+    assert motor.run()
+    assert motor.wait_for_run(120).status == "done"
+    qtbot.waitUntil(lambda: pane.step_marks()["8"] == "done", timeout=10000)
+
+    # Step 9: the PID VI, run with two different Kp
+    launcher.open_path(example_path("dc_motor_pid"))
+    pid = controller_of("dc_motor_pid")
+    for kp in (0.1, 0.2):
+        pid.vi.diagram.block("pid").params["Kp"] = kp
+        assert pid.run()
+        assert pid.wait_for_run(120).status == "done"
+    qtbot.waitUntil(lambda: pane.step_marks()["9"] == "done", timeout=10000)
+    assert "All steps done" in pane.hint.text()
+
+    with Notebook.open(launcher.notebook_path) as notebook:
+        (record,) = notebook.records()
+        assert (record.experiment, record.student_name, record.roll_number) == ("labview_dc_motor", "Asha Raman", "21EE042")
+        assert [e.step for e in notebook.entries(record.id, "step")] == [str(n) for n in range(1, 10)]
+
+
+def test_done_steps_and_exam_mode_in_the_fieldpoint_explorer(qtbot, launcher) -> None:
+    double_click(qtbot, launcher, "Hardware and software configuration")
+    qtbot.waitUntil(lambda: getattr(launcher, "explorer", None) is not None and launcher.explorer.isVisible(),
+                    timeout=5000)
+    session = launcher.procedure_session
+    assert session.procedure.id == "fieldpoint"
+    session.refresh()
+    pane = pane_of(launcher.explorer)
+    # the first step waits for a controller; with a real cFP the student may say it is connected
+    assert pane.step_marks()["Connections 1"] == "current"
+    assert pane.done_button.isEnabled()
+    QTest.mouseClick(pane.done_button, Qt.MouseButton.LeftButton)
+    assert pane.step_marks()["Connections 1"] == "done"
+    assert "Create New" in pane.problem.text() or "FieldPoint" in pane.problem.text()
+
+
+def test_exam_mode_hides_the_hints_and_still_records(qtbot, launcher) -> None:
+    double_click(qtbot, launcher, "Hardware and software configuration")
+    qtbot.waitUntil(lambda: getattr(launcher, "procedure_session", None) is not None, timeout=5000)
+    session = launcher.procedure_session
+    session.refresh()
+    pane = pane_of(launcher.explorer)
+    pane.mode_box.setCurrentText("Exam")
+    session.refresh()
+    assert session.tracker.mode == "exam"
+    assert not pane.hint.isVisible() and not pane.problem.isVisible()
+    QTest.mouseClick(pane.done_button, Qt.MouseButton.LeftButton)
+    assert not pane.mode_box.isEnabled()  # chosen before the first step, as an exam starts
+    with Notebook.open(launcher.notebook_path) as notebook:
+        (record,) = notebook.records()
+        assert record.mode == "exam" and [e.step for e in notebook.entries(record.id, "step")] == ["Connections 1"]

@@ -1,0 +1,1 @@
+"""Qt views of the lab record: the PDF writer."""
