@@ -145,9 +145,10 @@ def export_command(args: argparse.Namespace) -> int:
 
 def _write_pdf(report, out: Path) -> Path:
     os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")  # no window is shown: no display needed
-    from PySide6.QtGui import QGuiApplication
+    from PySide6.QtWidgets import QApplication
 
     from labpanel.widgets.record.pdf import write_pdf
 
-    _app = QGuiApplication.instance() or QGuiApplication([])
+    # a QApplication (not a bare QGuiApplication): the one a later window in this process needs
+    _app = QApplication.instance() or QApplication([])
     return write_pdf(report, out)

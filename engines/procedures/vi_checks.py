@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import json
 import math
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
 from labpanel.engines.diagram import VI, Block, resolve_subsystem
-from labpanel.engines.diagram.vifile import dumps
 from labpanel.engines.sim.params import SimulationParams
 
 EULER = "Runge-Kutta 1 (Euler)"
@@ -49,13 +49,37 @@ def number(block: Block | None, param: str = "value") -> float | None:
 
 
 def subsystems(vi: VI) -> list[tuple[Block, VI]]:
-    """The Subsystem blocks of `vi` with the VIs they hold (those that can be read)."""
+    """The Subsystem blocks of `vi` with the VIs they hold (those that can be read; read once per file version)."""
     found = []
     for block in blocks_of(vi, "Subsystem"):
-        sub, _problem = resolve_subsystem(block, vi.folder)
+        sub = _subsystem_vi(block, vi.folder)
         if sub is not None:
             found.append((block, sub))
     return found
+
+
+def _subsystem_vi(block: Block, folder: Path) -> VI | None:
+    embedded = block.params.get("vi")
+    if embedded is not None:
+        key: tuple = ("embedded", block.id, json.dumps(embedded, sort_keys=True, default=str))
+    else:
+        rel = block.params.get("path")
+        if not isinstance(rel, str) or not rel:
+            return None
+        path = folder / rel
+        try:
+            stat = path.stat()
+        except OSError:
+            return None
+        key = ("file", str(path.resolve()), stat.st_mtime_ns, stat.st_size)
+    return _read_subsystem(key, _Holder((block, folder)))
+
+
+@lru_cache(maxsize=256)
+def _read_subsystem(_key: tuple, holder: "_Holder") -> VI | None:
+    block, folder = holder.vi
+    sub, _problem = resolve_subsystem(block, folder)
+    return sub
 
 
 @dataclass(frozen=True)
@@ -111,7 +135,11 @@ class _Holder:
 
 
 def _fingerprint(vi: VI) -> str:
-    return hashlib.sha1((str(vi.folder) + dumps(vi)).encode()).hexdigest()
+    """What an equation check depends on: the blocks, their parameters and the wires (repr is C-fast)."""
+    d = vi.diagram
+    text = repr((str(vi.folder), [(b.id, b.type, b.label, b.params) for b in d.blocks],
+                 [(w.source.block, w.source.port, w.target.block, w.target.port) for w in d.wires]))
+    return hashlib.sha1(text.encode()).hexdigest()
 
 
 @lru_cache(maxsize=256)
