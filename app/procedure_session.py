@@ -50,9 +50,13 @@ class RunLog(QObject):
 
 
 def _open_controllers() -> list:
+    """The VI windows open now (a controller whose windows Qt has already deleted is gone)."""
+    from shiboken6 import isValid
+
     from labpanel.app.vi_window import VIController
 
-    return [c for c in VIController._open if not getattr(c, "_closing", False)]
+    return [c for c in VIController._open if not getattr(c, "_closing", False)
+            and isValid(c.panel_window) and isValid(c.diagram_window)]
 
 
 def _top_level(kind: type) -> list:
@@ -111,13 +115,17 @@ def _fieldpoint_state() -> FieldPointState:
 
 
 class ProcedureSession(QObject):
-    """One experiment's procedure in the app."""
+    """One experiment's procedure in the app; one at a time (starting another closes this one)."""
     progressChanged = Signal(object)  # Progress
+    active: "ProcedureSession | None" = None
 
     def __init__(self, procedure: Procedure | str, *, notebook_path: str | Path | None = None,
                  snapshot: Callable[[], Any] | None = None, mode: str = "practice",
                  parent: QObject | None = None) -> None:
         super().__init__(parent)
+        if ProcedureSession.active is not None:
+            ProcedureSession.active.close()
+        ProcedureSession.active = self
         self.procedure = find_procedure(procedure) if isinstance(procedure, str) else procedure
         self.notebook_path = Path(notebook_path) if notebook_path else default_notebook_path()
         self.run_log = RunLog(self)
@@ -137,9 +145,9 @@ class ProcedureSession(QObject):
     # -- panes ---------------------------------------------------------------------------------
     def attach(self, window: QWidget) -> ProcedurePane:
         """Give `window` a Procedure pane (a dock on the right of a main window)."""
-        existing = window.findChild(ProcedurePane)
-        if existing is not None and existing in self.panes:
-            return existing
+        for existing in window.findChildren(ProcedurePane):
+            if existing in self.panes:
+                return existing
         pane = ProcedurePane(self.procedure)
         pane.mode_box.setCurrentText(self.tracker.mode.capitalize())
         pane.confirmRequested.connect(self.confirm)
@@ -274,8 +282,19 @@ class ProcedureSession(QObject):
             pane.show_message(f"Noted in your notebook: {vi.name}, {len(readings)} values")
 
     def close(self) -> None:
-        self._timer.stop()
+        """Stop following: the panes go, the notebook is closed (everything in it is already committed)."""
+        from shiboken6 import isValid
+
+        if isValid(self._timer):  # its launcher (the parent) may be gone already
+            self._timer.stop()
+        for pane in self.panes:
+            if isValid(pane):
+                holder = pane.parent()
+                (holder if isinstance(holder, QDockWidget) else pane).deleteLater()
+        self.panes.clear()
         if self._notebook is not None:
             self._notebook.close()
             self._notebook = None
+        if ProcedureSession.active is self:
+            ProcedureSession.active = None
 

@@ -37,7 +37,10 @@ def double_click(qtbot, launcher, title: str) -> None:
 
 
 def controller_of(name: str) -> VIController:
-    return next(c for c in VIController._open if c.vi.path is not None and c.vi.path.stem == name)
+    """The open VI of that file (the newest: earlier tests may leave closed ones behind)."""
+    from labpanel.app.procedure_session import _open_controllers
+
+    return next(c for c in reversed(_open_controllers()) if c.vi.path is not None and c.vi.path.stem == name)
 
 
 def pane_of(window) -> ProcedurePane:
@@ -48,7 +51,7 @@ def pane_of(window) -> ProcedurePane:
 
 def test_the_labview_procedure_followed_through_the_windows(qtbot, launcher) -> None:
     double_click(qtbot, launcher, "DC motor (Step 8)")
-    qtbot.waitUntil(lambda: any(c.vi.path and c.vi.path.stem == "dc_motor" for c in VIController._open), timeout=5000)
+    qtbot.waitUntil(lambda: controller_of("dc_motor").panel_window.isVisible(), timeout=5000)
     motor = controller_of("dc_motor")
     session = launcher.procedure_session
     assert session.procedure.id == "labview_dc_motor"
@@ -66,6 +69,8 @@ def test_the_labview_procedure_followed_through_the_windows(qtbot, launcher) -> 
 
     # Steps 4-7: the subsystems the motor is made of, opened as the student opens them
     launcher.open_path(example_path("electrical_subsystem"))
+    qtbot.waitUntil(lambda: controller_of("electrical_subsystem").panel_window.findChild(ProcedurePane) is not None,
+                    timeout=5000)
     qtbot.waitUntil(lambda: pane.step_marks()["7"] == "done", timeout=10000)
     assert pane.step_marks()["8"] == "current"
 
@@ -78,6 +83,7 @@ def test_the_labview_procedure_followed_through_the_windows(qtbot, launcher) -> 
     # Step 9: the PID VI, run with two different Kp
     launcher.open_path(example_path("dc_motor_pid"))
     pid = controller_of("dc_motor_pid")
+    qtbot.waitUntil(lambda: pid.panel_window.findChild(ProcedurePane) is not None, timeout=5000)  # the pane is up
     for kp in (0.1, 0.2):
         pid.vi.diagram.block("pid").params["Kp"] = kp
         assert pid.run()
