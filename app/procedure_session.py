@@ -121,12 +121,13 @@ class ProcedureSession(QObject):
 
     def __init__(self, procedure: Procedure | str, *, notebook_path: str | Path | None = None,
                  snapshot: Callable[[], Any] | None = None, mode: str = "practice",
-                 parent: QObject | None = None) -> None:
+                 alternatives: tuple[Procedure, ...] = (), parent: QObject | None = None) -> None:
         super().__init__(parent)
         if ProcedureSession.active is not None:
             ProcedureSession.active.close()
         ProcedureSession.active = self
         self.procedure = find_procedure(procedure) if isinstance(procedure, str) else procedure
+        self.alternatives = alternatives  # other procedures of the same bench the student may choose
         self.notebook_path = Path(notebook_path) if notebook_path else default_notebook_path()
         self.run_log = RunLog(self)
         self.exports: list[str] = []
@@ -148,8 +149,9 @@ class ProcedureSession(QObject):
         for existing in window.findChildren(ProcedurePane):
             if existing in self.panes:
                 return existing
-        pane = ProcedurePane(self.procedure)
+        pane = ProcedurePane(self.procedure, alternatives=self.alternatives)
         pane.mode_box.setCurrentText(self.tracker.mode.capitalize())
+        pane.procedureChosen.connect(self.choose)
         pane.confirmRequested.connect(self.confirm)
         pane.modeChanged.connect(self.set_mode)
         pane.studentChanged.connect(self.set_student)
@@ -207,6 +209,19 @@ class ProcedureSession(QObject):
                 pane.problem.setText(f"Not yet: {verdict.problem}")
                 pane.problem.setVisible(True)
         return progress
+
+    def choose(self, procedure_id: str) -> None:
+        """Follow another procedure of the same bench, from its first step, in a new record."""
+        chosen = next((p for p in self.alternatives if p.id == procedure_id), None)
+        if chosen is None or chosen.id == self.procedure.id:
+            return
+        self.procedure = chosen
+        self.tracker = Tracker(chosen, mode=self.tracker.mode)
+        self.tracker.listeners.append(self._write_event)
+        self.record_id = None
+        for pane in self.panes:
+            pane.set_procedure(chosen)
+        self.refresh()
 
     def set_mode(self, mode: str) -> None:
         if self.tracker.events:

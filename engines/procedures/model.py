@@ -41,18 +41,22 @@ Check = Callable[[Any], Verdict]
 
 @dataclass(frozen=True)
 class Answer:
-    """The answer a Done step asks for: a number within a tolerance, in a unit."""
+    """The answer a Done step asks for: a number within a tolerance, in a unit.
+
+    `value` is the number, or a function of the state when the answer is a reading (the DC rail's voltage).
+    """
     question: str
-    value: float
+    value: float | Callable[[Any], float]
     tolerance: float
     unit: str = ""
 
-    def judge(self, typed: str) -> Verdict:
+    def judge(self, typed: str, state: Any = None) -> Verdict:
+        expected = self.value(state) if callable(self.value) else self.value
         try:
             number = float(str(typed).strip().removesuffix(self.unit).strip())
         except ValueError:
             return not_yet(f"{typed!r} is not a number; type the {self.question.rstrip('?').lower()} in {self.unit or 'numbers'}")
-        if abs(number - self.value) <= self.tolerance:
+        if abs(number - expected) <= self.tolerance:
             return DONE
         return not_yet(f"{number:g} {self.unit} is not right: look again at the {self.question.rstrip('?').lower()}".strip())
 

@@ -56,6 +56,7 @@ class Tracker:
         self._active_mistakes: set[str] = set()
         self.events: list[Event] = []
         self._last = Progress(self.procedure.steps[0].label if self.procedure.steps else None, ())
+        self._state: Any = None  # the last state seen, for answers that are readings
 
     # -- state ---------------------------------------------------------------------------------
 
@@ -78,6 +79,7 @@ class Tracker:
     def update(self, state: Any) -> Progress:
         """Check the current step (and the ones after it that already hold) against `state`."""
         problem = ""
+        self._state = state
         step = self.current
         while step is not None and step.check is not None:
             result = _run(step.check, state)
@@ -107,7 +109,7 @@ class Tracker:
         if step.answer is not None:
             if answer is None or not str(answer).strip():
                 return not_yet(step.answer.question)
-            judged = step.answer.judge(answer)
+            judged = step.answer.judge(answer, self._state)
             self._record(Event(self.clock(), "answer", label, f"{step.answer.question} {answer}"
                                + ("" if judged.done else " (not right)")))
             if not judged.done:

@@ -24,14 +24,23 @@ class ProcedurePane(QWidget):
     modeChanged = Signal(str)  # "practice" or "exam"
     studentChanged = Signal(str, str)  # name, roll number
     noteRequested = Signal()  # "Note down": keep the readings of the moment
+    procedureChosen = Signal(str)  # another procedure of the same bench (rig 1: STATCOM, SSSC, UPFC)
 
-    def __init__(self, procedure: Procedure, parent: QWidget | None = None, *, can_note: bool = True) -> None:
+    def __init__(self, procedure: Procedure, parent: QWidget | None = None, *, can_note: bool = True,
+                 alternatives: tuple[Procedure, ...] = ()) -> None:
         super().__init__(parent)
         self.setObjectName("Procedure")
         self.procedure = procedure
         self.mode = "practice"
-        title = QLabel(f"<b>{procedure.title}</b>")
+        self.title = title = QLabel(f"<b>{procedure.title}</b>")
         title.setWordWrap(True)
+        self.choice = QComboBox(objectName="Procedure choice")
+        self._alternatives = alternatives or (procedure,)
+        for alternative in self._alternatives:
+            self.choice.addItem(alternative.title, alternative.id)
+        self.choice.setCurrentIndex([a.id for a in self._alternatives].index(procedure.id))
+        self.choice.setVisible(len(self._alternatives) > 1)
+        self.choice.activated.connect(lambda index: self.procedureChosen.emit(self.choice.itemData(index)))
 
         self.name = QLineEdit(objectName="Student name", placeholderText="your name")
         self.roll = QLineEdit(objectName="Roll number", placeholderText="roll number")
@@ -51,10 +60,7 @@ class ProcedurePane(QWidget):
         self.steps.setAlternatingRowColors(False)
         self.steps.setSelectionMode(QListWidget.SelectionMode.NoSelection)
         self.steps.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Expanding)
-        for step in procedure.steps:
-            item = QListWidgetItem(self._item_text(step, TODO_MARK))
-            item.setData(ROLE_LABEL, step.label)
-            self.steps.addItem(item)
+        self._fill_steps()
 
         self.hint = _wrapping_label("Procedure hint", "color: #1d3f73;")
         self.problem = _wrapping_label("Procedure problem", "color: #9b1c1c;")
@@ -77,6 +83,7 @@ class ProcedurePane(QWidget):
 
         layout = QVBoxLayout(self)
         layout.addWidget(title)
+        layout.addWidget(self.choice)
         layout.addLayout(form)
         layout.addWidget(self.steps, 1)
         layout.addWidget(self.hint)
@@ -84,6 +91,23 @@ class ProcedurePane(QWidget):
         layout.addWidget(self.mistakes)
         layout.addLayout(buttons)
         layout.addWidget(self.status)
+        self.show_progress(Progress(procedure.steps[0].label if procedure.steps else None, ()))
+
+    def _fill_steps(self) -> None:
+        self.steps.clear()
+        for step in self.procedure.steps:
+            item = QListWidgetItem(self._item_text(step, TODO_MARK))
+            item.setData(ROLE_LABEL, step.label)
+            self.steps.addItem(item)
+
+    def set_procedure(self, procedure: Procedure) -> None:
+        """Show another procedure (the student chose it), from its first step."""
+        self.procedure = procedure
+        self.title.setText(f"<b>{procedure.title}</b>")
+        ids = [a.id for a in self._alternatives]
+        if procedure.id in ids:
+            self.choice.setCurrentIndex(ids.index(procedure.id))
+        self._fill_steps()
         self.show_progress(Progress(procedure.steps[0].label if procedure.steps else None, ()))
 
     @staticmethod
