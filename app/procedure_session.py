@@ -121,13 +121,15 @@ class ProcedureSession(QObject):
 
     def __init__(self, procedure: Procedure | str, *, notebook_path: str | Path | None = None,
                  snapshot: Callable[[], Any] | None = None, mode: str = "practice",
-                 alternatives: tuple[Procedure, ...] = (), parent: QObject | None = None) -> None:
+                 alternatives: tuple[Procedure, ...] = (), follow_vi_windows: bool = True,
+                 parent: QObject | None = None) -> None:
         super().__init__(parent)
         if ProcedureSession.active is not None:
             ProcedureSession.active.close()
         ProcedureSession.active = self
         self.procedure = find_procedure(procedure) if isinstance(procedure, str) else procedure
         self.alternatives = alternatives  # other procedures of the same bench the student may choose
+        self.follow_vi_windows = follow_vi_windows  # a pane in every VI window (the VI experiments), or only where attached
         self.notebook_path = Path(notebook_path) if notebook_path else default_notebook_path()
         self.run_log = RunLog(self)
         self.exports: list[str] = []
@@ -188,7 +190,8 @@ class ProcedureSession(QObject):
 
     # -- following the student -----------------------------------------------------------------
     def refresh(self) -> Progress:
-        self.attach_everywhere()
+        if self.follow_vi_windows:
+            self.attach_everywhere()
         progress = self.tracker.update(self._snapshot())
         self._show(progress)
         return progress
@@ -277,6 +280,20 @@ class ProcedureSession(QObject):
             self._notebook.add(record, kind, step=event.step, text=event.text, settings=self._settings())
         except NotebookError as exc:
             self.notebook_problem = f"Your steps are not being kept: {exc}"
+
+    def note_table(self, table_name: str, column: str, values: dict[str, float], settings: dict[str, Any]) -> None:
+        """One column of an observation table, noted on the bench: each value a cell of the notebook, at once."""
+        record = self._record()
+        if record is None:
+            return
+        try:
+            for row, value in values.items():
+                self._notebook.add(record, "cell", step=self.tracker.progress.current, table_name=table_name,
+                                   row_key=row, column_key=column, value=value, settings=settings)
+        except NotebookError as exc:
+            self.notebook_problem = f"Your readings are not being kept: {exc}"
+        for pane in self.panes:
+            pane.show_message(f"Noted in your notebook: {table_name}, {column}")
 
     def note_down(self) -> None:
         """Keep the settings of the moment: the front VI's controls, constants and loop settings."""
