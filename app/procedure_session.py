@@ -18,6 +18,7 @@ from labpanel.engines.procedures import Event, Procedure, Progress, Tracker, pro
 from labpanel.engines.procedures.workbench import (DAQState, FieldPointState, FuzzyDesignerState, OpenVI, RunRecord,
                                                    Workbench)
 from labpanel.engines.record import Notebook, NotebookError, default_notebook_path
+from labpanel.widgets.daq.poller import run_in_thread
 from labpanel.widgets.procedure.pane import ProcedurePane
 
 REFRESH_MS = 250
@@ -138,6 +139,7 @@ class ProcedureSession(QObject):
         self.tracker.listeners.append(self._write_event)
         self.panes: list[ProcedurePane] = []
         self._notebook: Notebook | None = None
+        self._jobs: list = []  # worker threads working out response figures
         self.record_id: int | None = None
         self.notebook_problem = ""
         self._timer = QTimer(self)
@@ -201,7 +203,8 @@ class ProcedureSession(QObject):
             pane.mode = self.tracker.mode
             pane.show_progress(progress)
             pane.lock_mode(bool(progress.done))
-            pane.show_message(self.notebook_problem)
+            if self.notebook_problem:  # else the last message (what was noted) stays
+                pane.show_message(self.notebook_problem)
         self.progressChanged.emit(progress)
 
     def confirm(self, label: str, answer: str = "") -> None:
@@ -296,22 +299,38 @@ class ProcedureSession(QObject):
             pane.show_message(f"Noted in your notebook: {table_name}, {column}")
 
     def note_down(self) -> None:
-        """Keep the settings of the moment: the front VI's controls, constants and loop settings."""
+        """Keep the front VI as it is now: its values and loop settings, its charts as a picture, and (worked
+        out on a worker thread) the response figures of a run of it as an observation table."""
         record = self._record()
         controllers = _open_controllers()
         if record is None or not controllers:
             return
-        vi = controllers[-1].vi
-        readings = {b.name: float(b.params["value"]) for b in vi.diagram.blocks
-                    if b.type in ("Control", "Constant") and isinstance(b.params.get("value"), (int, float))}
+        controller = controllers[-1]
+        vi = controller.vi
+        values = {b.name: float(b.params["value"]) for b in vi.diagram.blocks
+                  if b.type in ("Control", "Constant") and isinstance(b.params.get("value"), (int, float))}
         try:
             self._notebook.add(record, "note", step=self.tracker.progress.current, text=vi.name,
-                               settings=self._settings(), readings=readings)
+                               settings=self._settings(), readings=values)
+            self._notebook.add(record, "figure", text=f"{vi.name}: the front panel's charts", image=_panel_png(controller))
         except NotebookError as exc:
             self.notebook_problem = str(exc)
             return
+        self._message(f"Noted in your notebook: {vi.name}; working out its response figures...")
+        label = ", ".join(f"{k} = {v:g}" for k, v in values.items() if k in ("Kp", "Ki", "Kd", "Setpoint")) or vi.name
+        self._jobs.append(run_in_thread(lambda copy=copy_vi(vi): response_figures(copy),
+                                        lambda figures, vi=vi, label=label: self._note_figures(vi, label, figures),
+                                        lambda message: self._message(f"No response figures: {message}"), parent=self))
+
+    def _note_figures(self, vi, label: str, figures: dict[str, float]) -> None:
+        if not figures:
+            self._message(f"Noted {vi.name}: it has no setpoint to measure a response against")
+            return
+        self.note_table(f"Response of {vi.name}", label, figures, settings=self._settings())
+
+    def _message(self, text: str) -> None:
         for pane in self.panes:
-            pane.show_message(f"Noted in your notebook: {vi.name}, {len(readings)} values")
+            pane.show_message(text)
 
     def close(self) -> None:
         """Stop following: the panes go, the notebook is closed (everything in it is already committed)."""
@@ -330,3 +349,43 @@ class ProcedureSession(QObject):
         if ProcedureSession.active is self:
             ProcedureSession.active = None
 
+
+
+FIGURES = (("Rise time (s)", "rise_time"), ("Overshoot (%)", "overshoot_percent"), ("Settling time (s)", "settling_time"),
+           ("Steady-state error", "steady_state_error"), ("IAE", "iae"), ("Load dip", "disturbance_dip"),
+           ("Recovery time (s)", "recovery_time"))
+
+
+def copy_vi(vi):
+    import copy
+
+    out = copy.deepcopy(vi)
+    out.path = vi.path
+    return out
+
+
+def response_figures(vi) -> dict[str, float]:
+    """The step-response figures of a run of `vi` (its speed against its Setpoint), as table rows."""
+    import math
+
+    from labpanel.engines.analysis.vi_metrics import result_metrics
+    from labpanel.engines.sim import simulate
+
+    metrics = result_metrics(simulate(vi))
+    out: dict[str, float] = {}
+    for trace, m in metrics.items():
+        prefix = "" if len(metrics) == 1 else f"{trace}: "
+        for title, name in FIGURES:
+            value = getattr(m, name, None)
+            if isinstance(value, float) and math.isfinite(value):
+                out[prefix + title] = value
+    return out
+
+
+def _panel_png(controller) -> bytes:
+    from PySide6.QtCore import QBuffer, QIODevice
+
+    buffer = QBuffer()
+    buffer.open(QIODevice.OpenModeFlag.WriteOnly)
+    controller.panel_window.centralWidget().grab().save(buffer, "PNG")
+    return bytes(buffer.data())

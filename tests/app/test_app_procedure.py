@@ -128,3 +128,20 @@ def test_exam_mode_hides_the_hints_and_still_records(qtbot, launcher) -> None:
     with Notebook.open(launcher.notebook_path) as notebook:
         (record,) = notebook.records()
         assert record.mode == "exam" and [e.step for e in notebook.entries(record.id, "step")] == ["Connections 1"]
+
+
+def test_note_down_keeps_the_charts_and_the_response_figures(qtbot, launcher) -> None:
+    double_click(qtbot, launcher, "PID speed control (Step 9)")
+    qtbot.waitUntil(lambda: controller_of("dc_motor_pid").panel_window.findChild(ProcedurePane) is not None,
+                    timeout=5000)
+    pid = controller_of("dc_motor_pid")
+    pane = pane_of(pid.panel_window)
+    QTest.mouseClick(pane.note_button, Qt.MouseButton.LeftButton)
+    qtbot.waitUntil(lambda: "Response of" in pane.status.text(), timeout=60000)
+    with Notebook.open(launcher.notebook_path) as notebook:
+        (record,) = notebook.records()
+        (figure,) = notebook.entries(record.id, "figure")
+        assert figure.image.startswith(b"\x89PNG")
+        cells = notebook.table_cells(record.id, "Response of DC motor speed control: PID")
+        rise = next(e for (row, _), e in cells.items() if row.endswith("Rise time (s)"))
+        assert 0.0 < rise.value < 0.05  # the PID example rises in a few milliseconds
