@@ -48,7 +48,7 @@ def facts_session(window, notebook_path: str | Path | None = None) -> ProcedureS
     session = ProcedureSession(
         choices[0], notebook_path=notebook_path, alternatives=choices if len(choices) > 1 else (),
         snapshot=lambda: FactsWork(window.bench.snapshot(), window.bench.params, noted_columns(window)),
-        follow_vi_windows=False, parent=window)
+        follow_vi_windows=False, can_note=False, parent=window)
     session.attach(window)
 
     def noted(column: str, table) -> None:

@@ -123,7 +123,7 @@ class ProcedureSession(QObject):
     def __init__(self, procedure: Procedure | str, *, notebook_path: str | Path | None = None,
                  snapshot: Callable[[], Any] | None = None, mode: str = "practice",
                  alternatives: tuple[Procedure, ...] = (), follow_vi_windows: bool = True,
-                 parent: QObject | None = None) -> None:
+                 can_note: bool = True, parent: QObject | None = None) -> None:
         super().__init__(parent)
         if ProcedureSession.active is not None:
             ProcedureSession.active.close()
@@ -131,6 +131,7 @@ class ProcedureSession(QObject):
         self.procedure = find_procedure(procedure) if isinstance(procedure, str) else procedure
         self.alternatives = alternatives  # other procedures of the same bench the student may choose
         self.follow_vi_windows = follow_vi_windows  # a pane in every VI window (the VI experiments), or only where attached
+        self.can_note = can_note  # the pane's Note down (a bench has its own Note down buttons)
         self.notebook_path = Path(notebook_path) if notebook_path else default_notebook_path()
         self.run_log = RunLog(self)
         self.exports: list[str] = []
@@ -153,7 +154,7 @@ class ProcedureSession(QObject):
         for existing in window.findChildren(ProcedurePane):
             if existing in self.panes:
                 return existing
-        pane = ProcedurePane(self.procedure, alternatives=self.alternatives)
+        pane = ProcedurePane(self.procedure, alternatives=self.alternatives, can_note=self.can_note)
         pane.mode_box.setCurrentText(self.tracker.mode.capitalize())
         pane.procedureChosen.connect(self.choose)
         pane.confirmRequested.connect(self.confirm)
