@@ -150,12 +150,17 @@ class Launcher(QMainWindow):
         open_action = QAction("Open...", self)
         open_action.setShortcut(QKeySequence.StandardKey.Open)
         open_action.triggered.connect(lambda _=False: self.open_dialog())
+        record_action = QAction("Lab Record...", self)
+        record_action.setObjectName("Lab Record")
+        record_action.setToolTip("Your notebook: the records of your experiments, their tables, Check my table, export")
+        record_action.triggered.connect(lambda _=False: self.open_record())
         quit_action = QAction("Quit", self)
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)
         quit_action.triggered.connect(lambda _=False: self.close())
         file_menu = self.menuBar().addMenu("&File")
         file_menu.addAction(new_action)
         file_menu.addAction(open_action)
+        file_menu.addAction(record_action)
         file_menu.addAction(quit_action)
         self._fill_tree()
         self.tree.resizeColumnToContents(0)  # every experiment's title in full
@@ -230,6 +235,14 @@ class Launcher(QMainWindow):
         self._open_item(item)
         if group is not None:
             self.start_procedure(group)
+
+    def open_record(self):
+        """File > Lab Record: the notebook's records and tables (Check my table, export)."""
+        from labpanel.app.record_window import RecordWindow
+
+        self.record_window = RecordWindow(self.notebook_path)
+        self.record_window.show()
+        return self.record_window
 
     def start_procedure(self, group: str):
         """Follow the group's procedure (its pane in every window of the experiment); None: it has none yet."""
