@@ -34,6 +34,7 @@ class RecordWindow(QMainWindow):
         self.notebook: Notebook | None = None
         self.report: Report | None = None
         self.records = QListWidget(objectName="records")
+        self.records.setWordWrap(True)  # a record's whole title, on two lines if need be
         self.records.currentItemChanged.connect(lambda item, _old: self.show_record(item.data(ROLE_RECORD))
                                                 if item is not None else None)
         self.heading = QLabel("", objectName="record heading")
