@@ -21,6 +21,9 @@ def launcher(qtbot, tmp_path):
     qtbot.waitExposed(window)
     yield window
     session = getattr(window, "procedure_session", None)
+    for tool in ("explorer", "fuzzy_designer", "record_window"):  # tool windows left on screen catch later tests' mouse
+        if getattr(window, tool, None) is not None:
+            getattr(window, tool).close()
     for controller in list(VIController._open):
         controller.modified = False
         controller.close()
