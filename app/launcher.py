@@ -246,8 +246,11 @@ class Launcher(QMainWindow):
 
     def start_procedure(self, group: str):
         """Follow the group's procedure (its pane in every window of the experiment); None: it has none yet."""
+        from labpanel.app import procedure_session
         from labpanel.app.procedure_session import PROCEDURE_OF_GROUP, ProcedureSession
+        from labpanel.app.vi_window import VIController
 
+        procedure_session.open_vi_controllers = lambda: VIController._open
         procedure_id = PROCEDURE_OF_GROUP.get(group)
         if procedure_id is None:
             return None

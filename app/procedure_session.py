@@ -50,13 +50,15 @@ class RunLog(QObject):
         self.runs.append(RunRecord(controller.vi.name, params, getattr(outcome, "status", "done") == "done"))
 
 
+# The app's open VI windows (VIController._open); the launcher sets it, so this module needs no window module.
+open_vi_controllers: Callable[[], list] = lambda: []
+
+
 def _open_controllers() -> list:
     """The VI windows open now (a controller whose windows Qt has already deleted is gone)."""
     from shiboken6 import isValid
 
-    from labpanel.app.vi_window import VIController
-
-    return [c for c in VIController._open if not getattr(c, "_closing", False)
+    return [c for c in open_vi_controllers() if not getattr(c, "_closing", False)
             and isValid(c.panel_window) and isValid(c.diagram_window)]
 
 
