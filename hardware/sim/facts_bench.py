@@ -191,10 +191,13 @@ class FactsBench:
             self._keys.release_all()
 
     def tap(self, part: str, key: str, times: int = 1) -> None:
-        """`times` separate presses of a key, as a student taps it."""
-        for _ in range(int(times)):
-            self.press(part, key)
-            self.release(part, key)
+        """`times` separate presses of a key, as a student taps it. Each tap is pressed and released
+        under one hold of the lock: a bench stepping on another thread cannot fall between the two and
+        turn a tap into a held, repeating key."""
+        with self._lock:
+            for _ in range(int(times)):
+                self.press(part, key)
+                self.release(part, key)
 
     def kit_reset(self) -> None:
         """The kit's RESET key: references to their reset values (the DSP kit back to its mode menu)."""
