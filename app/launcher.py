@@ -62,8 +62,10 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
                    tool="explorer"),
     ]),
     ("FACTS and hybrid microgrid", [
-        Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC)."),
-        Experiment("Reactive power compensation with STATCOM", "Solar-panel based STATCOM at the line's midpoint."),
+        Experiment("Power quality with FACTS", "Shunt and series compensation of a transmission line (UPFC).",
+                   tool="facts1"),
+        Experiment("Reactive power compensation with STATCOM", "Solar-panel based STATCOM at the line's midpoint.",
+                   tool="facts2"),
         Experiment("Hybrid microgrid setup", "Solar and wind sources, battery bank, inverter and DC bus; "
                    "procedure: Battery charging.", tool="microgrid"),
     ]),
@@ -108,6 +110,7 @@ class Launcher(QMainWindow):
         self.setObjectName("Launcher")
         self.setAcceptDrops(True)
         self.open_vis: list = []  # the VIControllers of open VIs
+        self.notebook_path = None  # the lab notebook's file; None: $LABPANEL_NOTEBOOK or the user data folder
         self.tree = QTreeWidget()
         self.tree.setObjectName("experiments")
         self.tree.setHeaderLabels(["Experiment", "Aim"])
@@ -150,12 +153,17 @@ class Launcher(QMainWindow):
         open_action = QAction("Open...", self)
         open_action.setShortcut(QKeySequence.StandardKey.Open)
         open_action.triggered.connect(lambda _=False: self.open_dialog())
+        record_action = QAction("Lab Record...", self)
+        record_action.setObjectName("Lab Record")
+        record_action.setToolTip("Your notebook: the records of your experiments, their tables, Check my table, export")
+        record_action.triggered.connect(lambda _=False: self.open_record())
         quit_action = QAction("Quit", self)
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)
         quit_action.triggered.connect(lambda _=False: self.close())
         file_menu = self.menuBar().addMenu("&File")
         file_menu.addAction(new_action)
         file_menu.addAction(open_action)
+        file_menu.addAction(record_action)
         file_menu.addAction(quit_action)
         self._fill_tree()
         self.tree.resizeColumnToContents(0)  # every experiment's title in full
@@ -226,6 +234,38 @@ class Launcher(QMainWindow):
 
     # -- opening -----------------------------------------------------------------------------
     def _activated(self, item: QTreeWidgetItem, _column: int) -> None:
+        group = item.parent().text(0) if item.parent() is not None else None
+        self._open_item(item)
+        if group is not None:
+            self.start_procedure(group)
+
+    def open_record(self):
+        """File > Lab Record: the notebook's records and tables (Check my table, export)."""
+        from labpanel.app.record_window import RecordWindow
+
+        self.record_window = RecordWindow(self.notebook_path)
+        self.record_window.show()
+        return self.record_window
+
+    def start_procedure(self, group: str):
+        """Follow the group's procedure (its pane in every window of the experiment); None: it has none yet."""
+        from labpanel.app import procedure_session
+        from labpanel.app.procedure_session import PROCEDURE_OF_GROUP, ProcedureSession
+        from labpanel.app.vi_window import VIController
+
+        procedure_session.open_vi_controllers = lambda: VIController._open
+        procedure_id = PROCEDURE_OF_GROUP.get(group)
+        if procedure_id is None:
+            return None
+        session = getattr(self, "procedure_session", None)
+        if session is None or session.procedure.id != procedure_id:
+            if session is not None:
+                session.close()
+            self.procedure_session = ProcedureSession(procedure_id, notebook_path=self.notebook_path, parent=self)
+        self.procedure_session.refresh()
+        return self.procedure_session
+
+    def _open_item(self, item: QTreeWidgetItem) -> None:
         tool = item.data(0, ROLE_TOOL)
         if tool == "daq_assistant":
             self.open_daq_assistant()
@@ -233,6 +273,8 @@ class Launcher(QMainWindow):
             self.open_explorer()
         elif tool == "fuzzy_designer":
             self.open_fuzzy_designer()
+        elif tool in ("facts1", "facts2"):
+            self.open_facts_bench(int(tool[-1]))
         elif tool == "microgrid":
             self.open_microgrid()
         elif path := item.data(0, ROLE_PATH):
@@ -275,6 +317,21 @@ class Launcher(QMainWindow):
             window = self.microgrid_window = MicrogridWindow()
         window.show()
         window.raise_()
+        return window
+
+    def open_facts_bench(self, rig: int):
+        """The FACTS bench of rig 1 (STATCOM, SSSC, UPFC) or rig 2 (midpoint STATCOM), running in real
+        time; a bench already open comes to the front (one bench per rig, as in the lab)."""
+        from labpanel.app.facts_window import FactsBenchWindow
+
+        if not hasattr(self, "facts_benches"):
+            self.facts_benches: dict[int, FactsBenchWindow] = {}  # rig -> its window, kept alive here
+        window = self.facts_benches.get(rig)
+        if window is None or not window.isVisible():
+            window = self.facts_benches[rig] = FactsBenchWindow(rig)
+        window.show()
+        window.raise_()
+        self.facts_bench = window
         return window
 
     def export_targets(self) -> list[tuple]:

@@ -1,9 +1,9 @@
-"""`labpanel screenshot (FILE.lpvi | --example NAME) [--run] [--view panel|diagram] --out FILE.png`,
-and `labpanel screenshot --bench microgrid [--scene NAME] [--tab NAME] --out FILE.png`.
+"""`labpanel screenshot (FILE.lpvi | --example NAME | --bench facts1|facts2|microgrid) [--run]
+[--view panel|diagram] [--scene NAME] [--tab NAME] --out FILE.png`.
 
-Renders a VI's front panel or block diagram, or a bench window in a state a student reaches by
-the procedure (``--scene``), offscreen to a PNG: the README's pictures and a quick look at a
-window on a machine without a screen.
+Renders a VI's front panel or block diagram offscreen to a PNG, after a run if asked, a FACTS
+bench window after its procedure, or the microgrid bench in a state a student reaches by the
+procedure (``--scene``): the README's pictures and a quick look on a machine without a screen.
 """
 from __future__ import annotations
 
@@ -17,15 +17,20 @@ DEFAULT_SIZE = (1000, 760)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("screenshot", help="render a VI's front panel or block diagram to a PNG",
-                       description="Render a VI window offscreen to a PNG, optionally after running it.")
+    p = sub.add_parser("screenshot", help="render a VI's front panel or block diagram, or a bench, to a PNG",
+                       description="Render a VI window offscreen to a PNG, optionally after running it, a FACTS "
+                                   "bench window after its procedure, or the microgrid bench in a scene.")
     p.add_argument("vi", nargs="?", metavar="FILE.lpvi", help="the VI to draw")
     p.add_argument("--example", metavar="NAME", help="draw a built-in example instead of a file")
-    p.add_argument("--bench", choices=("microgrid",), help="draw a bench window instead of a VI")
-    p.add_argument("--scene", metavar="NAME", help="with --bench: the state to show, reached as a student "
-                                                   "does (microgrid: start, wired, charging, charging-hours, "
+    p.add_argument("--bench", choices=(*BENCH_STATES, "microgrid"),
+                   metavar="{" + ",".join((*BENCH_STATES, "microgrid")) + "}",
+                   help="draw a bench window instead (facts1: rig 1 in UPFC operation, facts2: rig 2 with the "
+                        "STATCOM compensating, after the procedure's steps; microgrid: the battery-charging "
+                        "bench in --scene)")
+    p.add_argument("--scene", metavar="NAME", help="with --bench microgrid: the state to show, reached as a "
+                                                   "student does (start, wired, charging, charging-hours, "
                                                    "reversed-panel, wind, table)")
-    p.add_argument("--tab", metavar="NAME", help="with --bench: the tab in front (such as 'PV curves')")
+    p.add_argument("--tab", metavar="NAME", help="with --bench microgrid: the tab in front (such as 'PV curves')")
     p.add_argument("--run", action="store_true", help="run the VI first, so the charts show its response")
     p.add_argument("--view", choices=("panel", "diagram"), default="panel", help="which window (default: panel)")
     p.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH",
@@ -44,12 +49,21 @@ def parse_size(text: str) -> tuple[int, int]:
 def screenshot_command(args: argparse.Namespace) -> int:
     from labpanel.app.commands.open import load_vi
 
-    if args.bench:
-        return _bench_screenshot(args)
+    if args.bench == "microgrid":
+        return _microgrid_screenshot(args)
     if args.scene or args.tab:
         raise UserError("--scene and --tab go with --bench microgrid")
-    if bool(args.vi) == bool(args.example):
-        raise UserError("give either a FILE.lpvi or --example NAME (see `labpanel examples`)")
+    if sum(map(bool, (args.vi, args.example, args.bench))) != 1:
+        raise UserError("give one of FILE.lpvi, --example NAME (see `labpanel examples`) or "
+                        "--bench facts1|facts2|microgrid")
+    if args.bench:
+        out = _checked_out(args.out)
+        size = parse_size(args.size) if args.size != f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}" else BENCH_SIZE
+        image = render_bench(args.bench, size)
+        if not _save_png(image, out):
+            raise UserError(f"could not write {out}; check that the folder is writable")
+        print(f"wrote the {args.bench} bench ({image.width()}x{image.height()}) to {out}")
+        return 0
     if args.example:
         from labpanel.engines.examples import example_path
 
@@ -78,7 +92,7 @@ def _checked_out(text: str) -> Path:
     return out
 
 
-def _bench_screenshot(args: argparse.Namespace) -> int:
+def _microgrid_screenshot(args: argparse.Namespace) -> int:
     from labpanel.app.microgrid.scenes import SCENES
 
     if args.vi or args.example or args.run:
@@ -138,6 +152,36 @@ def render_microgrid(scene: str = "start", tab: str | None = None, size: tuple[i
         window.stop_clock()
         window.close()
         window.deleteLater()  # freed now, not at interpreter exit, where pyqtgraph's scenes may crash
+        QCoreApplication.sendPostedEvents(None, 0)
+
+
+BENCH_SIZE = (1400, 980)
+BENCH_STATES = {"facts1": "upfc", "facts2": "statcom"}
+
+
+def render_bench(name: str, size: tuple[int, int] = BENCH_SIZE):
+    """A FACTS bench window after its procedure (rig 1: UPFC steps 1-8 at 100 % R-L; rig 2: steps
+    9-17 at 100 %), as a QImage of `size`."""
+    os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+    from PySide6.QtCore import QCoreApplication
+
+    from labpanel.app.facts_window import FactsBenchWindow
+    from labpanel.app.launcher import application
+    from labpanel.hardware.sim.facts_procedures import run_procedure
+
+    application()
+    rig = 1 if name == "facts1" else 2
+    window = FactsBenchWindow(rig, realtime=False)
+    try:
+        run_procedure(window.bench, BENCH_STATES[name], load_pct=100.0)
+        window.advance(3.0)
+        window.resize(*size)
+        window.show()
+        QCoreApplication.processEvents()
+        return window.grab().toImage()
+    finally:
+        window.close()
+        window.deleteLater()  # freed now, not at interpreter exit (pyqtgraph's scene crashes there)
         QCoreApplication.sendPostedEvents(None, 0)
 
 

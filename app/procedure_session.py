@@ -1,0 +1,394 @@
+"""A procedure followed in the app: the tracker, the notebook record, and a Procedure pane in each window.
+
+The launcher starts one session when the student opens an experiment. From then on every window of
+the experiment (the VI windows, including new VIs the procedure opens, the Configuration Explorer,
+the Fuzzy Logic Designer) carries a Procedure pane, and a timer snapshots the work (`snapshot_workbench`)
+a few times a second and hands it to the tracker: the checks are cheap and cached, so the pane
+follows the bench. Each tick, answer and mistake goes into the notebook at once.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+from PySide6.QtCore import QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QApplication, QDockWidget, QMainWindow, QWidget
+
+from labpanel.engines.procedures import Event, Procedure, Progress, Tracker, procedure as find_procedure
+from labpanel.engines.procedures.workbench import (DAQState, FieldPointState, FuzzyDesignerState, OpenVI, RunRecord,
+                                                   Workbench)
+from labpanel.engines.record import Notebook, NotebookError, default_notebook_path
+from labpanel.widgets.daq.poller import run_in_thread
+from labpanel.widgets.procedure.pane import ProcedurePane
+
+REFRESH_MS = 250
+# The launcher's experiment groups and the procedure each one follows.
+PROCEDURE_OF_GROUP = {
+    "DC motor simulation in LabVIEW": "labview_dc_motor",
+    "DC motor speed control in Simulink": "simulink_speed_control",
+    "NI myDAQ": "mydaq",
+    "Compact FieldPoint": "fieldpoint",
+}
+
+
+class RunLog(QObject):
+    """The runs made in this session: which VI, with which block parameters, finished or not."""
+
+    def __init__(self, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.runs: list[RunRecord] = []
+        self._watched: set[int] = set()
+
+    def watch(self, controller) -> None:
+        if id(controller) in self._watched:
+            return
+        self._watched.add(id(controller))
+        controller.runFinished.connect(lambda outcome, c=controller: self._finished(c, outcome))
+
+    def _finished(self, controller, outcome) -> None:
+        params = {b.id: dict(b.params) for b in controller.vi.diagram.blocks}
+        self.runs.append(RunRecord(controller.vi.name, params, getattr(outcome, "status", "done") == "done"))
+
+
+# The app's open VI windows (VIController._open); the launcher sets it, so this module needs no window module.
+open_vi_controllers: Callable[[], list] = lambda: []
+
+
+def _open_controllers() -> list:
+    """The VI windows open now (a controller whose windows Qt has already deleted is gone)."""
+    from shiboken6 import isValid
+
+    return [c for c in open_vi_controllers() if not getattr(c, "_closing", False)
+            and isValid(c.panel_window) and isValid(c.diagram_window)]
+
+
+def _top_level(kind: type) -> list:
+    return [w for w in QApplication.topLevelWidgets() if isinstance(w, kind)]
+
+
+def snapshot_workbench(run_log: RunLog, designer_exports: list[str]) -> Workbench:
+    """What the procedure checks see of the app now."""
+    vis = []
+    for controller in _open_controllers():
+        run_log.watch(controller)
+        views = frozenset(name for name, window in (("panel", controller.panel_window),
+                                                    ("diagram", controller.diagram_window)) if window.isVisible())
+        front = "diagram" if controller.diagram_window.isActiveWindow() else "panel"
+        vis.append(OpenVI(controller.vi, views, front, bool(controller.modified)))
+    return Workbench(vis=tuple(vis), runs=tuple(run_log.runs), fuzzy=_fuzzy_state(designer_exports),
+                     daq=_daq_state(), fieldpoint=_fieldpoint_state())
+
+
+def _fuzzy_state(exports: list[str]) -> FuzzyDesignerState:
+    from labpanel.widgets.fuzzy import FuzzyDesigner
+
+    designers = [d for d in _top_level(FuzzyDesigner) if d.isVisible()]
+    if not designers:
+        return FuzzyDesignerState(False, None, tuple(exports))
+    return FuzzyDesignerState(True, designers[-1].fis, tuple(exports))
+
+
+def _daq_state() -> DAQState:
+    from labpanel.hardware.sim.mydaq import simulated_device
+    from labpanel.widgets.daq import DAQAssistant
+
+    device = simulated_device("myDAQ1")
+    supply = device.bench.power_supply
+    wiring = {"AI0+": "RPS+", "AI0-": "RPS-"} if device.bench.source_of(0) is supply else {}
+    return DAQState("myDAQ1", True, supply.output_on, supply.voltage, wiring,
+                    any(d.isVisible() for d in _top_level(DAQAssistant)))
+
+
+def _fieldpoint_state() -> FieldPointState:
+    from labpanel.widgets.explorer import ConfigurationExplorer
+
+    explorers = [e for e in _top_level(ConfigurationExplorer) if e.isVisible()]
+    if not explorers:
+        return FieldPointState()
+    explorer = explorers[-1]
+    systems = []
+    for system in explorer.systems:
+        modules = getattr(system, "modules", None) or {}
+        systems.append({"address": system.host, "port": system.port, "modules": [str(m) for m in modules.values()]
+                        if isinstance(modules, dict) else list(modules), "reachable": bool(modules)})
+    panel = explorer.test_panel
+    tested = frozenset({panel.point}) if panel is not None and panel.last is not None else frozenset()
+    return FieldPointState(True, any(s["reachable"] for s in systems), tuple(systems),
+                           panel.point if panel is not None else None, tested)
+
+
+class ProcedureSession(QObject):
+    """One experiment's procedure in the app; one at a time (starting another closes this one)."""
+    progressChanged = Signal(object)  # Progress
+    active: "ProcedureSession | None" = None
+
+    def __init__(self, procedure: Procedure | str, *, notebook_path: str | Path | None = None,
+                 snapshot: Callable[[], Any] | None = None, mode: str = "practice",
+                 alternatives: tuple[Procedure, ...] = (), follow_vi_windows: bool = True,
+                 can_note: bool = True, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        if ProcedureSession.active is not None:
+            ProcedureSession.active.close()
+        ProcedureSession.active = self
+        self.procedure = find_procedure(procedure) if isinstance(procedure, str) else procedure
+        self.alternatives = alternatives  # other procedures of the same bench the student may choose
+        self.follow_vi_windows = follow_vi_windows  # a pane in every VI window (the VI experiments), or only where attached
+        self.can_note = can_note  # the pane's Note down (a bench has its own Note down buttons)
+        self.notebook_path = Path(notebook_path) if notebook_path else default_notebook_path()
+        self.run_log = RunLog(self)
+        self.exports: list[str] = []
+        self._snapshot = snapshot or (lambda: snapshot_workbench(self.run_log, self.exports))
+        self.tracker = Tracker(self.procedure, mode=mode)
+        self.tracker.listeners.append(self._write_event)
+        self.panes: list[ProcedurePane] = []
+        self._notebook: Notebook | None = None
+        self._jobs: list = []  # worker threads working out response figures
+        self.record_id: int | None = None
+        self.notebook_problem = ""
+        self._timer = QTimer(self)
+        self._timer.setInterval(REFRESH_MS)
+        self._timer.timeout.connect(self.refresh)
+        self._timer.start()
+
+    # -- panes ---------------------------------------------------------------------------------
+    def attach(self, window: QWidget) -> ProcedurePane:
+        """Give `window` a Procedure pane (a dock on the right of a main window)."""
+        for existing in window.findChildren(ProcedurePane):
+            if existing in self.panes:
+                return existing
+        pane = ProcedurePane(self.procedure, alternatives=self.alternatives, can_note=self.can_note)
+        pane.mode_box.setCurrentText(self.tracker.mode.capitalize())
+        pane.procedureChosen.connect(self.choose)
+        pane.confirmRequested.connect(self.confirm)
+        pane.modeChanged.connect(self.set_mode)
+        pane.studentChanged.connect(self.set_student)
+        pane.noteRequested.connect(self.note_down)
+        student = self._student()
+        if student:
+            pane.set_student(*student)
+        if isinstance(window, QMainWindow):
+            dock = QDockWidget("Procedure", window)
+            dock.setObjectName("Procedure dock")
+            dock.setWidget(pane)
+            dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                             | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+                             | QDockWidget.DockWidgetFeature.DockWidgetClosable)
+            window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
+        elif window.layout() is not None:
+            window.layout().addWidget(pane)
+        self.panes.append(pane)
+        pane.destroyed.connect(lambda _=None, p=pane: self.panes.remove(p) if p in self.panes else None)
+        pane.show_progress(self.tracker.progress)
+        return pane
+
+    def attach_everywhere(self) -> None:
+        """A pane in every VI window and tool window that is open now."""
+        from labpanel.widgets.explorer import ConfigurationExplorer
+        from labpanel.widgets.fuzzy import FuzzyDesigner
+
+        for controller in _open_controllers():
+            for window in (controller.panel_window, controller.diagram_window):
+                self.attach(window)
+        for window in _top_level(FuzzyDesigner) + _top_level(ConfigurationExplorer):
+            if window.isVisible():
+                self.attach(window)
+
+    # -- following the student -----------------------------------------------------------------
+    def refresh(self) -> Progress:
+        if self.follow_vi_windows:
+            self.attach_everywhere()
+        progress = self.tracker.update(self._snapshot())
+        self._show(progress)
+        return progress
+
+    def _show(self, progress: Progress) -> None:
+        for pane in list(self.panes):
+            pane.mode = self.tracker.mode
+            pane.show_progress(progress)
+            pane.lock_mode(bool(progress.done))
+            if self.notebook_problem:  # else the last message (what was noted) stays
+                pane.show_message(self.notebook_problem)
+        self.progressChanged.emit(progress)
+
+    def confirm(self, label: str, answer: str = "") -> None:
+        verdict = self.tracker.confirm(label, answer or None)
+        progress = self.refresh()
+        if not verdict.done and verdict.problem and self.tracker.mode == "practice":
+            for pane in self.panes:
+                pane.problem.setText(f"Not yet: {verdict.problem}")
+                pane.problem.setVisible(True)
+        return progress
+
+    def choose(self, procedure_id: str) -> None:
+        """Follow another procedure of the same bench, from its first step, in a new record."""
+        chosen = next((p for p in self.alternatives if p.id == procedure_id), None)
+        if chosen is None or chosen.id == self.procedure.id:
+            return
+        self.procedure = chosen
+        self.tracker = Tracker(chosen, mode=self.tracker.mode)
+        self.tracker.listeners.append(self._write_event)
+        self.record_id = None
+        for pane in self.panes:
+            pane.set_procedure(chosen)
+        self.refresh()
+
+    def set_mode(self, mode: str) -> None:
+        if self.tracker.events:
+            return  # chosen before the first step, as an exam starts
+        self.tracker = Tracker(self.procedure, mode=mode)
+        self.tracker.listeners.append(self._write_event)
+        self.refresh()
+
+    # -- the notebook --------------------------------------------------------------------------
+    def notebook(self) -> Notebook | None:
+        if self._notebook is None and not self.notebook_problem:
+            try:
+                self._notebook = Notebook.open(self.notebook_path)
+            except NotebookError as exc:
+                self.notebook_problem = f"Your steps are not being kept: {exc}"
+        return self._notebook
+
+    def _student(self) -> tuple[str, str] | None:
+        notebook = self.notebook()
+        return notebook.student() if notebook else None
+
+    def set_student(self, name: str, roll: str) -> None:
+        notebook = self.notebook()
+        if notebook is None or not name.strip() or not roll.strip():
+            return
+        try:
+            notebook.set_student(name, roll)
+            if self.record_id is not None:
+                notebook.sign_record(self.record_id)
+        except NotebookError as exc:
+            self.notebook_problem = str(exc)
+
+    def _record(self) -> int | None:
+        notebook = self.notebook()
+        if notebook is not None and self.record_id is None:
+            self.record_id = notebook.start_record(self.procedure.id, self.procedure.title, mode=self.tracker.mode).id
+        return self.record_id
+
+    def _settings(self) -> dict[str, Any]:
+        controllers = _open_controllers()
+        if not controllers:
+            return {}
+        vi = controllers[-1].vi
+        sim = vi.simulation
+        return {"vi": vi.name, "solver": sim.solver, "step_size": sim.step_size, "final_time": sim.final_time}
+
+    def _write_event(self, event: Event) -> None:
+        record = self._record()
+        if record is None:
+            return
+        kind = {"done": "step", "answer": "answer"}.get(event.kind, "event")
+        try:
+            self._notebook.add(record, kind, step=event.step, text=event.text, settings=self._settings())
+        except NotebookError as exc:
+            self.notebook_problem = f"Your steps are not being kept: {exc}"
+
+    def note_table(self, table_name: str, column: str, values: dict[str, float], settings: dict[str, Any]) -> None:
+        """One column of an observation table, noted on the bench: each value a cell of the notebook, at once."""
+        record = self._record()
+        if record is None:
+            return
+        try:
+            for row, value in values.items():
+                self._notebook.add(record, "cell", step=self.tracker.progress.current, table_name=table_name,
+                                   row_key=row, column_key=column, value=value, settings=settings)
+        except NotebookError as exc:
+            self.notebook_problem = f"Your readings are not being kept: {exc}"
+        for pane in self.panes:
+            pane.show_message(f"Noted in your notebook: {table_name}, {column}")
+
+    def note_down(self) -> None:
+        """Keep the front VI as it is now: its values and loop settings, its charts as a picture, and (worked
+        out on a worker thread) the response figures of a run of it as an observation table."""
+        record = self._record()
+        controllers = _open_controllers()
+        if record is None or not controllers:
+            return
+        controller = controllers[-1]
+        vi = controller.vi
+        values = {b.name: float(b.params["value"]) for b in vi.diagram.blocks
+                  if b.type in ("Control", "Constant") and isinstance(b.params.get("value"), (int, float))}
+        try:
+            self._notebook.add(record, "note", step=self.tracker.progress.current, text=vi.name,
+                               settings=self._settings(), readings=values)
+            self._notebook.add(record, "figure", text=f"{vi.name}: the front panel's charts", image=_panel_png(controller))
+        except NotebookError as exc:
+            self.notebook_problem = str(exc)
+            return
+        self._message(f"Noted in your notebook: {vi.name}; working out its response figures...")
+        label = ", ".join(f"{k} = {v:g}" for k, v in values.items() if k in ("Kp", "Ki", "Kd", "Setpoint")) or vi.name
+        self._jobs.append(run_in_thread(lambda copy=copy_vi(vi): response_figures(copy),
+                                        lambda figures, vi=vi, label=label: self._note_figures(vi, label, figures),
+                                        lambda message: self._message(f"No response figures: {message}"), parent=self))
+
+    def _note_figures(self, vi, label: str, figures: dict[str, float]) -> None:
+        if not figures:
+            self._message(f"Noted {vi.name}: it has no setpoint to measure a response against")
+            return
+        self.note_table(f"Response of {vi.name}", label, figures, settings=self._settings())
+
+    def _message(self, text: str) -> None:
+        for pane in self.panes:
+            pane.show_message(text)
+
+    def close(self) -> None:
+        """Stop following: the panes go, the notebook is closed (everything in it is already committed)."""
+        from shiboken6 import isValid
+
+        if isValid(self._timer):  # its launcher (the parent) may be gone already
+            self._timer.stop()
+        for pane in self.panes:
+            if isValid(pane):
+                holder = pane.parent()
+                (holder if isinstance(holder, QDockWidget) else pane).deleteLater()
+        self.panes.clear()
+        if self._notebook is not None:
+            self._notebook.close()
+            self._notebook = None
+        if ProcedureSession.active is self:
+            ProcedureSession.active = None
+
+
+
+FIGURES = (("Rise time (s)", "rise_time"), ("Overshoot (%)", "overshoot_percent"), ("Settling time (s)", "settling_time"),
+           ("Steady-state error", "steady_state_error"), ("IAE", "iae"), ("Load dip", "disturbance_dip"),
+           ("Recovery time (s)", "recovery_time"))
+
+
+def copy_vi(vi):
+    import copy
+
+    out = copy.deepcopy(vi)
+    out.path = vi.path
+    return out
+
+
+def response_figures(vi) -> dict[str, float]:
+    """The step-response figures of a run of `vi` (its speed against its Setpoint), as table rows."""
+    import math
+
+    from labpanel.engines.analysis.vi_metrics import result_metrics
+    from labpanel.engines.sim import simulate
+
+    metrics = result_metrics(simulate(vi))
+    out: dict[str, float] = {}
+    for trace, m in metrics.items():
+        prefix = "" if len(metrics) == 1 else f"{trace}: "
+        for title, name in FIGURES:
+            value = getattr(m, name, None)
+            if isinstance(value, float) and math.isfinite(value):
+                out[prefix + title] = value
+    return out
+
+
+def _panel_png(controller) -> bytes:
+    from PySide6.QtCore import QBuffer, QIODevice
+
+    buffer = QBuffer()
+    buffer.open(QIODevice.OpenModeFlag.WriteOnly)
+    controller.panel_window.centralWidget().grab().save(buffer, "PNG")
+    return bytes(buffer.data())
