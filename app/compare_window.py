@@ -1,7 +1,8 @@
 """The Compare window: the speed-control VIs run side by side (Operate > Compare..., or the launcher).
 
 Each checked VI (by default the manual's PID, fuzzy and fuzzy-PID speed controls; from a VI
-window, that VI as it is now, tuned gains included) runs on a worker thread; the trace that
+window, that VI as it is when "Run and compare" is pressed, tuned gains included: the window
+follows the VI's document) runs on a worker thread; the trace that
 follows each one's Setpoint is overlaid on one chart, and their step-response metrics stand
 side by side in a table (`engines.analysis.metrics_table`).
 """
@@ -20,8 +21,10 @@ from PySide6.QtWidgets import (QFileDialog, QHBoxLayout, QHeaderView, QLabel, QL
                                QVBoxLayout, QWidget)
 
 from labpanel.engines.diagram import VI, VIFormatError, load
+from labpanel.engines.diagram.document import SIMULATION, STRUCTURE, VALUES, document_of
 from labpanel.engines.examples import FOLDER
 from labpanel.widgets.charts import WaveformChart
+from labpanel.widgets.document_signals import DocumentSignals
 from labpanel.widgets.tables import fill_table
 
 SPEED_CONTROL = ("dc_motor_pid", "dc_motor_fuzzy", "dc_motor_fuzzy_pid")
@@ -84,6 +87,12 @@ def margin_range(values: np.ndarray, margin: float = Y_MARGIN) -> tuple[float, f
     return (math.floor((low - margin * span) / step) * step, math.ceil((high + margin * span) / step) * step)
 
 
+def _copy_vi(vi: VI) -> VI:
+    copied = copy.deepcopy(vi)
+    copied.path = vi.path  # subsystems and .fis files are found beside it
+    return copied
+
+
 class CompareThread(QThread):
     """Runs each (name, VI) to its final time; emits the runs, or why they cannot be compared."""
 
@@ -132,8 +141,9 @@ class CompareWindow(QMainWindow):
         self.vis = QListWidget()
         self.vis.setObjectName("compared VIs")
         self.vis.setToolTip("Check the VIs to run side by side; Add VI... adds any VI with a Setpoint trace.")
+        self.current = current  # the open VI itself: each comparison runs a copy of it as it is then
         if current is not None:
-            self.add_vi(f"{current.name} (this VI)", copy.deepcopy(current), current.path)
+            self.add_vi(f"{current.name} (this VI)", current, current.path)
         for name in SPEED_CONTROL:
             path = FOLDER / f"{name}.lpvi"
             if path.exists() and (current is None or current.path is None or current.path.resolve() != path):
@@ -186,6 +196,18 @@ class CompareWindow(QMainWindow):
         self._style_chart()
         self.show_plan()
         self.vis.itemChanged.connect(lambda _item: self.show_plan() if not self.runs else None)
+        document = document_of(current) if current is not None else None
+        if document is not None:
+            self.signals = DocumentSignals(document, self)
+            self.signals.changed.connect(self._current_changed)
+
+    def _current_changed(self, change) -> None:
+        """The open VI changed (its loop settings, its chart): the plan shown before a run follows it."""
+        if change.cause in ("control", "live") or not change.touches(STRUCTURE, VALUES, SIMULATION):
+            return
+        self._plans.pop(str(self.current.path) if self.current.path else f"{self.current.name} (this VI)", None)
+        if not self.runs:
+            self.show_plan()
 
     # -- the list -------------------------------------------------------------------------------
     def add_vi(self, name: str, vi: VI | None, path: Path | None) -> QListWidgetItem:
@@ -213,6 +235,8 @@ class CompareWindow(QMainWindow):
             vi, path = item.data(ROLE_VI)
             if vi is None:
                 vi = load(path)
+            elif vi is self.current:  # the open VI: run it as it is now, on a copy the worker owns
+                vi = _copy_vi(vi)
             named.append((item.text(), vi))
         return named
 

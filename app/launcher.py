@@ -5,7 +5,6 @@ the window open any VI. A VI that cannot be read says why, and the launcher stay
 """
 from __future__ import annotations
 
-import itertools
 import os
 import sys
 from dataclasses import dataclass
@@ -17,6 +16,8 @@ from PySide6.QtWidgets import (QApplication, QFileDialog, QHBoxLayout, QLabel, Q
                                QMainWindow, QMessageBox, QPushButton, QTreeWidget, QTreeWidgetItem, QVBoxLayout,
                                QWidget)
 
+from labpanel.app.blank import blank_vi
+from labpanel.app.recent import recent_files, remember_recent, unique_recent
 from labpanel.engines.examples import examples
 
 
@@ -70,22 +71,6 @@ GROUPS: list[tuple[str, list[Experiment]]] = [
 COMING = "coming in a later release"
 ROLE_PATH = Qt.ItemDataRole.UserRole
 ROLE_TOOL = Qt.ItemDataRole.UserRole + 1
-
-
-def unique_recent(paths: list[str]) -> list[str]:
-    """``paths`` (newest first) with each file once, by its resolved path, keeping the newest place."""
-    seen: set[str] = set()
-    unique = []
-    for text in paths:
-        try:
-            key = str(Path(text).expanduser().resolve())
-        except (OSError, RuntimeError):
-            key = text
-        if os.path.normcase(key) in seen:
-            continue
-        seen.add(os.path.normcase(key))
-        unique.append(key)
-    return unique
 
 
 def _folder_text(folder: Path) -> str:
@@ -209,8 +194,6 @@ class Launcher(QMainWindow):
 
     def refresh_recent(self) -> None:
         """Newest first, each file once (by its resolved path), as its name over its folder."""
-        from labpanel.app.vi_window import recent_files
-
         self.recent.clear()
         for path in unique_recent(recent_files()):
             shown = Path(path)
@@ -310,7 +293,7 @@ class Launcher(QMainWindow):
 
     def open_path(self, path: str | os.PathLike[str]):
         """Open a VI's windows; a file that cannot be read is explained and nothing else changes."""
-        from labpanel.app.vi_window import VIController, remember_recent
+        from labpanel.app.vi_window import VIController
         from labpanel.engines.diagram import VIFormatError
 
         path = Path(path).resolve()
@@ -361,17 +344,6 @@ class Launcher(QMainWindow):
                 event.ignore()
                 return
         event.accept()
-
-
-_untitled = itertools.count(1)
-
-
-def blank_vi():
-    """An empty VI named as LabVIEW names new ones: no Simulation Loop yet (the student places it,
-    manual Step 3); its settings are the Configure Simulation Parameters dialog's defaults."""
-    from labpanel.engines.diagram import VI, Diagram
-
-    return VI(f"Untitled {next(_untitled)}", "", Diagram(loop_bounds=None))
 
 
 def _blank_acquisition_vi(name: str):

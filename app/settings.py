@@ -1,13 +1,20 @@
-"""Window layout remembered between sessions (QSettings): each VI's panel and diagram window
-geometry and the panel window's docks (PID Tuning, Context Help), by the VI's file or name.
-Recent files live beside it (`app.vi_window.recent_files`)."""
+"""Window layout remembered between sessions: each VI's panel and diagram window geometry and the
+panel window's docks (PID Tuning, Context Help), by the VI's file or name. Recent files are kept
+in the same settings (`app.recent`).
+
+The settings are one INI file in the platform's user configuration folder (`engines.places`:
+~/.config/labpanel on Linux, AppData on Windows; $LABPANEL_CONFIG_DIR moves it)."""
 from __future__ import annotations
 
 from PySide6.QtCore import QSettings
 
+from labpanel.engines.places import config_dir
+
+SETTINGS_FILE = "settings.ini"
+
 
 def settings() -> QSettings:
-    return QSettings("LabPanel", "LabPanel")
+    return QSettings(str(config_dir() / SETTINGS_FILE), QSettings.Format.IniFormat)
 
 
 def _key(controller) -> str:

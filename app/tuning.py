@@ -11,8 +11,11 @@ the previous one, and a table gives the step-response metrics of both.
     worker.request({"pid.Kp": 0.2})         # latest request wins; moves in between are skipped
 
 The simulation stays compiled: a request only changes parameter values (`Simulation.set`), so a
-re-run of the PID VI costs about a millisecond. While the VI runs normally the slides change
-the running simulation live instead.
+re-run of the PID VI costs about a millisecond. The tuning follows the VI's document: a parameter
+changed anywhere (the PID's output limits in its dialog, an undo) goes into the compiled model,
+a change of structure has the worker compile the VI as it is now, and either re-simulates while a
+tuning response is shown. A slide's move is itself a change of the document, so while the VI runs
+normally the running simulation takes it live.
 """
 from __future__ import annotations
 
@@ -100,6 +103,7 @@ class TuneWorker(QThread):
         self._stop = False
         self.simulation = None
         self._applied: dict[str, float] = {}
+        self._new_model: VI | None = None  # the VI changed structure: compile this copy at the next run
 
     # -- from the GUI thread ----------------------------------------------------------------------
     def request(self, values: dict[str, float]) -> int:
@@ -111,6 +115,13 @@ class TuneWorker(QThread):
             self._pending = merged
             self._cond.notify()
             return self._seq
+
+    def rebuild(self, vi: VI) -> None:
+        """The VI's structure changed: the next run compiles (a copy of) it as it is now."""
+        model = copy.deepcopy(vi)
+        model.path = vi.path
+        with self._cond:
+            self._new_model = model
 
     def stop(self) -> None:
         with self._cond:
@@ -126,6 +137,9 @@ class TuneWorker(QThread):
                 if self._stop:
                     return
                 values, self._pending, seq = self._pending, None, self._seq
+                if self._new_model is not None:
+                    self.vi, self._new_model = self._new_model, None
+                    self.simulation = None
             self.ready.emit(self._simulate(seq, values))
 
     def _simulate(self, seq: int, values: dict[str, float]) -> TuneRun:
@@ -247,8 +261,8 @@ class Tuning:
     def __init__(self, controller):
         self.controller = controller
         window = controller.panel_window
-        self.panel = window.panel
         self.widget = TuningPanel(controller.vi)
+        self.document = controller.document
         self.dock = QDockWidget("PID Tuning", window)
         self.dock.setObjectName("PID Tuning dock")
         self.dock.setWidget(self.widget)
@@ -271,9 +285,16 @@ class Tuning:
         self._record_timer.setSingleShot(True)
         self._record_timer.setInterval(RECORD_AFTER_MS)
         self._record_timer.timeout.connect(self.record_tuning)
-        controller.diagram_window.editor.changed.connect(self.follow_model)  # undo, redo, a typed gain
-        self.panel.controlChanged.connect(self.control_changed)
+        # Values changed elsewhere since the worker copied the VI (a limit typed in the PID's dialog),
+        # by Simulation.set name; every request carries them.
+        self.model_values: dict[str, Any] = {}
+        controller.signals.changed.connect(self.document_changed)
         controller.runStarted.connect(self.clear_ghosts)
+
+    @property
+    def panel(self):
+        """The front panel as it is now (the window rebuilds it when terminals change)."""
+        return self.controller.panel_window.panel
 
     # -- requests ---------------------------------------------------------------------------------------
     def _worker(self) -> TuneWorker:
@@ -288,16 +309,40 @@ class Tuning:
         block_id, gain = key.rsplit(".", 1)
         block = self.controller.vi.diagram.block(block_id)
         if block is not None and block.params.get(gain) != value:
-            block.params[gain] = value  # Run and Save use the tuned gain
-            self.controller.set_modified()
+            # Run and Save use the tuned gain; a running simulation takes it from the document live.
             # One undo step per pause in the drag, recorded once the slide rests (a record redraws
             # the diagram and re-validates: too slow for every step of a drag).
-            self._unrecorded = (f"Tune {block.name} {gain}", key)
+            text = f"Tune {block.name} {gain}"
+            self.document.set_value(block_id, gain, value, text, record=False, source=self)
+            self._unrecorded = (text, key)
             self._record_timer.start()
         if self.controller.running:
-            self.controller.thread.set_value(key, value)  # the running simulation takes it live
             return
         self.request({key: value})
+
+    def document_changed(self, change) -> None:
+        """A change of the VI from anywhere: the slides show its gains, the worker runs the model as it is
+        now, and a tuning response on the charts is simulated again."""
+        from labpanel.engines.diagram.document import CONTROLS, SIMULATION, STRUCTURE, VALUES
+
+        if change.source is self or change.cause in ("restore", "live"):
+            return
+        if change.touches(CONTROLS):
+            for block_id, value in change.settable().items():
+                self.control_changed(block_id, value)
+            return
+        self.follow_model()
+        if change.touches(STRUCTURE, SIMULATION):
+            self.model_values.clear()  # the worker's new copy holds them
+            if self.worker is not None:
+                self.worker.rebuild(self.controller.vi)
+        elif change.touches(VALUES):
+            self.model_values.update({name: value for name, value in change.settable().items()
+                                      if isinstance(value, (int, float)) and name not in self.widget.sliders})
+        else:
+            return
+        if self.active and not self.controller.running:
+            self.request()
 
     def follow_model(self) -> None:
         """The slides show the gains the VI holds (after an undo, or a gain typed in the block's dialog)."""
@@ -318,7 +363,8 @@ class Tuning:
         if self._unrecorded is not None:
             text, key = self._unrecorded
             self._unrecorded = None
-            self.controller.record(text)  # the timer already made one drag one step: no merging across pauses
+            # The timer already made one drag one step: no merging across pauses.
+            self.document.record(text, source=self)
 
     def control_changed(self, block_id: str, value: float) -> None:
         if self.active and not self.controller.running:
@@ -327,6 +373,7 @@ class Tuning:
     def request(self, values: dict[str, float] | None = None) -> int:
         """Re-simulate with the slides' gains, the panel's controls and these values."""
         merged = dict(self.panel.values())
+        merged.update(self.model_values)
         merged.update(self.widget.values())
         merged.update(values or {})
         seq = self._worker().request(merged)

@@ -1,9 +1,10 @@
 """A VI open in the app: its Front Panel window and its Block Diagram window, and running it.
 
-`VIController` owns one VI: the two windows, the actions they share (with LabVIEW's shortcuts:
+`VIController` owns one VI document (`engines.diagram.document.VIDocument`: the VI, its undo
+history and dirty state): the two windows, the actions they share (with LabVIEW's shortcuts:
 Ctrl+R run, Ctrl+. abort, Ctrl+E panel/diagram, Ctrl+T tile, Ctrl+L error list, Ctrl+S save),
-the error list, and the worker thread of a run. The model stays plain data (`engines.diagram.VI`);
-the windows only show it.
+the error list, and the worker thread of a run. Every view follows the document's change events;
+so does a running simulation, which takes new parameter values live.
 """
 from __future__ import annotations
 
@@ -13,19 +14,23 @@ import os
 import time
 from pathlib import Path
 
-from PySide6.QtCore import QObject, QSettings, Qt, Signal
+from PySide6.QtCore import QObject, Qt, Signal
 from PySide6.QtGui import QAction, QCloseEvent, QGuiApplication, QKeySequence
 from PySide6.QtWidgets import (QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox, QScrollArea, QToolBar, QWidget)
 
 from labpanel.app.front_panel import STORED_CHART_KEYS, FrontPanel
+from labpanel.app.blank import blank_vi
 from labpanel.app.icons import icon
+from labpanel.app.recent import remember_recent
 from labpanel.app.run_worker import RunOutcome, RunThread
 from labpanel.app.tuning import attach_tuning
 from labpanel.engines.blocks import get_block_type
 from labpanel.engines.diagram import VI, DiagramError, edit, load, save, validate
+from labpanel.engines.diagram.document import CONTROLS, VALUES, Change, VIDocument, document_of
 from labpanel.engines.examples import FOLDER as EXAMPLES_FOLDER
 from labpanel.widgets.diagram.editor import DiagramEditor
 from labpanel.widgets.dialogs import ErrorListDialog, SimulationParamsDialog
+from labpanel.widgets.document_signals import DocumentSignals
 
 ABORT_WAIT_MS = 3000  # closing during a run: how long to wait for the worker to stop
 
@@ -51,9 +56,9 @@ class VIController(QObject):
         """`remember_layout`: put the windows where they were last closed, and remember them on
         close (off for the screenshot command, whose pictures must not depend on a student's layout)."""
         super().__init__(parent)
-        self.vi = vi
+        self.document = document_of(vi) or VIDocument(vi)
+        self.signals = DocumentSignals(self.document, self)
         self.remember_layout = remember_layout
-        self.modified = False
         self.thread: RunThread | None = None
         self.continuous = False
         self.last_outcome: RunOutcome | None = None
@@ -65,6 +70,8 @@ class VIController(QObject):
         self.diagram_window = BlockDiagramWindow(self)
         self.panel_window.add_edit_menu(self.diagram_window.editor)
         self.tuning = attach_tuning(self)  # the PID Tuning dock, for a VI with Kp, Ki, Kd
+        self.signals.changed.connect(self.document_changed)
+        self.signals.modifiedChanged.connect(self._modified_changed)
         if remember_layout:
             from labpanel.app.settings import restore_layout
 
@@ -77,9 +84,9 @@ class VIController(QObject):
         """File > New VI: a blank VI with its Block Diagram in front."""
         from PySide6.QtWidgets import QApplication
 
-        from labpanel.app.launcher import Launcher, blank_vi
-
-        launcher = next((w for w in QApplication.topLevelWidgets() if isinstance(w, Launcher) and w.isVisible()), None)
+        # A shown launcher adopts it (found by its name: the launcher imports this module, not the other way).
+        launcher = next((w for w in QApplication.topLevelWidgets()
+                         if w.objectName() == "Launcher" and hasattr(w, "new_vi") and w.isVisible()), None)
         if launcher is not None:
             return launcher.new_vi()  # one of the launcher's open VIs (the fuzzy designer exports to those)
 
@@ -173,6 +180,10 @@ class VIController(QObject):
 
     # -- document state -----------------------------------------------------------------------
     @property
+    def vi(self) -> VI:
+        return self.document.vi
+
+    @property
     def title(self) -> str:
         return self.vi.path.name if self.vi.path else f"{self.vi.name}.lpvi"
 
@@ -195,11 +206,26 @@ class VIController(QObject):
     def broken(self) -> bool:
         return bool(self.errors)
 
+    @property
+    def modified(self) -> bool:
+        """Whether the VI differs from its file (the `*` in both titles)."""
+        return self.document.modified
+
+    @modified.setter
+    def modified(self, modified: bool) -> None:
+        self.set_modified(modified)
+
     def set_modified(self, modified: bool = True) -> None:
-        if modified != self.modified:
-            self.modified = modified
-            self.modifiedChanged.emit(modified)
+        """False: the VI was saved (or its changes are to be discarded); True: it differs from its file."""
+        if modified:
+            self.document.mark_unsaved()
+        else:
+            self.document.mark_saved()
         self._update_titles()
+
+    def _modified_changed(self, modified: bool) -> None:
+        self._update_titles()
+        self.modifiedChanged.emit(modified)
 
     def _update_titles(self) -> None:
         star = " *" if self.modified else ""
@@ -225,13 +251,36 @@ class VIController(QObject):
 
     def record(self, text: str, merge: str | None = None) -> bool:
         """A change made to the VI outside the Block Diagram, as one undoable edit (dirty marker included)."""
-        return self.diagram_window.editor.record(text, merge)
+        return self.document.record(text, merge)
 
-    def diagram_edited(self) -> None:
-        """An edit, undo or redo on the Block Diagram: dirty marker, Error List, front panel terminals."""
-        self.set_modified(not self.diagram_window.editor.undo_stack.isClean())
-        self.recheck()
-        self.panel_window.sync_terminals()
+    def document_changed(self, change: Change) -> None:
+        """Any change of the VI, from any view, undo or redo: Error List, front panel terminals, titles,
+        and a running simulation, which takes new values live."""
+        if change.cause not in ("control", "live"):  # a slide still moving: checked when it is recorded
+            self.recheck()
+            self.panel_window.sync_terminals()
+        self._update_titles()
+        if self.running:
+            self._follow_while_running(change)
+
+    def _follow_while_running(self, change: Change) -> None:
+        """A running simulation takes the values a change made (`Simulation.set`, from its next chunk);
+        one that changes the model's structure waits for the next run, and the status bar says so."""
+        thread = self.thread
+        if change.source is thread.simulation or change.cause == "restore":
+            return  # it has this change already (a FIS handed over in place)
+        if change.structure:
+            self.panel_window.statusBar().showMessage(
+                f"{change.text or 'The change'}: the running model keeps its structure; the change takes effect "
+                "at the next run (Abort, then Run).", 8000)
+            return
+        if change.touches(CONTROLS):
+            for name, value in change.settable().items():
+                thread.set_value(name, value)
+        elif change.touches(VALUES):
+            for name, value in change.settable().items():
+                if isinstance(value, (int, float)):  # numbers and switches; a chart's axis range is the panel's
+                    thread.set_value(name, value)
 
     def open_subsystem(self, path: str) -> "VIController | None":
         """Double-click on a subsystem: open its VI (its own windows; subsystems nest the same way).
@@ -252,8 +301,8 @@ class VIController(QObject):
         return sub
 
     def control_changed(self, block_id: str, value: float) -> None:
-        if self.thread is not None and self.thread.isRunning():
-            self.thread.set_value(block_id, value)
+        """A control moved on the front panel: the document tells the running simulation and the tuning."""
+        self.document.set_control(block_id, value, source=self.panel_window.panel)
 
     # -- running ---------------------------------------------------------------------------------
     @property
@@ -469,16 +518,10 @@ class VIController(QObject):
             running = self.thread.simulation if self.thread is not None else None
             return [(self.vi.name, self.vi, running)]
 
-        designer = FuzzyDesigner(source, export_targets=targets)
-        designer.exported.connect(lambda _result: self._model_changed_elsewhere())
+        designer = FuzzyDesigner(source, export_targets=targets)  # an export is an edit of this VI's document
         designer.show()
         self.fuzzy_designer = designer
         return designer
-
-    def _model_changed_elsewhere(self) -> None:
-        self.record("Export FIS from the Fuzzy Logic Designer")
-        self.recheck()
-        self.panel_window.sync_terminals()
 
     def active_window(self) -> QMainWindow:
         return self.diagram_window if self.diagram_window.isActiveWindow() else self.panel_window
@@ -539,7 +582,7 @@ class VIController(QObject):
             return False
         if new_folder != old_folder:
             edit.relocate_files(self.vi, new_folder)
-            self.diagram_window.editor.relocate_history(old_folder, new_folder)
+            self.document.relocate(old_folder, new_folder)
         self.vi.path = written.path
         self.set_modified(False)
         remember_recent(path)
@@ -654,17 +697,13 @@ class BlockDiagramWindow(QMainWindow):
         super().__init__()
         self.controller = controller
         self.setObjectName("Block Diagram")
-        self.editor = DiagramEditor(controller.vi)
+        self.editor = DiagramEditor(controller.document)
         self.scene, self.view = self.editor.scene, self.editor.view
         self.scene.configureRequested.connect(controller.configure_simulation)
-        self.editor.changed.connect(controller.diagram_edited)
-        # The undo stack moves after a pushed command's first redo, so the dirty marker follows the stack.
-        self.editor.undo_stack.indexChanged.connect(self._undo_moved)
         self.editor.openSubsystemRequested.connect(controller.open_subsystem)
         # The window's status bar says what the editor says (its own label is for a bare editor).
         self.editor.status.hide()
         self.editor.message.connect(lambda text: self.statusBar().showMessage(text))
-        controller.modifiedChanged.connect(lambda modified: None if modified else self.editor.undo_stack.setClean())
         self.setCentralWidget(self.editor)
         # A new subsystem goes beside this VI: a built-in example must be saved as a copy first.
         self.editor.needs_own_file = lambda: controller.vi.path is None or controller._is_builtin()
@@ -716,13 +755,6 @@ class BlockDiagramWindow(QMainWindow):
 
         self.editor.apply("Drop FieldPoint point", change)
 
-    def _undo_moved(self, _index: int) -> None:
-        import shiboken6
-
-        # The stack also signals while Qt tears the window down; only a live one marks the VI.
-        if shiboken6.isValid(self) and shiboken6.isValid(self.editor.undo_stack):
-            self.controller.diagram_edited()
-
     def showEvent(self, event) -> None:  # noqa: N802 (Qt override)
         super().showEvent(event)
         # Start at the diagram's top-left corner (the loop's parameter node), as LabVIEW does.
@@ -755,25 +787,3 @@ class BlockDiagramWindow(QMainWindow):
             self.controller.panel_window.close()
             return
         event.accept()
-
-
-# -- recent files --------------------------------------------------------------------------------------
-RECENT_KEY = "recent_files"
-RECENT_LIMIT = 8
-
-
-def settings() -> QSettings:
-    return QSettings("LabPanel", "LabPanel")
-
-
-def recent_files() -> list[str]:
-    value = settings().value(RECENT_KEY, [])
-    if isinstance(value, str):
-        value = [value]
-    return [str(v) for v in (value or [])]
-
-
-def remember_recent(path: str | os.PathLike[str]) -> None:
-    text = str(Path(path).resolve())
-    files = [text] + [f for f in recent_files() if f != text]
-    settings().setValue(RECENT_KEY, files[:RECENT_LIMIT])

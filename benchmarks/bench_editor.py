@@ -79,7 +79,7 @@ def main() -> None:
     edit_t0 = time.perf_counter()
     editor.select([vi.diagram.blocks[3].id])
     editor.delete_selection()
-    editor.undo_stack.undo()
+    editor.document.undo()
     edit_s = (time.perf_counter() - edit_t0) / 2
     print(f"one edit (snapshot + rebuild): {edit_s * 1000:.0f} ms")
 

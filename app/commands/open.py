@@ -29,7 +29,8 @@ def load_vi(text: str):
 def open_command(args: argparse.Namespace) -> int:
     vi = load_vi(args.vi)  # read it before any window opens: a bad file is one line, not a window
     from labpanel.app.launcher import application
-    from labpanel.app.vi_window import VIController, remember_recent
+    from labpanel.app.recent import remember_recent
+    from labpanel.app.vi_window import VIController
 
     app = application()
     controller = VIController(vi)

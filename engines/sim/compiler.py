@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from labpanel.engines.blocks import Emit
+from labpanel.engines.places import kernel_cache_dir
 from labpanel.engines.diagram.validate import Analysis, Node
 
 CODEGEN_VERSION = "6"
@@ -34,10 +35,8 @@ INTERPRET_ABOVE = 80
 
 
 def cache_dir() -> Path:
-    """Where compiled kernels are kept: $LABPANEL_CACHE_DIR, else the user's cache folder."""
-    root = os.environ.get("LABPANEL_CACHE_DIR")
-    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "labpanel"
-    return base / "kernels"
+    """Where compiled kernels are kept: $LABPANEL_CACHE_DIR/kernels, else the user's cache folder's."""
+    return kernel_cache_dir()
 
 
 @dataclass

@@ -6,18 +6,15 @@ from pathlib import Path
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 import pytest
-from PySide6.QtCore import QSettings
 
 from labpanel.engines.examples import FOLDER as EXAMPLES
 
 
 @pytest.fixture(autouse=True)
-def private_settings(tmp_path_factory):
+def private_settings(tmp_path_factory, monkeypatch):
     """Recent files and layout go to a temporary folder, never the developer's own settings."""
     folder = tmp_path_factory.mktemp("settings")
-    QSettings.setPath(QSettings.Format.NativeFormat, QSettings.Scope.UserScope, str(folder))
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(folder))
-    QSettings("LabPanel", "LabPanel").clear()
+    monkeypatch.setenv("LABPANEL_CONFIG_DIR", str(folder))
     yield folder
 
 

@@ -46,7 +46,8 @@ def test_a_bad_file_says_why_and_the_launcher_stays_usable_then_drop_opens_a_goo
 
 
 def test_recent_files_show_name_and_folder_once_each_newest_first(qtbot, tmp_path) -> None:
-    from labpanel.app.vi_window import RECENT_KEY, settings
+    from labpanel.app.recent import RECENT_KEY
+    from labpanel.app.settings import settings
 
     folders = [tmp_path / "week1", tmp_path / "week2"]
     for folder in folders:

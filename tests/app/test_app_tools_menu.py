@@ -45,7 +45,7 @@ def test_daq_assistant_from_the_diagram_adds_an_undoable_block(qtbot, open_vi, m
     assert len(types) == before + 2 and "DAQ Assistant" in types
     indicator = controller.vi.diagram.blocks[-1]
     assert controller.panel_window.findChild(object, indicator.name) is not None  # one object, two views
-    controller.diagram_window.editor.undo_stack.undo()
+    controller.diagram_window.editor.document.undo()
     assert len(controller.vi.diagram.blocks) == before
 
 

@@ -30,7 +30,7 @@ def test_simulation_settings_are_one_undo_step_and_keep_the_vi_dirty(qtbot, open
     ctrl_z(qtbot, controller)  # takes back the constant only
     assert controller.vi.simulation.final_time == 3.0
     assert controller.modified and controller.panel_window.windowTitle().endswith("*")
-    assert controller.diagram_window.editor.undo_stack.undoText() == "Configure Simulation Parameters"
+    assert controller.diagram_window.editor.undo_stack.undo_text() == "Configure Simulation Parameters"
     ctrl_z(qtbot, controller)
     assert controller.vi.simulation.final_time == original and not controller.modified
 
@@ -44,7 +44,7 @@ def test_a_chart_gesture_survives_undo_and_redo_of_other_edits_and_is_undoable(q
     controller.chart_changed(chart_id, {"history_length": 777})  # what the chart's gesture reports
     controller.chart_changed(chart_id, {"history_length": 778})  # a second step of the same gesture
     assert controller.panel_window.panel.charts[chart_id] is panel_chart  # the panel (and its data) kept
-    assert editor.undo_stack.undoText().startswith("Chart") and editor.undo_stack.count() == 2  # merged
+    assert editor.undo_stack.undo_text().startswith("Chart") and editor.undo_stack.count() == 2  # merged
     ctrl_z(qtbot, controller)
     assert controller.vi.diagram.block(chart_id).params.get("history_length") != 778
     assert controller.vi.diagram.block(block_id) is not None  # the constant stays

@@ -114,7 +114,7 @@ def test_centres_then_distribute_vertically(editor, student):
     assert len({round(drawn(editor, i)[1] + drawn(editor, i)[3] / 2, 6) for i in ids}) == 1
     assert editor.undo_stack.count() == 3 + 3
     for _ in range(3):
-        editor.undo_stack.undo()
+        editor.document.undo()
     assert [b.position for b in editor.vi.diagram.blocks] == [(105.0, 77.0), (365.0, 167.0), (205.0, 307.0)]
     assert [drawn(editor, i)[:2] for i in ids] == [(105.0, 77.0), (365.0, 167.0), (205.0, 307.0)]
 

@@ -37,8 +37,8 @@ def test_pasting_a_control_with_a_wrongly_typed_value_gives_a_broken_block(edito
     assert item.icon_text == "Control"  # its type's name, not a number that is not there
     errors = [e for e in validate(editor.vi) if e.block == pasted.id]
     assert errors and errors[0].kind == "bad parameter" and "'value'" in errors[0].message
-    editor.undo_stack.undo()
-    editor.undo_stack.redo()
+    editor.document.undo()
+    editor.document.redo()
     assert list(editor.scene.blocks) == [pasted.id]
 
 

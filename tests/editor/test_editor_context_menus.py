@@ -73,7 +73,7 @@ def test_a_block_menu_offers_properties_and_delete(editor, student):
     student.type_into(dialog.fields["gain"], "2.5")
     QTest.mouseClick(dialog.buttons.button(dialog.buttons.StandardButton.Ok), Qt.MouseButton.LeftButton)
     assert editor.vi.diagram.block(gain).params["gain"] == 2.5
-    assert editor.undo_stack.undoText() == "Configure"
+    assert editor.undo_stack.undo_text() == "Configure"
     student.choose(student.right_click(editor, student.block_centre(editor, gain)), "Delete")
     assert editor.vi.diagram.blocks == []
     QTest.keyClick(editor.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)

@@ -94,7 +94,7 @@ def test_undo_to_the_empty_diagram_and_redo_reproduce_every_state(editor, studen
         QTest.keyClick(editor.view, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
         assert dumps(editor.vi) == states[k - 1]
         assert set(editor.scene.blocks) == {b.id for b in editor.vi.diagram.blocks}
-    assert editor.vi.diagram.blocks == [] and editor.undo_stack.isClean()
+    assert editor.vi.diagram.blocks == [] and editor.undo_stack.is_clean()
     for k in range(1, len(states)):
         QTest.keyClick(editor.view, Qt.Key.Key_Z,
                        Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier)

@@ -122,16 +122,13 @@ def test_palette_drags_still_place_blocks(editor, student):
 
 
 def test_in_the_block_diagram_window_a_vi_file_drop_passes_the_fieldpoint_filter(qtbot, student, tmp_path,
-                                                                                  tmp_path_factory):
+                                                                                  tmp_path_factory, monkeypatch):
     """The VI window filters its diagram's drops for FieldPoint channels; a VI file still gets through."""
-    from PySide6.QtCore import QSettings
-
     from labpanel.app.vi_window import VIController
     from labpanel.engines.diagram import VI
 
     settings = tmp_path_factory.mktemp("settings")  # recent files go here, not to the developer's own
-    QSettings.setPath(QSettings.Format.NativeFormat, QSettings.Scope.UserScope, str(settings))
-    QSettings.setPath(QSettings.Format.IniFormat, QSettings.Scope.UserScope, str(settings))
+    monkeypatch.setenv("LABPANEL_CONFIG_DIR", str(settings))
     save(electrical_subsystem(), tmp_path / "electrical.lpvi")
     save(VI("parent"), tmp_path / "parent.lpvi")
     controller = VIController.open(tmp_path / "parent.lpvi")

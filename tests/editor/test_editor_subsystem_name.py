@@ -42,9 +42,9 @@ def test_the_dialog_proposes_a_free_name_beside_the_vi_and_the_chosen_name_is_us
     assert load(tmp_path / "arithmetic.lpvi").name == "arithmetic"
     assert ed.scene.blocks[sub.id].inputs  # its ports come from the file just written
     assert "arithmetic.lpvi" in ed.status.text()
-    ed.undo_stack.undo()
+    ed.document.undo()
     assert not any(b.type == "Subsystem" for b in ed.vi.diagram.blocks)
-    ed.undo_stack.redo()
+    ed.document.redo()
     assert ed.vi.diagram.block(sub.id).params["path"] == "arithmetic.lpvi"
 
 

@@ -54,7 +54,7 @@ def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_pa
     inner.subsystem_action.trigger()
     save(inner.vi, inner.vi.path)
     assert np.array_equal(simulate(ed.vi).signals["i"], before.signals["i"])
-    ed.undo_stack.undo()
+    ed.document.undo()
     assert [b.id for b in ed.vi.diagram.blocks] == [b.id for b in vi.diagram.blocks]
 
 
@@ -159,7 +159,7 @@ def assert_model_and_scene_in_step(editor):
 def test_random_edits_keep_model_and_scene_in_step(editor, tmp_path, ops):
     from labpanel.engines.diagram import Endpoint, edit
 
-    editor.undo_stack.clear()
+    editor.document.clear_history()
     editor.vi.diagram.blocks.clear()
     editor.vi.diagram.wires.clear()
     editor.vi.panel.items.clear()
@@ -199,9 +199,9 @@ def test_random_edits_keep_model_and_scene_in_step(editor, tmp_path, ops):
             bid = blocks[a % len(blocks)].id
             editor.apply("Move", lambda vi: edit.move_blocks(vi, {bid: (10.0 * a, 10.0 * b)}))
         elif op == "undo":
-            editor.undo_stack.undo()
+            editor.document.undo()
         elif op == "redo":
-            editor.undo_stack.redo()
+            editor.document.redo()
         elif op == "broken":
             editor.remove_broken_wires()
             assert broken_wires(editor.vi) == []

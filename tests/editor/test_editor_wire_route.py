@@ -131,7 +131,7 @@ def test_clean_up_wire_routes_it_automatically_again(editor, student, wired):
     assert "routed automatically" in editor.status.text()
     right_click_wire(student, editor, middle(auto[k], auto[k + 1]), "Clean Up Wire")  # again: nothing to do
     assert "already" in editor.status.text() and editor.undo_stack.count() == 5
-    editor.undo_stack.undo()
+    editor.document.undo()
     assert editor.vi.diagram.wires[0].points == routed and drawn(editor) == new
 
 

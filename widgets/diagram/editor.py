@@ -1,9 +1,10 @@
 """The block-diagram editor: the Functions palette beside an editable view of the one diagram model.
 
 Every edit goes through `DiagramEditor.apply(text, change)`: `change` is a pure model operation from
-`engines.diagram.edit`; the VI is snapshotted before and after, one `EditCommand` is pushed onto the
-undo stack, and the scene is rebuilt from the model. So the scene only mirrors the model, and undo
-and redo give back exactly each earlier state.
+`engines.diagram.edit`, done as one undoable step of the VI's document (`engines.diagram.document`),
+which holds the undo history; the scene is rebuilt from the model whenever the document announces
+a change, made here or in any other view. So the scene only mirrors the model, and undo and redo
+give back exactly each earlier state.
 
 Gestures, as in LabVIEW: click a palette entry then click the diagram to place it, or drag the entry
 onto the diagram and drop it where the block should go (a .lpvi file dropped from a file manager
@@ -27,18 +28,19 @@ from pathlib import Path
 from typing import Callable
 
 from PySide6.QtCore import QEvent, QMimeData, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QMouseEvent, QPainterPath, QPen, QUndoStack
+from PySide6.QtGui import QAction, QGuiApplication, QKeySequence, QMouseEvent, QPainterPath, QPen
 from PySide6.QtWidgets import (QFileDialog, QGraphicsPathItem, QGraphicsView, QLabel, QMenu, QSplitter, QToolTip,
                                QVBoxLayout, QWidget)
 
 from labpanel.engines.blocks import get_block_type
 from labpanel.engines.diagram import VI, Endpoint, VIFormatError, load, save
 from labpanel.engines.diagram import edit
-from labpanel.widgets.diagram.commands import EditCommand
+from labpanel.engines.diagram.document import VIDocument, document_of
 from labpanel.widgets.diagram.items import BLOCK_HEIGHT, BLOCK_WIDTH, BlockItem, DiagramScene, WireItem, WIRE_COLOUR
 from labpanel.widgets.diagram.palette import LOOP_ENTRY, SELECT_VI, Palette, palette_entry
 from labpanel.widgets.diagram.view import DiagramView
 from labpanel.widgets.dialogs.block_params import BlockParamsDialog
+from labpanel.widgets.document_signals import DocumentSignals
 
 LOOP_CURSORS = {"corner": Qt.CursorShape.SizeFDiagCursor, "right": Qt.CursorShape.SizeHorCursor,
                 "bottom": Qt.CursorShape.SizeVerCursor}
@@ -455,9 +457,6 @@ def block_tip(item: BlockItem, vi: VI) -> str:
     return "\n".join(lines)
 
 
-OUTSIDE_CHANGE = "Change on the Front Panel"  # an unnamed change made outside the diagram
-
-
 def sentence(reason: str) -> str:
     """An EditError's reason as a status-line sentence: a capital first letter unless it starts with
     a block id or terminal (const1.out stays as the student sees it on the diagram), and a full stop."""
@@ -468,19 +467,24 @@ def sentence(reason: str) -> str:
 
 
 class DiagramEditor(QWidget):
-    """Palette + editable diagram of one VI. `changed` fires after every edit, undo and redo;
+    """Palette + editable diagram of one VI document (a bare VI gets a document of its own). `changed`
+    fires after every change the document announces (an edit here or in another view, undo, redo);
     `openSubsystemRequested(path)` when a subsystem block is double-clicked."""
 
     changed = Signal()
     openSubsystemRequested = Signal(str)
     message = Signal(str)
 
-    def __init__(self, vi: VI, parent: QWidget | None = None):
+    def __init__(self, document: VIDocument | VI, parent: QWidget | None = None):
         super().__init__(parent)
         self.setObjectName("diagram editor")
-        self.vi = vi
-        self.undo_stack = QUndoStack(self)
-        self._base_state = edit.snapshot(vi)  # the VI as opened: what undoing everything returns to
+        if isinstance(document, VI):
+            document = document_of(document) or VIDocument(document)
+        self.document = document
+        self.signals = DocumentSignals(document, self)
+        # The scene is rebuilt for every change of the VI except a control's value or a slide still moving.
+        self.signals.changed.connect(lambda change: None if change.cause in ("control", "live") else self.refresh())
+        vi = document.vi
         self.scene = DiagramScene(vi, editable=True)
         self.view = EditorView(self.scene, self)
         self.view.setObjectName("diagram view")
@@ -529,9 +533,7 @@ class DiagramEditor(QWidget):
         self.undo_action = act("Undo", "Ctrl+Z", self.undo, "Undo")
         self.redo_action = act("Redo", None, self.redo, "Redo")
         self.redo_action.setShortcuts([QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")])
-        self.undo_stack.undoTextChanged.connect(self._name_undo_actions)
-        self.undo_stack.redoTextChanged.connect(self._name_undo_actions)
-        self.undo_stack.indexChanged.connect(self._name_undo_actions)
+        self.signals.historyChanged.connect(self._name_undo_actions)
         self._name_undo_actions()
         self.cut_action = act("Cut", "Ctrl+X", self.cut, "Cut")
         self.copy_action = act("Copy", "Ctrl+C", self.copy, "Copy")
@@ -567,57 +569,42 @@ class DiagramEditor(QWidget):
                 self.subsystem_action, self.quick_drop_action]
 
     # -- the one way to change the model ---------------------------------------------------------------
+    @property
+    def vi(self) -> VI:
+        return self.document.vi
+
+    @property
+    def undo_stack(self):
+        """The document's undo history (one for every view of the VI)."""
+        return self.document.history
+
     def apply(self, text: str, change: Callable[[VI], object], merge: str | None = None) -> bool:
-        """Do one edit as an undoable command; an edit that is refused changes nothing and says why.
-        Consecutive edits with one `merge` key are one undo step."""
-        before = edit.snapshot(self.vi)
-        self.record(OUTSIDE_CHANGE, current=before)  # a change made elsewhere first, as its own step
+        """Do one edit as an undoable step of the document; an edit that is refused changes nothing and
+        says why. Consecutive edits with one `merge` key are one undo step."""
         try:
-            change(self.vi)
+            return self.document.edit(text, change, merge, source=self)
         except edit.EditError as exc:
-            edit.restore(self.vi, before)
-            self.refresh()  # the scene's items must hold the restored model's objects
             self.say(sentence(str(exc)))
             return False
-        after = edit.snapshot(self.vi)
-        if after == before:
-            return False
-        self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh, merge))
-        return True
 
     def expected_state(self) -> dict:
-        """The VI as the undo stack believes it is: after the last command done, or as opened."""
-        index = self.undo_stack.index()
-        if index == 0:
-            return self.undo_stack.command(0).before if self.undo_stack.count() else self._base_state
-        return self.undo_stack.command(index - 1).after
+        return self.document.expected_state()
 
     def record(self, text: str, merge: str | None = None, current: dict | None = None) -> bool:
-        """Put a change already made to the VI outside the diagram (a tuned gain, a chart gesture,
-        the Simulation Loop settings, a FIS exported from the designer) on the undo stack, so the
-        dirty marker shows it and undo can take it back. Consecutive records with one `merge`
-        key are one undo step."""
-        before = self.expected_state()
-        after = current if current is not None else edit.snapshot(self.vi)  # `current`: taken just now
-        if after == before:
-            return False
-        self.undo_stack.push(EditCommand(text, self.vi, before, after, self.refresh, merge))
-        return True
+        """Put a change already made to the VI outside the diagram on the undo history (`VIDocument.record`)."""
+        return self.document.record(text, merge, current)
 
     def undo(self) -> None:
         if getattr(self, "_run_locked", False):
             self.say("Stop the run first (Abort): undo changes the VI the run was started from.")
             return
-        self.record(OUTSIDE_CHANGE)
-        self.undo_stack.undo()
+        self.document.undo()
 
     def redo(self) -> None:
         if getattr(self, "_run_locked", False):
             self.say("Stop the run first (Abort): redo changes the VI the run was started from.")
             return
-        if self.record(OUTSIDE_CHANGE):
-            return  # a new change ends the redo history, as any edit does
-        self.undo_stack.redo()
+        self.document.redo()
 
     def set_run_lock(self, locked: bool) -> None:
         """While the VI runs, undo and redo wait: the running model could not follow them."""
@@ -627,10 +614,10 @@ class DiagramEditor(QWidget):
     def _name_undo_actions(self, *_args) -> None:
         stack = self.undo_stack
         locked = getattr(self, "_run_locked", False)
-        self.undo_action.setText(f"Undo {stack.undoText()}".strip())
-        self.redo_action.setText(f"Redo {stack.redoText()}".strip())
-        self.undo_action.setEnabled(stack.canUndo() and not locked)
-        self.redo_action.setEnabled(stack.canRedo() and not locked)
+        self.undo_action.setText(f"Undo {stack.undo_text()}".strip())
+        self.redo_action.setText(f"Redo {stack.redo_text()}".strip())
+        self.undo_action.setEnabled(stack.can_undo() and not locked)
+        self.redo_action.setEnabled(stack.can_redo() and not locked)
 
     def refresh(self) -> None:
         self.scene.rebuild(self.broken_blocks)
@@ -1081,13 +1068,8 @@ class DiagramEditor(QWidget):
         return True
 
     def relocate_history(self, old_folder: Path, new_folder: Path) -> None:
-        """The VI was saved into another folder and its file paths re-pointed: so is every state the
-        undo stack can return to, or an undo would bring back paths from the old folder."""
-        edit.relocate_snapshot(self._base_state, old_folder, new_folder)
-        for k in range(self.undo_stack.count()):
-            command = self.undo_stack.command(k)
-            edit.relocate_snapshot(command.before, old_folder, new_folder)
-            edit.relocate_snapshot(command.after, old_folder, new_folder)
+        """The VI was saved into another folder and its file paths re-pointed: so is its history."""
+        self.document.relocate(old_folder, new_folder)
 
     # -- file dialogs (replaceable) --------------------------------------------------------------------------------
     def _choose_file(self) -> str | None:

@@ -17,6 +17,7 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QDockWidget, QFileDialog, QMainWindow, QMessageBox, QTabWidget
 
+from labpanel.engines.diagram.document import document_of
 from labpanel.engines.fuzzy import FIS, FISError
 from labpanel.widgets.fuzzy.document import FISDocument
 from labpanel.widgets.fuzzy.fis_editor import FISEditor
@@ -207,8 +208,16 @@ class FuzzyDesigner(QMainWindow):
     # -- hand-over -----------------------------------------------------------------------------
     def export_to_block(self, vi, block_id: str, simulation=None) -> HandOver | None:
         """Attach the current system to block ``block_id`` of ``vi`` (and its running simulation)."""
+        document = document_of(vi)  # an open VI: the export is one undoable edit its views all follow
         try:
-            result = hand_over(self.doc.fis, vi, block_id, simulation)
+            if document is None:
+                result = hand_over(self.doc.fis, vi, block_id, simulation)
+            else:
+                done: list[HandOver] = []
+                document.edit("Export FIS from the Fuzzy Logic Designer",
+                              lambda model: done.append(hand_over(self.doc.fis, model, block_id, simulation)),
+                              source=simulation)
+                result = done[0]
         except (HandOverError, FISError) as exc:
             self.show_error("Cannot export to the block", str(exc))
             return None
