@@ -154,6 +154,14 @@ class FrontPanel(QWidget):
                 problem = f"{exc}".rstrip(".") or type(exc).__name__
         return placeholder(block, problem)
 
+    def show_value(self, block_id: str, value: float) -> None:
+        """Show a control's value set elsewhere (its block's dialog, an undo); not a new change of it."""
+        widget = self.controls.get(block_id)
+        if widget is not None and widget.value() != value:
+            widget.blockSignals(True)
+            widget.setValue(float(value))
+            widget.blockSignals(False)
+
     def values(self) -> dict[str, float]:
         """Each control's value by block id, as the run starts with them."""
         return {block_id: float(widget.value()) for block_id, widget in self.controls.items()}

@@ -258,7 +258,6 @@ class VIController(QObject):
         and a running simulation, which takes new values live."""
         if change.cause not in ("control", "live"):  # a slide still moving: checked when it is recorded
             self.recheck()
-            self.panel_window.sync_terminals()
         self._update_titles()
         if self.running:
             self._follow_while_running(change)
@@ -329,7 +328,8 @@ class VIController(QObject):
         # The worker gets its own copy: edits during the run never race with the compiler.
         thread = RunThread(copy.deepcopy(self.vi), values=panel.values(), parent=self)
         thread.vi.path = self.vi.path
-        thread.chunkReady.connect(lambda chunk: panel.show_chunk(chunk.t, chunk.values, chunk.names))
+        # To the panel as it is when the chunk comes (a terminal changed on the diagram rebuilds it).
+        thread.chunkReady.connect(lambda chunk: self.panel_window.panel.show_chunk(chunk.t, chunk.values, chunk.names))
         thread.chunkReady.connect(self._show_progress)
         thread.finishedRun.connect(self._run_finished)
         thread.valueRefused.connect(lambda text: self.panel_window.statusBar().showMessage(text, 8000))
@@ -639,6 +639,8 @@ class FrontPanelWindow(QMainWindow):
         scroll.setObjectName("panel scroll")
         self.setCentralWidget(scroll)
         self._terminals = self._terminal_keys()
+        self.signals = DocumentSignals(controller.document, self)
+        self.signals.changed.connect(self.follow)
         controller.fill_window(self)
         from PySide6.QtWidgets import QProgressBar
 
@@ -664,6 +666,20 @@ class FrontPanelWindow(QMainWindow):
         menu.addAction(editor.undo_action)
         menu.addAction(editor.redo_action)
         self.menuBar().insertMenu(self.menuBar().actions()[1], menu)
+
+    def follow(self, change: Change) -> None:
+        """A change of the VI from any view: a control's new value is shown in place; any other change of
+        a control, indicator or chart rebuilds the panel."""
+        if change.cause in ("control", "live"):
+            return
+        controls = self.panel.controls
+        if change.aspects == {VALUES} and all(param == "value" and block_id in controls
+                                              for block_id, param in change.values):
+            for (block_id, _param), value in change.values.items():
+                self.panel.show_value(block_id, value)
+            self.accept_terminals()
+            return
+        self.sync_terminals()
 
     def accept_terminals(self) -> None:
         """The panel already shows the terminals' current settings (a chart gesture): no rebuild."""

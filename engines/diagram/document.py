@@ -98,13 +98,14 @@ def classify(before: dict[str, Any], after: dict[str, Any]) -> tuple[frozenset[s
         kind = get_block_type(b["type"])
         pa, pb = a.get("params") or {}, b.get("params") or {}
         for name in set(pa) | set(pb):
-            if pa.get(name, _MISSING) == pb.get(name, _MISSING):
-                continue
             spec = _param(kind, name)
+            default = _MISSING if spec is None else spec.default  # a parameter not written has its default
+            if pa.get(name, default) == pb.get(name, default):
+                continue
             if spec is None or spec.structural:
                 aspects.add(STRUCTURE)
             else:
-                values[(b["id"], name)] = pb[name] if name in pb else spec.default
+                values[(b["id"], name)] = pb.get(name, default)
                 aspects.add(VALUES)
     return frozenset(aspects), values
 
