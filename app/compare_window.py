@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (QFileDialog, QHBoxLayout, QHeaderView, QLabel, QL
                                QMainWindow, QProgressBar, QPushButton, QSplitter, QTableWidget, QTableWidgetItem,
                                QVBoxLayout, QWidget)
 
+from labpanel.engines.blocks import get_block_type
 from labpanel.engines.diagram import VI, VIFormatError, load
 from labpanel.engines.diagram.document import SIMULATION, STRUCTURE, VALUES, document_of
 from labpanel.engines.examples import FOLDER
@@ -53,7 +54,8 @@ def vi_plan(vi: VI) -> Plan:
     trace, y_range, unit = "", None, ""
     for block in vi.diagram.blocks:
         params = block.params or {}
-        traces = [str(name) for name in params.get("traces", [])] if block.type == "Chart" else []
+        kind = get_block_type(block.type)
+        traces = [str(name) for name in params.get("traces", [])] if kind and kind.panel_kind == "chart" else []
         if SETPOINT not in traces:
             continue
         trace = next((name for name in traces if name != SETPOINT), "")

@@ -34,7 +34,7 @@ def _finite_range(params: dict) -> tuple[float, float]:
 
 
 def make_control(block: Block) -> QWidget:
-    params = get_block_type("Control").safe_params(block.params)
+    params = get_block_type(block.type).safe_params(block.params)
     style = params["style"]
     increment = float(params["increment"]) or 1.0
     if style in ("slider", "knob"):
@@ -48,7 +48,7 @@ def make_control(block: Block) -> QWidget:
 
 
 def make_chart(block: Block) -> WaveformChart:
-    params = get_block_type("Chart").safe_params(block.params)
+    params = get_block_type(block.type).safe_params(block.params)
     config = {key: value for key, value in params.items() if key in CHART_DEFAULTS}
     return WaveformChart(label=block.name, **config)
 

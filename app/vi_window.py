@@ -489,7 +489,7 @@ class VIController(QObject):
         def added(placed) -> None:
             p = placed.block.params
             self.diagram_window.editor.apply("Add FieldPoint point", lambda vi: add_fieldpoint_block(
-                vi, p["host"], p["port"], p["point"], is_input=placed.block.type == "FieldPoint Input",
+                vi, p["host"], p["port"], p["point"], is_input=get_block_type(placed.block.type).device_input,
                 unit=p.get("unit", "")))
 
         explorer.pointAdded.connect(added)
@@ -507,7 +507,7 @@ class VIController(QObject):
         source = None
         for block in flatten(self.vi).blocks:  # flattened: a .fis path is resolved beside its VI
             kind = get_block_type(block.type)
-            if block.type in ("Fuzzy Logic Controller", "Fuzzy PID") and "/" not in block.id and kind:
+            if kind is not None and kind.takes_fis and "/" not in block.id:
                 try:
                     source = load_block_fis(kind.resolved(block.params))
                 except Exception as exc:  # a broken .fis: open the designer empty and say why

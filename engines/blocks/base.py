@@ -163,10 +163,22 @@ class BlockType:
     params: tuple[Param, ...] = ()
     #: Outputs depend on the inputs at the same instant (an algebraic path through the block).
     direct_feedthrough: bool = True
+    # -- what the block is: the app, the editor and the hardware loop ask these, never the type's name --
     #: Terminal blocks that are also front-panel objects: "control", "indicator", "chart" or "".
     panel_kind: str = ""
+    #: In a subsystem's VI: "input" (a Control, one input port of the subsystem block, by its label),
+    #: "output" (an Indicator, one output port), or "".
+    terminal: str = ""
+    #: A VI used as a block: its ports come from that VI, double-click opens it, flattening replaces it.
+    subsystem: bool = False
     #: Its value comes from a device each chunk (a DAQ or FieldPoint input), so it is not settable.
     device_input: bool = False
+    #: It runs a fuzzy inference system: the Fuzzy Logic Designer exports to it (`fis_problem`).
+    takes_fis: bool = False
+    #: Placed with a label of its own, unique in the VI ("Control 1"): the label names a panel object.
+    labelled: bool = False
+    #: Its id starts so ("const1", "mul2"); else its name in lower case.
+    id_stem: str = ""
     #: The helper functions its generated code calls: 'name' from engines.sim.kernel_lib, or
     #: 'package.module:name' from another module.
     kernel_helpers: tuple[str, ...] = ()
@@ -297,6 +309,20 @@ class BlockType:
     def icon_text(self, params: dict[str, Any]) -> str:
         """The short text drawn on the block's icon: its key parameter."""
         return self.name
+
+    def glyph(self, params: dict[str, Any]) -> str:
+        """What the block diagram draws on the icon: a control's value (as a numeric constant shows
+        its own), an indicator's data type, else `icon_text`."""
+        if self.panel_kind == "control":
+            return f"{float(params['value']):g} {params['unit']}".strip()
+        if self.panel_kind == "indicator":
+            return "DBL"
+        return str(self.icon_text(params))
+
+    def fis_problem(self, fis: Any, input_width: int | None = None) -> str | None:
+        """Why `fis` cannot run in this block (given the width of the signal wired to its input, when
+        known), or None. Blocks that take a FIS override it."""
+        return (f"a {self.name} block takes no FIS; choose a Fuzzy Logic Controller or Fuzzy PID block")
 
 
 class SingleInputBlock(BlockType):

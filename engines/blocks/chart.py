@@ -9,6 +9,7 @@ class Chart(BlockType):
     description = ("A waveform chart on the front panel. Each input is a trace named as in 'traces'; "
                    "history length and axis ranges are the chart's, as in LabVIEW.")
     panel_kind = "chart"
+    labelled = True
     params = (
         Param("traces", "any", ["Plot 0"], structural=True, description="one legend name per input"),
         Param("history_length", "int", 1024, min=1, max=10_000_000, description="chart history length (points)"),

@@ -5,6 +5,7 @@ from labpanel.engines.blocks.base import BlockType, Param, register
 @register
 class Constant(BlockType):
     name = "Constant"
+    id_stem = "const"
     category = "Signal Generation"
     description = "Outputs a constant double-precision value."
     params = (Param("value", "float", 1.0, description="the constant's value"),

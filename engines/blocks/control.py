@@ -11,6 +11,8 @@ class Control(BlockType):
     category = "Utilities"
     description = "A numeric control on the front panel; its value feeds the diagram."
     panel_kind = "control"
+    labelled = True
+    terminal = "input"
     params = (
         Param("value", "float", 0.0, description="the control's current value"),
         Param("minimum", "float", -1e300, description="data range minimum"),

@@ -129,6 +129,7 @@ class FuzzyLogicController(BlockType):
         "as in the manual's step 8); the output has one element per FIS output. The FIS is a MATLAB .fis file "
         "(path relative to the VI) or embedded in the VI. Inputs outside a FIS input's range are clipped to it.")
     kernel_helpers = (FIS_HELPER,)
+    takes_fis = True
     file_params = ("fis_file",)
     params = FIS_PARAMS + (
         Param("input_gains", "vector", [1.0], description="scaling of each input before the FIS (one, or one per input)"),
@@ -141,6 +142,13 @@ class FuzzyLogicController(BlockType):
             return problems
         return (gain_problem("input_gains", params["input_gains"], fis.n_inputs, "inputs")
                 + gain_problem("output_gains", params["output_gains"], fis.n_outputs, "outputs"))
+
+    def fis_problem(self, fis, input_width=None):
+        """Its input (a Mux of e, de) needs one element per FIS input."""
+        if input_width is not None and input_width != fis.n_inputs:
+            return (f"gets a {input_width}-wide input but '{fis.name}' has {fis.n_inputs} input(s); give the "
+                    f"FIS {input_width} inputs or change the Mux before the block")
+        return None
 
     def inputs(self, params):
         return ["in"]

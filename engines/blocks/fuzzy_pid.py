@@ -33,6 +33,7 @@ class FuzzyPID(BlockType):
         "signal is u = Kp·e + ∫Ki·e dt + Kd·de/dt, limited, with anti-windup, as in the PID block. Output "
         "'gains' carries [Kp, Ki, Kd] as scheduled.")
     kernel_helpers = (FIS_HELPER,)
+    takes_fis = True
     file_params = ("fis_file",)
     direct_feedthrough = True
     params = FIS_PARAMS + (
@@ -46,6 +47,13 @@ class FuzzyPID(BlockType):
         Param("dKi", "float", 1.0, unit="1/s", description="ΔKi: scaling of the FIS's second output (dKi)"),
         Param("dKd", "float", 0.0, unit="s", description="ΔKd: scaling of the FIS's third output (dKd)"),
     ) + COMMON_PARAMS
+
+    def fis_problem(self, fis, input_width=None):
+        """Its FIS maps e, de to the three gain changes."""
+        if fis.n_inputs != 2 or fis.n_outputs != 3:
+            return (f"a Fuzzy PID block needs a FIS with 2 inputs (e, de) and 3 outputs (dKp, dKi, dKd); "
+                    f"'{fis.name}' has {fis.n_inputs} input(s) and {fis.n_outputs} output(s)")
+        return None
 
     def check_consistency(self, params):
         problems, fis = fis_problems(params)

@@ -11,6 +11,8 @@ class Indicator(BlockType):
     category = "Utilities"
     description = "A numeric indicator on the front panel showing the signal wired to it."
     panel_kind = "indicator"
+    labelled = True
+    terminal = "output"
     params = (Param("unit", "str", "", description="unit shown on the panel"),)
 
     def inputs(self, params):

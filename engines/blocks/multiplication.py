@@ -7,6 +7,7 @@ _TIMES = {"*", "×"}
 @register
 class Multiplication(BlockType):
     name = "Multiplication"
+    id_stem = "mul"
     category = "Signal Arithmetic"
     description = ("Multiplies its inputs; 'operations' gives one * (×) or / (÷) per input. "
                    "A first input marked ÷ gives its reciprocal.")

@@ -9,6 +9,7 @@ from labpanel.engines.blocks.base import BlockType, Param, register
 @register
 class Subsystem(BlockType):
     name = "Subsystem"
+    subsystem = True
     category = "Subsystems"
     description = ("A simulation subsystem: a VI used as a block. Its front-panel controls become the "
                    "block's inputs and its indicators the outputs, named by their labels.")
@@ -19,3 +20,7 @@ class Subsystem(BlockType):
 
     def icon_text(self, params):
         return params.get("path") or "embedded subsystem"
+
+    def glyph(self, params):
+        """On the diagram: the subsystem VI's name, without its folder and extension."""
+        return self.icon_text(params).rsplit("/", 1)[-1].removesuffix(".lpvi")

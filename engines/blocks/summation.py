@@ -5,6 +5,7 @@ from labpanel.engines.blocks.base import BlockType, Param, register
 @register
 class Summation(BlockType):
     name = "Summation"
+    id_stem = "sum"
     category = "Signal Arithmetic"
     description = "Adds or subtracts its inputs; 'signs' gives one + or - per input, top to bottom."
     params = (Param("signs", "signs", "++", structural=True, description="one sign per input, such as '+-'"),)

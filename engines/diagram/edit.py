@@ -64,7 +64,7 @@ def ports(vi: VI, block: Block) -> tuple[list[str], list[str]]:
     kind = get_block_type(block.type)
     if kind is None:
         return [], []
-    if block.type == "Subsystem":
+    if kind.subsystem:
         sub, _problem = resolve_subsystem(block, vi.folder)
         return subsystem_ports(sub) if sub is not None else ([], [])
     try:
@@ -75,9 +75,19 @@ def ports(vi: VI, block: Block) -> tuple[list[str], list[str]]:
 
 
 # -- blocks -------------------------------------------------------------------------------------------
+def _is_subsystem(block: Block) -> bool:
+    kind = get_block_type(block.type)
+    return kind is not None and kind.subsystem
+
+
+def _terminal(block: Block) -> str:
+    kind = get_block_type(block.type)
+    return kind.terminal if kind is not None else ""
+
+
 def _stem(block_type: str) -> str:
-    return {"Multiplication": "mul", "Summation": "sum", "Constant": "const", "Control": "control",
-            "Indicator": "indicator", "Chart": "chart", "Subsystem": "subsystem"}.get(block_type, block_type.lower())
+    kind = get_block_type(block_type)
+    return (kind.id_stem if kind is not None and kind.id_stem else block_type.lower())
 
 
 def add_block(vi: VI, block_type: str, position: tuple[float, float] = (100.0, 100.0),
@@ -473,7 +483,7 @@ def _file_param_names(block_type: str) -> list[str]:
     """The parameters of a block type holding a file path relative to its VI's folder."""
     kind = get_block_type(block_type)
     names = list(kind.file_params) if kind is not None else []
-    if block_type == "Subsystem" and "path" not in names:
+    if kind is not None and kind.subsystem and "path" not in names:
         names.append("path")
     return names
 
@@ -545,7 +555,7 @@ def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)
     renamed: dict[str, str] = {}
     for b in blocks:
         new = add_block(vi, b.type, (b.position[0] + offset[0], b.position[1] + offset[1]), b.params, b.label)
-        if new.type in ("Control", "Indicator", "Chart") and b.label:
+        if get_block_type(new.type).labelled and b.label:
             new.label = _unique_label_except(vi, b.label, new.id)
         renamed[b.id] = new.id
     for w in wires:
@@ -620,7 +630,7 @@ def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[s
     shift_x, shift_y = 200.0 - left, 80.0 - top  # inside the sub-VI's loop, right of the new controls
     for b in sub_blocks:
         b.position = (b.position[0] + shift_x, b.position[1] + shift_y)
-        if b.type == "Subsystem" and isinstance(b.params.get("path"), str) and b.params["path"]:
+        if _is_subsystem(b) and isinstance(b.params.get("path"), str) and b.params["path"]:
             # nested: keep pointing at the same file from the sub-VI's folder
             target = (vi.folder / b.params["path"]).resolve()
             b.params["path"] = os.path.relpath(target, path.parent.resolve()).replace(os.sep, "/")
@@ -660,7 +670,7 @@ def create_subsystem(vi: VI, block_ids: Iterable[str], path: str | os.PathLike[s
                 cid = sub.diagram.new_id("in")
                 sub.diagram.add(Block(cid, "Control", {"value": 0.0}, (40.0, 80.0 + 70.0 * n_in), label))
                 n_in += 1
-            control = next(b for b in sub.diagram.blocks if b.type == "Control" and b.label == in_names[w.source])
+            control = next(b for b in sub.diagram.blocks if _terminal(b) == "input" and b.label == in_names[w.source])
             sub_wires.append(Wire(Endpoint(control.id, "value"), w.target))
         elif s_in:  # leaving: an indicator in the sub-VI
             if w.source not in out_names:

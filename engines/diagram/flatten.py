@@ -26,9 +26,24 @@ class FlatDiagram:
 
 def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
     """A subsystem VI's (input names, output names): its controls' and indicators' labels."""
-    inputs = [b.name for b in vi.diagram.blocks if b.type == "Control"]
-    outputs = [b.name for b in vi.diagram.blocks if b.type == "Indicator"]
+    inputs = [b.name for b in vi.diagram.blocks if _terminal(b) == "input"]
+    outputs = [b.name for b in vi.diagram.blocks if _terminal(b) == "output"]
     return inputs, outputs
+
+
+def _terminal(block: Block) -> str:
+    """A subsystem terminal's role ("input": a Control, "output": an Indicator), else ""."""
+    from labpanel.engines.blocks import get_block_type
+
+    kind = get_block_type(block.type)
+    return kind.terminal if kind is not None else ""
+
+
+def _is_subsystem(block: Block) -> bool:
+    from labpanel.engines.blocks import get_block_type
+
+    kind = get_block_type(block.type)
+    return kind is not None and kind.subsystem
 
 
 def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None]:
@@ -84,7 +99,7 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
     subsystems: set[str] = set()
     for block in d.blocks:
         full = prefix + block.id
-        if block.type != "Subsystem":
+        if not _is_subsystem(block):
             flat.blocks.append(Block(full, block.type, _with_files_located(block, vi.folder), block.position,
                                      block.label))
             continue
@@ -106,7 +121,7 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
         flat.errors.extend(inner.errors)
         flat.broken |= inner.broken
         inputs, outputs = subsystem_ports(child)
-        terminals = {b.id: b for b in child.diagram.blocks if b.type in ("Control", "Indicator")}
+        terminals = {b.id: b for b in child.diagram.blocks if _terminal(b)}
         wired_inputs = {w.target.port for w in d.wires if w.target.block == block.id}
         for w in d.wires:
             if w.target.block == block.id and w.target.port not in inputs:
@@ -121,9 +136,9 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
                                                 kind="subsystem port mismatch"))
         # Controls whose port is wired in the parent disappear; their consumers get the parent's source.
         dropped = {full + "/" + t.id for t in terminals.values()
-                   if t.type == "Indicator" or t.name in wired_inputs}
-        control_of = {full + "/" + t.id: t.name for t in terminals.values() if t.type == "Control"}
-        indicator_of = {full + "/" + t.id: t.name for t in terminals.values() if t.type == "Indicator"}
+                   if _terminal(t) == "output" or t.name in wired_inputs}
+        control_of = {full + "/" + t.id: t.name for t in terminals.values() if _terminal(t) == "input"}
+        indicator_of = {full + "/" + t.id: t.name for t in terminals.values() if _terminal(t) == "output"}
         flat.blocks.extend(b for b in inner.blocks if b.id not in dropped)
         for w in inner.wires:
             if w.source.block in control_of and w.source.block in dropped:

@@ -82,12 +82,12 @@ def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, N
                                        "rename the block", kind="bad block id"))
             continue
         kind = get_block_type(block.type)
-        if kind is None or block.type == "Subsystem":
+        if kind is None or kind.subsystem:
             from labpanel.engines.blocks import REGISTRY
 
             errors.append(DiagramError(block.id, None, f"unknown block type {block.type!r}",
                                        "replace it with a block from the palette "
-                                       f"(types: {', '.join(sorted(t for t in REGISTRY if t != 'Subsystem'))})",
+                                       f"(types: {', '.join(sorted(t for t, k in REGISTRY.items() if not k.subsystem))})",
                                        kind="unknown block type"))
             continue
         problems = kind.check_params(block.params)

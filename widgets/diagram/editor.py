@@ -436,11 +436,16 @@ def terminal_hint(item: BlockItem, side: str, port: str) -> str:
             "right-click it for Create > Indicator.")
 
 
+def is_subsystem(block) -> bool:
+    kind = get_block_type(block.type)
+    return kind is not None and kind.subsystem
+
+
 def block_tip(item: BlockItem, vi: VI) -> str:
     """A block's tip strip: its label and type, then its terminals (a subsystem's from its VI's file)."""
     block = item.block
     lines = [f"{block.name} ({block.type})"]
-    if block.type == "Subsystem":
+    if is_subsystem(block):
         path = block.params.get("path")
         lines.append(f"Subsystem VI: {path}" if path else "Subsystem VI: embedded in this VI")
     else:
@@ -634,7 +639,7 @@ class DiagramEditor(QWidget):
         if chosen is None:
             return
         self.armed, self.armed_params = chosen
-        if self.armed == "Subsystem":
+        if get_block_type(self.armed) is not None and get_block_type(self.armed).subsystem:
             self.say(f"Click on the diagram to place the subsystem {Path(self.armed_params['path']).name}.")
         else:
             article = "an" if self.armed[:1].lower() in "aeiou" else "a"
@@ -744,9 +749,10 @@ class DiagramEditor(QWidget):
             self.place_loop(position)
             return None
         label = ""
-        if kind == "Subsystem":
+        block_type = get_block_type(kind)
+        if block_type is not None and block_type.subsystem:
             label = Path(params["path"]).stem
-        elif kind in ("Control", "Indicator", "Chart"):
+        elif block_type is not None and block_type.labelled:  # a panel object: named on both views
             label = edit.unique_label(self.vi, kind)
         placed: list[str] = []
         pos = (position[0] - BLOCK_WIDTH / 2, position[1] - BLOCK_HEIGHT / 2)
@@ -925,7 +931,7 @@ class DiagramEditor(QWidget):
         block = self.vi.diagram.block(block_id)
         if block is None:
             return None
-        if block.type == "Subsystem":
+        if is_subsystem(block):
             self.open_subsystem(block_id)
             return None
         return self.open_properties(block_id)
@@ -981,7 +987,7 @@ class DiagramEditor(QWidget):
         menu = QMenu(self)
         menu.setObjectName("block menu")
         menu.addAction("Properties...").triggered.connect(lambda _=False: self.open_properties(block_id))
-        if block is not None and block.type == "Subsystem":
+        if block is not None and is_subsystem(block):
             menu.addAction("Open Subsystem").triggered.connect(lambda _=False: self.open_subsystem(block_id))
         if self.selected_blocks():
             menu.addSeparator()

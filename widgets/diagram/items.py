@@ -59,7 +59,7 @@ def block_ports(block: Block, vi: VI | None = None) -> tuple[list[str], list[str
     if kind is None:
         return [], []
     params = kind.resolved(block.params)
-    if block.type == "Subsystem" and vi is not None:
+    if kind.subsystem and vi is not None:
         sub, _problem = resolve_subsystem(block, vi.folder)
         return subsystem_ports(sub) if sub is not None else ([], [])
     try:
@@ -80,8 +80,6 @@ class BlockItem(QGraphicsItem):
         kind = get_block_type(block.type)
         self.panel_kind = kind.panel_kind if kind else ""
         self.icon_text = self._icon_text(block)
-        if block.type == "Subsystem":
-            self.icon_text = self.icon_text.rsplit("/", 1)[-1].removesuffix(".lpvi")
         ports = max(len(inputs), len(outputs), 1)
         self.height = max(BLOCK_HEIGHT, PORT_SPACING * (ports + 1))
         metrics_font, label_font = self.icon_font(), self.label_font()
@@ -119,12 +117,7 @@ class BlockItem(QGraphicsItem):
         try:
             if kind.check_params(block.params):
                 return kind.name
-            params = kind.resolved(block.params)
-            if kind.panel_kind == "control":  # a terminal shows its value, as a numeric constant would
-                return f"{float(params['value']):g} {params['unit']}".strip()
-            if kind.panel_kind == "indicator":
-                return "DBL"
-            return str(kind.icon_text(params))
+            return kind.glyph(kind.resolved(block.params))
         except Exception:  # noqa: BLE001 - drawing never fails on a broken block
             return kind.name
 

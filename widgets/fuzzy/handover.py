@@ -13,10 +13,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
+from labpanel.engines.blocks import block_types, get_block_type
 from labpanel.engines.blocks.fuzzy_controller import EMBEDDED
 from labpanel.engines.fuzzy import FIS, format_fis
 
-FUZZY_BLOCK_TYPES = ("Fuzzy Logic Controller", "Fuzzy PID")
+# The block types the designer exports to: those that run a FIS (each says what FIS it can run).
+FUZZY_BLOCK_TYPES = tuple(kind.name for kind in block_types() if kind.takes_fis)
 
 
 class HandOverError(Exception):
@@ -39,11 +41,12 @@ def fuzzy_blocks(vi) -> list[tuple[str, str, str]]:
 
 
 def check_fits(block_type: str, fis: FIS) -> None:
-    if block_type == "Fuzzy PID" and (fis.n_inputs != 2 or fis.n_outputs != 3):
-        raise HandOverError(f"a Fuzzy PID block needs a FIS with 2 inputs (e, de) and 3 outputs (dKp, dKi, dKd); "
-                            f"'{fis.name}' has {fis.n_inputs} input(s) and {fis.n_outputs} output(s)")
-    if block_type not in FUZZY_BLOCK_TYPES:
+    kind = get_block_type(block_type)
+    if kind is None or not kind.takes_fis:
         raise HandOverError(f"a {block_type} block takes no FIS; choose a Fuzzy Logic Controller or Fuzzy PID block")
+    problem = kind.fis_problem(fis)
+    if problem:
+        raise HandOverError(problem)
 
 
 def fis_params(fis: FIS) -> dict[str, str]:
@@ -70,11 +73,10 @@ def _check_width(vi, block_id: str, fis: FIS) -> None:
         node = analyse(vi).nodes.get(block_id)
     except Exception:  # an otherwise broken VI: its own error list says why
         return
-    if node is not None and node.block.type == "Fuzzy Logic Controller" and node.in_widths:
-        width = node.in_widths[0]
-        if width is not None and width != fis.n_inputs:
-            raise HandOverError(f"block '{block_id}' gets a {width}-wide input but '{fis.name}' has {fis.n_inputs} "
-                                f"input(s); give the FIS {width} inputs or change the Mux before the block")
+    if node is not None and node.in_widths and node.in_widths[0] is not None:
+        problem = node.kind.fis_problem(fis, node.in_widths[0])
+        if problem:
+            raise HandOverError(f"block '{block_id}' {problem}")
 
 
 def same_structure(old: FIS, new: FIS) -> bool:
