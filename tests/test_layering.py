@@ -20,11 +20,8 @@ ROOT = Path(__file__).resolve().parents[1]
 LAYERS = ("app", "widgets", "hardware", "engines")
 LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
 
-# Module cycles that the architecture step (issue 16) is removing; this list only shrinks.
-KNOWN_CYCLES = {
-    frozenset({"labpanel.engines.sim.compiler", "labpanel.engines.sim.interpreter"}),
-    frozenset({"labpanel.engines.sim.run", "labpanel.engines.sim.variable_step"}),
-}
+# Module cycles allowed to remain: the architecture step (issue 16) removed the last ones; keep it empty.
+KNOWN_CYCLES: set[frozenset[str]] = set()
 
 
 def _lay_out_installed_package(where: Path) -> Path:

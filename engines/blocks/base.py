@@ -173,6 +173,9 @@ class BlockType:
     subsystem: bool = False
     #: Its value comes from a device each chunk (a DAQ or FieldPoint input), so it is not settable.
     device_input: bool = False
+    #: The device family it trades values with while running ("DAQ", "FieldPoint"); a run opens it
+    #: through the device provider installed for that family (engines.sim.devices), never on zeros.
+    device: str = ""
     #: It runs a fuzzy inference system: the Fuzzy Logic Designer exports to it (`fis_problem`).
     takes_fis: bool = False
     #: Placed with a label of its own, unique in the VI ("Control 1"): the label names a panel object.
