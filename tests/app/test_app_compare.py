@@ -1,5 +1,6 @@
 """The Compare window: the three speed controls overlaid, metrics side by side as metrics_table."""
 import numpy as np
+import pytest
 from PySide6.QtCore import Qt
 
 from labpanel.engines.analysis import metrics_table
@@ -8,6 +9,7 @@ from labpanel.engines.examples import FOLDER
 from labpanel.engines.sim import simulate
 
 
+@pytest.mark.slow
 def test_compare_from_the_operate_menu_equals_metrics_table(qtbot, open_vi):
     controller = open_vi(FOLDER / "dc_motor_pid.lpvi")
     controller.tuning.widget.sliders["pid.Kp"].setValue(0.3)  # the tuned VI is compared as it is now

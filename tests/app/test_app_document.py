@@ -3,6 +3,7 @@ simulation (issue 16). Each view is checked against what the engine computes for
 import copy
 
 import numpy as np
+import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
 
@@ -38,6 +39,7 @@ def engine_result(controller, **params_by_block):
     return simulate(vi)
 
 
+@pytest.mark.slow
 def test_a_limit_typed_in_the_pid_dialog_reaches_the_tuning_the_compare_window_and_undo(qtbot, open_vi, vi_copy):
     controller = open_vi(vi_copy("dc_motor_pid"))
     tuning = controller.tuning
@@ -82,6 +84,7 @@ def test_a_limit_typed_in_the_pid_dialog_reaches_the_tuning_the_compare_window_a
     np.testing.assert_array_equal(ys[:, 0], engine_result(controller).signals["Vapp"])
 
 
+@pytest.mark.slow
 def test_a_setpoint_and_a_limit_changed_on_the_diagram_reach_the_panel_and_the_running_model(qtbot, open_vi, vi_copy):
     controller = open_vi(paced_pid(vi_copy, speed=0.5))
     panel = controller.panel_window.panel

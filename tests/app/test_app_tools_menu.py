@@ -83,6 +83,7 @@ def _walk(tree):
         stack.extend(item.child(k) for k in range(item.childCount()))
 
 
+@pytest.mark.slow
 def test_fuzzy_designer_opens_on_the_blocks_system_and_exports_back(qtbot, open_vi):
     from labpanel.engines.fuzzy.builtin import BUILDERS
 

@@ -1,5 +1,6 @@
 """Changes made outside the Block Diagram (Simulation Loop settings, chart gestures, tuned gains) are
 undoable edits too: a later undo never reverts them silently, and the dirty marker tells the truth."""
+import pytest
 from PySide6.QtWidgets import QMenu
 
 from labpanel.engines.examples import FOLDER
@@ -52,6 +53,7 @@ def test_a_chart_gesture_survives_undo_and_redo_of_other_edits_and_is_undoable(q
     assert controller.vi.diagram.block(chart_id).params["history_length"] == 778
 
 
+@pytest.mark.slow
 def test_a_tuned_gain_is_undoable_and_the_slide_follows(qtbot, open_vi, vi_copy):
     controller = open_vi(vi_copy("dc_motor_pid"))
     tuning = controller.tuning
@@ -90,6 +92,7 @@ def test_opening_a_subsystem_twice_brings_its_window_forward_not_a_second_one(qt
         first.close()
 
 
+@pytest.mark.slow
 def test_a_subsystem_made_in_a_built_in_example_asks_for_a_copy_first(qtbot, open_vi, monkeypatch, tmp_path):
     from PySide6.QtWidgets import QFileDialog
 
@@ -135,6 +138,7 @@ def test_saving_a_new_vi_keeps_its_subsystems_found(qtbot, vi_copy, tmp_path, mo
         controller.close()
 
 
+@pytest.mark.slow
 def test_saving_right_after_a_tuning_move_keeps_the_dirty_marker_true(qtbot, open_vi, vi_copy):
     controller = open_vi(vi_copy("dc_motor_pid"))
     controller.tuning.widget.sliders["pid.Kp"].setValue(0.3)

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import numpy as np
 from PySide6.QtCore import Qt
 from PySide6.QtTest import QTest
@@ -54,6 +55,7 @@ def build_equation(student, ed, constants, control, mults, signs, output):
     return ids
 
 
+@pytest.mark.slow
 def test_steps_3_to_9(qtbot, student, tmp_path, monkeypatch):
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Discard)
     # Steps 4-6: the electrical subsystem, di/dt = (Vapp - R·i - Kemf·θ̇)/L

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from PySide6.QtWidgets import QFileDialog
 
 from labpanel.engines.diagram import dumps, load, save
@@ -30,6 +31,7 @@ def files(folder: Path) -> dict[str, bytes]:
     return {p.name: p.read_bytes() for p in folder.iterdir()}
 
 
+@pytest.mark.slow
 def test_the_dialog_proposes_a_free_name_beside_the_vi_and_the_chosen_name_is_used(qtbot, student, tmp_path):
     ed = open_editor(qtbot, tmp_path)
     asked = []

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import pytest
 import numpy as np
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 from PySide6.QtCore import QPointF, Qt
@@ -23,6 +24,7 @@ def short(vi):
     return vi
 
 
+@pytest.mark.slow
 def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_path):
     vi = short(electrical_subsystem())
     save(vi, tmp_path / "electrical.lpvi")
@@ -153,6 +155,7 @@ def assert_model_and_scene_in_step(editor):
 
 # Each example takes a few milliseconds (about 12 s in all here). At this many the search found the
 # broken-wires subsystem desync on its own (tried without the explicit example below, which pins it).
+@pytest.mark.slow
 @settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(ops=OPS)
 @example(ops=BROKEN_WIRES_INTO_A_SUBSYSTEM)

@@ -93,6 +93,7 @@ def test_transfer_function_with_feedthrough():
     assert np.max(np.abs(r.signals["y"] - (3 - 2 * np.exp(-r.t)))) < 1e-9
 
 
+@pytest.mark.slow
 def test_state_space_matches_the_dc_motor():
     from labpanel.engines.plants.dc_motor import MANUAL
 

@@ -33,6 +33,7 @@ def test_manual_settings_are_as_step_8_says():
     assert 0 < result.signals["i(t)"].max() < 5 and 0 < result.signals["omega"].max() < 150
 
 
+@pytest.mark.slow
 def test_rk4_matches_the_matrix_exponential():
     result = simulate(example_path("dc_motor"), solver="Runge-Kutta 4")
     exact = MANUAL.exact(result.t, VAPP)
@@ -61,6 +62,7 @@ def test_composed_motor_equals_the_flat_diagram_exactly():
         assert np.array_equal(composed.signals[name], flat.signals[name])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("solver", ["Runge-Kutta 4", "Runge-Kutta 1 (Euler)"])
 def test_load_torque_step_drop_and_new_steady_state(solver):
     step = 1e-5 if "Euler" in solver else 1e-4

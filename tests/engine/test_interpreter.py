@@ -106,6 +106,7 @@ def random_vi(source: int, stages: list[int], side: int, solver: str):
        stages=st.lists(st.integers(0, len(STAGES) - 1), min_size=1, max_size=5),
        solver=st.sampled_from(["Runge-Kutta 1 (Euler)", "Runge-Kutta 2", "Runge-Kutta 3", "Runge-Kutta 4",
                                "Runge-Kutta 45"]))
+@pytest.mark.slow
 def test_random_diagrams_run_identically_interpreted(source, side, stages, solver):
     assert_identical(*both(random_vi(source, stages, side, solver)))
 

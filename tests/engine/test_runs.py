@@ -23,6 +23,7 @@ def test_variable_step_solvers_follow_the_exact_solution(solver):
     assert np.max(np.abs(result.signals["omega"] - exact[:, 1])) / exact[:, 1].max() < 1e-4
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("order,solver", [(2, "Runge-Kutta 2"), (3, "Runge-Kutta 3"), (4, "Runge-Kutta 4")])
 def test_fixed_step_orders_converge_at_their_rate(order, solver):
     errors = []

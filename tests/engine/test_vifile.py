@@ -104,6 +104,7 @@ def _paths(node, prefix=()):
             yield from _paths(v, prefix + (k,))
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(_mutations())
 def test_mutated_files_load_or_fail_clearly(mutations):

@@ -27,6 +27,7 @@ def kernel_like(packed, X, work):
     return total
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None)
 @given(data=st.data())
 def test_compiled_equals_exact_on_random_systems(data):

@@ -13,6 +13,7 @@ DATA = Path(__file__).with_name("data")
 TIPPER = DATA / "tipper.fis"
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(fis=systems())
 def test_round_trip_is_exact(fis):

@@ -110,6 +110,7 @@ def reference_evaluate(fis: FIS, x) -> tuple[list[float], list[bool], list[bool]
     return outputs, clipped, none_fired
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(data=st.data())
 def test_engine_matches_the_reference_on_random_systems(data):

@@ -19,6 +19,7 @@ from test_fuzzy_inference import TIPPER
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning:skfuzzy")
 
 
+@pytest.mark.slow
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(data=st.data())
 def test_random_mamdani_systems_agree_with_skfuzzy(data):
@@ -43,6 +44,7 @@ def test_random_mamdani_systems_agree_with_skfuzzy(data):
                 assert abs(y[m] - theirs[m]) <= 0.01 * span, (row, m, y[m], theirs[m])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("build", [speed_controller, fuzzy_pid, lambda: read_fis(TIPPER)])
 def test_builtin_systems_agree_with_skfuzzy(build):
     fis = build()

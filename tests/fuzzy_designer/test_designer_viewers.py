@@ -79,6 +79,7 @@ def test_rule_viewer_follows_an_mf_edit(qtbot, monkeypatch):
     np.testing.assert_array_equal(after, d.fis.evaluate([0.1, -0.05]))
 
 
+@pytest.mark.slow
 def test_surface_equals_a_batch_evaluation_and_follows_a_drag(qtbot, monkeypatch):
     d = open_designer(qtbot, monkeypatch, load_builtin("fuzzy_pid"))
     sv = d.surface
@@ -139,6 +140,7 @@ def test_sugeno_system_in_the_viewers(qtbot, monkeypatch):
                                atol=1e-12)
 
 
+@pytest.mark.slow
 def test_surface_beside_the_mf_editor_follows_a_drag_in_view(qtbot, monkeypatch):
     d = open_designer(qtbot, monkeypatch, speed_controller())
     d.actions["Surface beside the editors"].trigger()      # View > Surface beside the editors
