@@ -22,7 +22,7 @@ from PySide6.QtWidgets import (QFileDialog, QHBoxLayout, QHeaderView, QLabel, QL
 
 from labpanel.engines.blocks import get_block_type
 from labpanel.engines.diagram import VI, VIFormatError, load
-from labpanel.engines.diagram.document import SIMULATION, STRUCTURE, VALUES, document_of
+from labpanel.engines.diagram.document import PANEL, SIMULATION, STRUCTURE, VALUES, document_of
 from labpanel.engines.examples import FOLDER
 from labpanel.widgets.charts import WaveformChart
 from labpanel.widgets.document_signals import DocumentSignals
@@ -205,7 +205,7 @@ class CompareWindow(QMainWindow):
 
     def _current_changed(self, change) -> None:
         """The open VI changed (its loop settings, its chart): the plan shown before a run follows it."""
-        if change.cause in ("control", "live") or not change.touches(STRUCTURE, VALUES, SIMULATION):
+        if change.cause in ("control", "live") or not change.touches(STRUCTURE, VALUES, SIMULATION, PANEL):
             return
         self._plans.pop(str(self.current.path) if self.current.path else f"{self.current.name} (this VI)", None)
         if not self.runs:

@@ -7,7 +7,7 @@ through it and is announced on `changed` with a `Change` that says what it touch
     STRUCTURE   blocks, wires, labels, structural parameters, the loop frame: a model must be rebuilt
     VALUES      parameter values that a compiled model takes as they are (`Simulation.set`)
     LAYOUT      where blocks sit and wires bend on the diagram
-    PANEL       where objects sit on the front panel
+    PANEL       the front panel: where objects sit, how a chart shows its signals (its axes, history)
     SIMULATION  the Simulation Loop's settings
     CONTROLS    a control's value moved on the panel: what the next run starts from, not saved
 
@@ -104,6 +104,8 @@ def classify(before: dict[str, Any], after: dict[str, Any]) -> tuple[frozenset[s
                 continue
             if spec is None or spec.structural:
                 aspects.add(STRUCTURE)
+            elif kind.panel_kind == "chart":  # how the panel shows the signals, not what the model computes
+                aspects.add(PANEL)
             else:
                 values[(b["id"], name)] = pb.get(name, default)
                 aspects.add(VALUES)

@@ -24,6 +24,8 @@ def test_each_kind_of_change_is_announced_with_what_it_touched(document):
     change = document.seen[-1]
     assert change.aspects == {VALUES} and change.values == {("pid", "Kp"): 0.3, ("pid", "output_high"): 5.0}
     assert change.settable() == {"pid.Kp": 0.3, "pid.output_high": 5.0} and change.source is None
+    assert document.edit("Zoom", lambda v: v.diagram.block("omega_chart").params.update(y_range=[0.0, 120.0]))
+    assert document.seen[-1].aspects == {PANEL}  # how the panel shows a signal: no model follows it
     assert document.edit("Mode", lambda v: v.diagram.block("pid").params.update(input_mode="error"))
     assert document.seen[-1].aspects == {STRUCTURE}  # a structural parameter: the model must be rebuilt
     assert document.edit("Place", lambda v: edit.add_block(v, "Control", (50.0, 50.0), label="gain"))
