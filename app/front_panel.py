@@ -34,7 +34,7 @@ def _finite_range(params: dict) -> tuple[float, float]:
 
 
 def make_control(block: Block) -> QWidget:
-    params = get_block_type("Control").safe_params(block.params)
+    params = get_block_type(block.type).safe_params(block.params)
     style = params["style"]
     increment = float(params["increment"]) or 1.0
     if style in ("slider", "knob"):
@@ -48,7 +48,7 @@ def make_control(block: Block) -> QWidget:
 
 
 def make_chart(block: Block) -> WaveformChart:
-    params = get_block_type("Chart").safe_params(block.params)
+    params = get_block_type(block.type).safe_params(block.params)
     config = {key: value for key, value in params.items() if key in CHART_DEFAULTS}
     return WaveformChart(label=block.name, **config)
 
@@ -153,6 +153,14 @@ class FrontPanel(QWidget):
             except Exception as exc:  # noqa: BLE001 - a setting no check foresaw: shown, never raised
                 problem = f"{exc}".rstrip(".") or type(exc).__name__
         return placeholder(block, problem)
+
+    def show_value(self, block_id: str, value: float) -> None:
+        """Show a control's value set elsewhere (its block's dialog, an undo); not a new change of it."""
+        widget = self.controls.get(block_id)
+        if widget is not None and widget.value() != value:
+            widget.blockSignals(True)
+            widget.setValue(float(value))
+            widget.blockSignals(False)
 
     def values(self) -> dict[str, float]:
         """Each control's value by block id, as the run starts with them."""

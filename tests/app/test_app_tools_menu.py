@@ -45,7 +45,7 @@ def test_daq_assistant_from_the_diagram_adds_an_undoable_block(qtbot, open_vi, m
     assert len(types) == before + 2 and "DAQ Assistant" in types
     indicator = controller.vi.diagram.blocks[-1]
     assert controller.panel_window.findChild(object, indicator.name) is not None  # one object, two views
-    controller.diagram_window.editor.undo_stack.undo()
+    controller.diagram_window.editor.document.undo()
     assert len(controller.vi.diagram.blocks) == before
 
 
@@ -83,6 +83,7 @@ def _walk(tree):
         stack.extend(item.child(k) for k in range(item.childCount()))
 
 
+@pytest.mark.slow
 def test_fuzzy_designer_opens_on_the_blocks_system_and_exports_back(qtbot, open_vi):
     from labpanel.engines.fuzzy.builtin import BUILDERS
 
