@@ -8,6 +8,13 @@ formats print ``%.17g``, which round-trips every float64, NaN and ±Inf included
 
 Writes are atomic: the data goes to a temporary file in the target's folder, which is renamed
 over the target only once it is complete, so a failure never leaves a half-written file.
+A temporary file's name carries the writing process's id (``.NAME.tmp.PID.xxxx.csv``), so one
+left behind by a killed process is recognised and removed by :func:`sweep_stale_temporaries`.
+:class:`CsvWriter` streams a run to CSV block by block as it goes (constant memory, however long
+the run), and on an interruption keeps what was written under a name that says so.
+
+A truncated file is refused, not read back short: a CSV written here ends with a
+``# end of data: N samples`` line, and an .lvm segment header names its ``Samples``.
 A mistake the user can fix (missing folder, mismatched lengths, a file that is not what it
 claims to be) raises :class:`DataFileError` with a message saying what was wrong and what to do.
 
@@ -18,6 +25,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import re
 import tempfile
 from collections.abc import Callable, Iterator, Mapping
 from datetime import datetime
@@ -37,6 +45,10 @@ __all__ = [
     "TIME_COLUMN",
     "atomic_target",
     "write_text_atomic",
+    "CsvWriter",
+    "format_rows",
+    "sweep_stale_temporaries",
+    "partial_name",
 ]
 
 TIME_COLUMN = "t"
@@ -125,7 +137,7 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     target = Path(path)
     _check_target(target)
     try:
-        handle, temp_name = tempfile.mkstemp(prefix=f".{target.stem}.tmp.", suffix=target.suffix, dir=target.parent)
+        handle, temp_name = tempfile.mkstemp(prefix=_temp_prefix(target), suffix=target.suffix, dir=target.parent)
     except OSError as exc:
         raise DataFileError(f"Cannot write '{target}': {exc.strerror}. Choose a folder you can write to.") from None
     os.close(handle)
@@ -141,6 +153,48 @@ def atomic_target(path: str | os.PathLike) -> Iterator[Path]:
     except BaseException:
         temp.unlink(missing_ok=True)
         raise
+
+
+def _temp_prefix(target: Path) -> str:
+    return f".{target.stem}.tmp.{os.getpid()}."
+
+
+_TEMP_NAME = re.compile(r"^\..+\.tmp\.(\d+)\.[^.]+(\.[^.]*)?$")
+
+
+def sweep_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+    """Remove the temporary files that a killed writer left in ``folder`` (their process is gone).
+
+    Returns the removed paths. A temporary whose process still runs is left alone (it is being
+    written); one this process cannot remove is left too.
+    """
+    removed = []
+    try:
+        entries = list(Path(folder).iterdir())
+    except OSError:
+        return removed
+    for entry in entries:
+        match = _TEMP_NAME.match(entry.name)
+        if not match or not entry.is_file() or _process_alive(int(match.group(1))):
+            continue
+        try:
+            entry.unlink()
+        except OSError:
+            continue
+        removed.append(entry)
+    return removed
+
+
+def _process_alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, OSError):
+        return True  # someone else's process, or not ours to judge: leave its file alone
+    return True
 
 
 def _mode_for(target: Path) -> int:
@@ -165,10 +219,25 @@ def _write_text_atomically(path: str | os.PathLike, write: Callable[[IO[str]], N
             os.fsync(stream.fileno())
 
 
+ROWS_PER_BLOCK = 20_000
+
+
+def format_rows(table: np.ndarray, separator: str = ",") -> str:
+    """Rows of numbers as text lines, each number ``%.17g``, as ``np.savetxt`` prints them.
+
+    One %-format of a whole block of rows at a time: np.savetxt formats row by row in Python,
+    which costs most of a core for a continuous acquisition.
+    """
+    table = np.asarray(table, dtype=np.float64)
+    if table.ndim != 2 or table.shape[0] == 0:
+        return ""
+    line = separator.join([NUMBER_FORMAT] * table.shape[1]) + "\n"
+    return (line * table.shape[0]) % tuple(table.ravel().tolist())
+
+
 def _format_rows(stream: IO[str], table: np.ndarray, separator: str) -> None:
-    # np.savetxt formats row by row in C-backed % formatting; fine for the 1e4..1e6 rows we see.
-    if table.shape[0]:
-        np.savetxt(stream, table, fmt=NUMBER_FORMAT, delimiter=separator)
+    for start in range(0, table.shape[0], ROWS_PER_BLOCK):
+        stream.write(format_rows(table[start:start + ROWS_PER_BLOCK], separator))
 
 
 def _open_for_reading(path: str | os.PathLike) -> str:
@@ -211,6 +280,19 @@ def _first_line_of(exc: ValueError, first_line: int) -> str:
 # --------------------------------------------------------------------------- CSV
 
 
+CSV_END = "# end of data: "
+CSV_FORBIDDEN, CSV_UNIT_FORBIDDEN = ',"\n\r', ',=\n\r'
+
+
+def _csv_header(names: list[str], unit_map: Units) -> str:
+    return ("# units: " + ", ".join(f"{name}={unit_map[name]}" for name in names) + "\n"
+            + ",".join(names) + "\n")
+
+
+def _csv_trailer(samples: int) -> str:
+    return f"{CSV_END}{samples} samples\n"
+
+
 def write_csv(
     path: str | os.PathLike,
     t: np.ndarray,
@@ -226,36 +308,155 @@ def write_csv(
         0,0,0
         1.0000000000000001e-05,0.0051282051282051282,0
         ...
+        # end of data: 10001 samples
 
     Line 1 is a comment giving each column's unit (empty after ``=`` when unknown). Line 2 is
     the plain column names, ``t`` first and then the signals in the order given, so
     ``pandas.read_csv(path, comment="#")`` and ``numpy.loadtxt(path, delimiter=",", skiprows=2)``
     read it directly (``numpy.genfromtxt`` needs ``names=True, skip_header=1``). Each following line is one sample, numbers printed ``%.17g`` (exact
-    round-trip; ``nan``, ``inf``, ``-inf`` for non-finite values). Names may not contain
-    commas, quotes or newlines.
+    round-trip; ``nan``, ``inf``, ``-inf`` for non-finite values). The last line, a comment, gives
+    the number of samples, so a file cut short is recognised. Names may not contain commas,
+    quotes or newlines.
     """
-    time, columns, unit_map = _as_columns(t, signals, units, forbidden=',"\n\r', unit_forbidden=',=\n\r')
+    time, columns, unit_map = _as_columns(t, signals, units, forbidden=CSV_FORBIDDEN, unit_forbidden=CSV_UNIT_FORBIDDEN)
     names = [TIME_COLUMN, *columns]
     table = np.column_stack([time, *columns.values()]) if columns else time[:, None]
 
     def write(stream: IO[str]) -> None:
-        stream.write("# units: " + ", ".join(f"{name}={unit_map[name]}" for name in names) + "\n")
-        stream.write(",".join(names) + "\n")
+        stream.write(_csv_header(names, unit_map))
         _format_rows(stream, table, ",")
+        stream.write(_csv_trailer(table.shape[0]))
 
     _write_text_atomically(path, write)
+
+
+class CsvWriter:
+    """A CSV (in :func:`write_csv`'s layout) written block by block while a run goes on.
+
+        with CsvWriter("motor.csv", ["i(t)", "omega"], {"i(t)": "A"}) as out:
+            for chunk in sim.chunks():
+                out.append(chunk.t, chunk.values)
+            out.commit()                 # now motor.csv is the complete result
+
+    Rows go to a temporary file beside the target; memory stays constant however long the run.
+    Only :meth:`commit` replaces the target, so a failed or stopped run never overwrites an old
+    result: :meth:`keep_as` gives what was written a name of its own instead (a partial result),
+    and leaving the ``with`` block any other way deletes the temporary file.
+    """
+
+    def __init__(self, path: str | os.PathLike, names: list[str], units: Mapping[str, str] | None = None) -> None:
+        self.target = Path(path)
+        empty = np.zeros(0)
+        _, columns, unit_map = _as_columns(empty, {n: empty for n in names}, units, forbidden=CSV_FORBIDDEN,
+                                           unit_forbidden=CSV_UNIT_FORBIDDEN)
+        self.names = list(columns)
+        _check_target(self.target)
+        try:
+            handle, temp_name = tempfile.mkstemp(prefix=_temp_prefix(self.target), suffix=self.target.suffix,
+                                                 dir=self.target.parent)
+        except OSError as exc:
+            raise DataFileError(f"Cannot write '{self.target}': {exc.strerror}. Choose a folder you can write to.") from None
+        self.temp = Path(temp_name)
+        self._stream = os.fdopen(handle, "w", encoding="utf-8", newline="\n")
+        self.samples = 0
+        self.last_time: float | None = None
+        self._done = False
+        self._write(_csv_header([TIME_COLUMN, *self.names], unit_map))
+
+    def _write(self, text: str) -> None:
+        try:
+            self._stream.write(text)
+        except OSError as exc:
+            self.discard()
+            raise DataFileError(f"Cannot write '{self.target}': {exc.strerror or exc}. Free disk space or choose "
+                                "another folder.") from None
+
+    def append(self, t: np.ndarray, values: np.ndarray) -> None:
+        """Append rows: ``t`` (n,) and ``values`` (n, one column per name)."""
+        time = np.asarray(t, dtype=np.float64)
+        block = np.asarray(values, dtype=np.float64).reshape(time.shape[0], len(self.names))
+        table = np.column_stack([time, block])
+        for start in range(0, table.shape[0], ROWS_PER_BLOCK):
+            self._write(format_rows(table[start:start + ROWS_PER_BLOCK]))
+        self.samples += time.shape[0]
+        if time.shape[0]:
+            self.last_time = float(time[-1])
+
+    def flush(self) -> None:
+        """Put what was appended so far on disk (the rows are all there if the process dies next)."""
+        self._stream.flush()
+
+    def _finish(self) -> None:
+        self._write(_csv_trailer(self.samples))
+        self._stream.flush()
+        os.fsync(self._stream.fileno())
+        self._stream.close()
+        os.chmod(self.temp, _mode_for(self.target))
+
+    def commit(self) -> Path:
+        """The run is complete: the file becomes the target (replacing an older one)."""
+        return self._move(self.target)
+
+    def keep_as(self, path: str | os.PathLike) -> Path:
+        """Keep what was written as ``path`` (a free name beside it if that exists), not the target."""
+        return self._move(_free_name(Path(path)))
+
+    def _move(self, destination: Path) -> Path:
+        if self._done:
+            raise DataFileError(f"'{self.target}' was already finished; write a new file")
+        try:
+            self._finish()
+            os.replace(self.temp, destination)
+        except OSError as exc:
+            self.discard()
+            raise DataFileError(f"Cannot write '{destination}': {exc.strerror or exc}. Check the path and free "
+                                "disk space.") from None
+        self._done = True
+        return destination
+
+    def discard(self) -> None:
+        """Delete the temporary file; the target stays as it was."""
+        self._done = True
+        with contextlib.suppress(OSError):
+            self._stream.close()
+        self.temp.unlink(missing_ok=True)
+
+    def __enter__(self) -> "CsvWriter":
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if not self._done:
+            self.discard()
+
+
+def partial_name(path: str | os.PathLike, why: str) -> Path:
+    """Where a partial result of ``path`` goes: ``motor.csv`` -> ``motor.interrupted.csv``."""
+    target = Path(path)
+    return target.with_name(f"{target.stem}.{why}{target.suffix}")
+
+
+def _free_name(path: Path) -> Path:
+    """``path``, or ``stem-2.suffix``, ``stem-3.suffix``... the first that does not exist."""
+    candidate, n = path, 1
+    while candidate.exists():
+        n += 1
+        candidate = path.with_name(f"{path.stem}-{n}{path.suffix}")
+    return candidate
 
 
 def read_csv(path: str | os.PathLike) -> tuple[np.ndarray, Signals, Units]:
     """Read a CSV written by :func:`write_csv` (or any CSV whose first column is time).
 
     Comment lines starting with ``#`` before the header are skipped; a ``# units:`` comment
-    supplies units. Returns ``(t, signals, units)``.
+    supplies units. Returns ``(t, signals, units)``. A file cut short (its last line unfinished,
+    or fewer rows than its ``# end of data`` line, or, for a file with LabPanel's ``# units:``
+    line, no end line at all) raises DataFileError saying so.
     """
     text = _open_for_reading(path)
     lines = text.split("\n")
     units: Units = {}
     index = 0
+    labpanel_file = bool(lines) and lines[0].startswith("# units:")
     while index < len(lines) and (lines[index].startswith("#") or not lines[index].strip()):
         comment = lines[index].lstrip("#").strip()
         if comment.lower().startswith("units:"):
@@ -271,13 +472,40 @@ def read_csv(path: str | os.PathLike) -> tuple[np.ndarray, Signals, Units]:
         raise DataFileError(f"Cannot read '{path}': the header row is empty. The first row must name the columns.")
     if len(set(names)) != len(names):
         raise DataFileError(f"Cannot read '{path}': column names repeat in the header {names}; each must be unique.")
-    table = _parse_table("\n".join(lines[index + 1:]), ",", len(names), str(path), index + 2)
+    body = lines[index + 1:]
+    declared = _csv_declared_samples(body, str(path))
+    if text and not text.endswith("\n"):
+        raise DataFileError(f"Cannot read '{path}': the file is cut short in the middle of line {len(lines)} (its last "
+                            "line is unfinished); it was not completely written. Run or export it again.")
+    if declared is None and labpanel_file:
+        raise DataFileError(f"Cannot read '{path}': the file is cut short (it has no '{CSV_END.strip()}' line, which "
+                            "LabPanel writes last); it was not completely written. Run or export it again.")
+    table = _parse_table("\n".join(line for line in body if not line.startswith("#")), ",", len(names), str(path),
+                         index + 2)
+    if declared is not None and declared != table.shape[0]:
+        raise DataFileError(f"Cannot read '{path}': it says it holds {declared} samples but has {table.shape[0]}; the "
+                            "file was cut short or edited. Run or export it again.")
     t = table[:, 0].copy()
     signals = {name: table[:, k].copy() for k, name in enumerate(names[1:], start=1)}
     units = {name: units.get(name, TIME_UNIT if k == 0 else "") for k, name in enumerate(names)}
     if names[0] != TIME_COLUMN:
         units[TIME_COLUMN] = units.pop(names[0])
     return t, signals, units
+
+
+def _csv_declared_samples(body: list[str], source: str) -> int | None:
+    """The count of the ``# end of data: N samples`` line, when the file has one."""
+    for line in reversed(body):
+        if not line.strip():
+            continue
+        if not line.startswith(CSV_END):
+            return None
+        words = line[len(CSV_END):].split()
+        if not words or not words[0].isdigit():
+            raise DataFileError(f"Cannot read '{source}': its '{CSV_END.strip()}' line gives no number of samples; "
+                                "was the file edited by hand?")
+        return int(words[0])
+    return None
 
 
 # --------------------------------------------------------------------------- LabVIEW Measurement (.lvm)
@@ -394,7 +622,14 @@ def read_lvm(path: str | os.PathLike) -> tuple[np.ndarray, Signals, Units]:
     if decimal == "," and separator != ",":
         data = data.replace(",", ".")
     n_columns = n_channels + (1 if x_columns == "One" else 0)
+    if text.rstrip("\r\n") and not text.endswith("\n") and data.strip():
+        raise DataFileError(f"Cannot read '{path}': the file is cut short in the middle of its last line; it was not "
+                            "completely written. Export it again.")
     table = _parse_table(data, separator, n_columns, str(path), index + 1)
+    declared = _lvm_declared_samples(channel_header, str(path))
+    if declared is not None and declared != table.shape[0]:
+        raise DataFileError(f"Cannot read '{path}': its header says {declared} samples but it holds {table.shape[0]}; "
+                            "the file was cut short or edited. Export it again.")
     if x_columns == "One":
         t, values = table[:, 0].copy(), table[:, 1:]
     else:
@@ -418,6 +653,17 @@ def _lvm_header(lines: list[str], start: int, separator: str, source: str) -> tu
         if fields[0]:
             tags[fields[0]] = fields[1:]
     raise DataFileError(f"Cannot read '{source}': the header never ends (no '{LVM_END_OF_HEADER}'). The file is cut short.")
+
+
+def _lvm_declared_samples(channel_header: dict[str, list[str]], source: str) -> int | None:
+    """The segment's sample count (LabVIEW writes one per channel; all equal), or None if not given."""
+    counts = [field.strip() for field in channel_header.get("Samples", []) if field.strip()]
+    if not counts:
+        return None
+    if not all(c.isdigit() for c in counts) or len(set(counts)) != 1:
+        raise DataFileError(f"Cannot read '{source}': the 'Samples' row of its header is not one whole number per "
+                            "channel; was the file edited by hand?")
+    return int(counts[0])
 
 
 def _is_number(text: str, decimal: str) -> bool:

@@ -75,8 +75,8 @@ def test_csv_layout_is_units_comment_then_plain_names(tmp_path: Path) -> None:
     lines = path.read_text().splitlines()
     assert lines[0] == "# units: t=s, i(t)=A, omega=rad/s"
     assert lines[1] == "t,i(t),omega"
-    assert lines[2:] == ["0,1,3", "0.5,2,4"]
-    # numpy reads it directly, as the docstring promises
+    assert lines[2:] == ["0,1,3", "0.5,2,4", "# end of data: 2 samples"]
+    # numpy reads it directly, as the docstring promises (the end line is a comment to it)
     np.testing.assert_array_equal(np.loadtxt(path, delimiter=",", skiprows=2), [[0, 1, 3], [0.5, 2, 4]])
 
 
@@ -180,7 +180,7 @@ def test_failed_write_leaves_old_file_intact_and_no_temporary(tmp_path: Path, fm
         raise OSError(28, "No space left on device")
 
     # Fail in the middle of the write, after the temporary file has been opened.
-    monkeypatch.setattr(datafiles.np, "savetxt", disk_full)
+    monkeypatch.setattr(datafiles, "format_rows", disk_full)
     monkeypatch.setattr(datafiles.os, "replace", disk_full)
     with pytest.raises(DataFileError, match="No space left on device"):
         write(path, np.arange(1000.0), {"x": np.arange(1000.0)})
@@ -189,7 +189,7 @@ def test_failed_write_leaves_old_file_intact_and_no_temporary(tmp_path: Path, fm
 
 
 def test_failed_first_write_leaves_no_file(tmp_path: Path, monkeypatch) -> None:
-    monkeypatch.setattr(datafiles.np, "savetxt", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
+    monkeypatch.setattr(datafiles, "format_rows", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
     with pytest.raises(KeyboardInterrupt):
         write_csv(tmp_path / "run.csv", np.arange(10.0), {"x": np.arange(10.0)})
     assert list(tmp_path.iterdir()) == []

@@ -2,8 +2,11 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import signal
 import sys
+import threading
 from pathlib import Path
 
 from labpanel.app.errors import UserError
@@ -69,10 +72,11 @@ def resolve_vi_path(text: str) -> Path:
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from labpanel.engines.datafiles import DataFileError, write_csv
+    from labpanel.engines.datafiles import DataFileError, sweep_stale_temporaries
     from labpanel.engines.diagram import VIFormatError
-    from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
-    from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
+    from labpanel.engines.sim.limits import RunLimitError, check_run_limits
+    from labpanel.engines.sim.run import Simulation, SimulationError
+    from labpanel.hardware.hil import HilError
 
     overrides = {}
     if args.final_time is not None:
@@ -95,32 +99,23 @@ def run_command(args: argparse.Namespace) -> int:
     values = _parse_values(args.values)
     if args.supply is not None:
         _set_bench_supply(args.supply)
+    sweep_stale_temporaries(out.parent)  # left by a run that was killed (SIGKILL, power cut)
+    keep_samples = bool(args.plot or args.metrics)
     try:
         sim = Simulation(resolve_vi_path(args.vi), values=values, kernel=args.kernel, **overrides)
-        for warning in sim.warnings:
-            print(f"labpanel: warning: {warning}", file=sys.stderr)
-        if needs_hardware(sim.analysis):
-            # DAQ and FieldPoint blocks trade values with their devices between chunks.
-            with HardwareLoop(sim, on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr)) as loop:
-                result = sim.collect(loop.chunks())
-        elif math.isinf(sim.params.final_time):
-            result = sim.collect(sim.chunks())  # until Ctrl+C
-        else:
-            result = sim.run()
+        if not keep_samples:
+            sim.memory_budget = math.inf  # every sample goes to the file, none stays in memory
+        for warning in sim.warnings + check_run_limits(sim, out_file=out, in_memory=keep_samples):
+            _warn(warning)
+        result = _stream_run(sim, out, keep_samples)
     except HilError as exc:
         raise UserError(str(exc)) from None
-    except Diverged as exc:
-        if exc.result is not None and exc.result.t.size:
-            write_csv(out, exc.result.t, exc.result.signals, exc.result.units)
-            raise UserError(f"{exc} (the {exc.result.t.size} samples before it are in {out})") from None
+    except (SimulationError, VIFormatError, DataFileError, RunLimitError, _PartialRunError) as exc:
         raise UserError(str(exc)) from None
-    except (SimulationError, VIFormatError, DataFileError) as exc:
-        raise UserError(str(exc)) from None
-    try:
-        write_csv(out, result.t, result.signals, result.units)
-    except DataFileError as exc:
-        raise UserError(str(exc)) from None
-    print(f"wrote {result.t.size} samples of {', '.join(result.signals) or 'no signals'} to {out}")
+    if result is None:
+        return 0
+    if isinstance(result, int):
+        return result
     if args.plot:
         from labpanel.widgets.charts import render_charts_png
 
@@ -134,6 +129,132 @@ def run_command(args: argparse.Namespace) -> int:
 
         print(result_metrics_table(result))
     return 0
+
+
+def _warn(message: str) -> None:
+    print(f"labpanel: warning: {message}", file=sys.stderr)
+
+
+STOPPED_BY = {signal.SIGINT: ("interrupted", 130), signal.SIGTERM: ("terminated", 143)}
+
+
+def _stream_run(sim, out: Path, keep_samples: bool):
+    """Run, writing every chunk to `out` as it comes; returns the Result (samples kept in memory only
+    for a plot or metrics: all of a finite run, the last chart history of an endless one), None when
+    nothing is kept, or the exit code of a stopped run.
+
+    Only a complete run replaces `out`. Ctrl+C or SIGTERM stops the run between chunks and keeps
+    what was simulated as OUT.interrupted.csv (OUT.terminated.csv); a divergence keeps it as
+    OUT.diverged.csv; any other failure deletes the partial file. `out` itself is never touched then.
+    """
+    from labpanel.engines.datafiles import CsvWriter, partial_name
+    from labpanel.engines.sim.run import Diverged
+
+    names = list(sim.model.record_names)
+    recent = _RecentSamples(sim, keep_samples)
+    with CsvWriter(out, names, dict(sim.model.units)) as csv_out, _StopOnSignals(sim) as stop:
+        try:
+            with _chunk_source(sim) as chunks:
+                for chunk in chunks:
+                    csv_out.append(chunk.t, chunk.values)
+                    recent.add(chunk)
+                    csv_out.flush()
+                    if stop.signum is not None:
+                        break
+        except Diverged as exc:
+            if not csv_out.samples:
+                raise
+            kept = csv_out.keep_as(partial_name(out, "diverged"))
+            raise _PartialRunError(f"{exc} (the {csv_out.samples:,} samples before it are in {kept}{_unchanged(out)})") \
+                from None
+        if stop.signum is not None:
+            why, code = STOPPED_BY[stop.signum]
+            at = f"t = {csv_out.last_time:.6g} s" if csv_out.last_time is not None else "the start"
+            if not csv_out.samples:
+                csv_out.discard()
+                print(f"labpanel: {why} at {at}, before any sample was recorded{_unchanged(out, ';')}", file=sys.stderr)
+                return code
+            kept = csv_out.keep_as(partial_name(out, why))
+            print(f"labpanel: {why} at {at}: the {csv_out.samples:,} samples simulated so far are in {kept}"
+                  f"{_unchanged(out)}", file=sys.stderr)
+            return code
+        csv_out.commit()
+    print(f"wrote {csv_out.samples} samples of {', '.join(names) or 'no signals'} to {out}")
+    return recent.result() if keep_samples else None
+
+
+def _unchanged(out: Path, joint: str = ";") -> str:
+    return f"{joint} {out} is unchanged" if out.exists() else ""
+
+
+class _PartialRunError(Exception):
+    pass
+
+
+@contextlib.contextmanager
+def _chunk_source(sim):
+    """The run's chunks: the Simulation's own, or a hardware loop's around them (DAQ and FieldPoint
+    blocks trade values with their devices between chunks)."""
+    from labpanel.hardware.hil import HardwareLoop, needs_hardware
+
+    if needs_hardware(sim.analysis):
+        with HardwareLoop(sim, on_warning=_warn) as loop:
+            yield loop.chunks()
+    else:
+        yield sim.chunks()
+
+
+class _RecentSamples:
+    """What a plot or metrics need in memory: every chunk of a finite run (the memory budget was
+    checked before it started), the last chart history of an endless one (the file has the rest)."""
+
+    def __init__(self, sim, keep: bool) -> None:
+        self.sim, self.keep = sim, keep
+        charts = sim.chart_configs()
+        self.limit = None if math.isfinite(sim.params.final_time) else \
+            max([int(c.get("history_length", 1024)) for c in charts] or [1024])
+        self.ts: list = []
+        self.vs: list = []
+        self.held = 0
+
+    def add(self, chunk) -> None:
+        if not self.keep:
+            return
+        self.ts.append(chunk.t)
+        self.vs.append(chunk.values)
+        self.held += len(chunk.t)
+        while self.limit is not None and len(self.ts) > 1 and self.held - len(self.ts[0]) >= self.limit:
+            self.held -= len(self.ts.pop(0))
+            self.vs.pop(0)
+
+    def result(self):
+        return self.sim.result_from(self.ts, self.vs)
+
+
+class _StopOnSignals:
+    """Ctrl+C (SIGINT) and SIGTERM during a run ask it to stop between chunks, so every row written
+    stays whole; a second Ctrl+C stops at once (the partial file is then deleted)."""
+
+    def __init__(self, sim) -> None:
+        self.sim = sim
+        self.signum: int | None = None
+        self._previous: dict[int, object] = {}
+
+    def _handle(self, signum, frame) -> None:
+        if self.signum is not None:
+            raise KeyboardInterrupt
+        self.signum = signum
+        self.sim.abort()
+
+    def __enter__(self) -> "_StopOnSignals":
+        if threading.current_thread() is threading.main_thread():
+            for signum in STOPPED_BY:
+                self._previous[signum] = signal.signal(signum, self._handle)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
 
 
 def _set_bench_supply(volts: float) -> None:

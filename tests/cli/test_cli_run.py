@@ -76,12 +76,17 @@ def test_bad_files_are_reported(tmp_path, capsys):
     assert code == 1 and "examples are:" in err
 
 
-def test_divergence_keeps_the_samples_before_it(tmp_path, capsys):
+def test_divergence_keeps_the_samples_before_it_beside_the_old_output(tmp_path, capsys):
     out = tmp_path / "div.csv"
+    out.write_text("the previous result\n")
     code, _, err = run(["run", "dc_motor", "--step", "5e-3", "--final-time", "5", "--out", str(out)], capsys)
     assert code == 1 and "diverged" in err and "smaller step" in err
-    t, signals, _ = read_csv(out)
+    errors = [line for line in err.splitlines() if line.startswith("labpanel: error:")]
+    assert len(errors) == 1 and "div.diverged.csv" in errors[0] and "div.csv is unchanged" in errors[0]
+    assert out.read_text() == "the previous result\n"
+    t, signals, _ = read_csv(tmp_path / "div.diverged.csv")
     assert t.size > 1 and np.all(np.isfinite(signals["omega"]))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["div.csv", "div.diverged.csv"]
 
 
 def test_examples_list_and_copy(tmp_path, capsys):
