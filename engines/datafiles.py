@@ -375,9 +375,9 @@ class CsvWriter:
         """Append rows: ``t`` (n,) and ``values`` (n, one column per name)."""
         time = np.asarray(t, dtype=np.float64)
         block = np.asarray(values, dtype=np.float64).reshape(time.shape[0], len(self.names))
-        table = np.column_stack([time, block])
-        for start in range(0, table.shape[0], ROWS_PER_BLOCK):
-            self._write(format_rows(table[start:start + ROWS_PER_BLOCK]))
+        for start in range(0, time.shape[0], ROWS_PER_BLOCK):
+            rows = slice(start, start + ROWS_PER_BLOCK)
+            self._write(format_rows(np.column_stack([time[rows], block[rows]])))
         self.samples += time.shape[0]
         if time.shape[0]:
             self.last_time = float(time[-1])

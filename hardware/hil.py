@@ -98,6 +98,7 @@ class HardwareLoop:
         """Create every task and client; raises HilError naming the block whose channel is refused."""
         if self._open:
             return
+        self._check_hosts()
         try:
             for binding in self.inputs + self.outputs:
                 self._connect(binding)
@@ -105,6 +106,16 @@ class HardwareLoop:
             self.close()
             raise HilError(f"{binding.name}: {exc}") from exc
         self._open = True
+
+    def _check_hosts(self) -> None:
+        """FieldPoint blocks reach loopback freely, other hosts only once the user allowed them for this VI."""
+        from labpanel.hardware.fieldpoint.hosts import refusal_message, refused_hosts
+
+        fieldpoint = [b for b in self.inputs + self.outputs if b.kind.startswith("FieldPoint")]
+        refused = set(refused_hosts(getattr(self.sim, "vi", None), [str(b.params["host"]) for b in fieldpoint]))
+        for b in fieldpoint:
+            if str(b.params["host"]) in refused:
+                raise HilError(refusal_message(b.name, b.params["host"], int(b.params["port"])))
 
     def close(self) -> None:
         for binding in self.inputs + self.outputs:

@@ -30,6 +30,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="how the model runs: compiled by numba for this model (fastest per step, a compile "
                         "the first time), interpreted (starts at once, slower per step), or auto: compiled "
                         "unless the diagram is large (the default, or $LABPANEL_KERNEL)")
+    p.add_argument("--allow-path", dest="allow_paths", metavar="PATH", action="append", default=[],
+                   help="let the VI read this file or folder although it is outside the VI's folder (its "
+                        "subsystems and .fis files are otherwise read only beside it); repeatable")
+    p.add_argument("--allow-host", dest="allow_hosts", metavar="HOST", action="append", default=[],
+                   help="let the VI's FieldPoint blocks connect to this controller (loopback needs no leave); "
+                        "remembered for this VI; repeatable")
     p.add_argument("--supply", type=_number, metavar="VOLTS",
                    help="set the simulated myDAQ's 0-30 V bench supply (wired to AI0) before the run")
     p.set_defaults(func=run_command)
@@ -102,7 +108,7 @@ def run_command(args: argparse.Namespace) -> int:
     sweep_stale_temporaries(out.parent)  # left by a run that was killed (SIGKILL, power cut)
     keep_samples = bool(args.plot or args.metrics)
     try:
-        sim = Simulation(resolve_vi_path(args.vi), values=values, kernel=args.kernel, **overrides)
+        sim = Simulation(_load_vi(args), values=values, kernel=args.kernel, **overrides)
         if not keep_samples:
             sim.memory_budget = math.inf  # every sample goes to the file, none stays in memory
         for warning in sim.warnings + check_run_limits(sim, out_file=out, in_memory=keep_samples):
@@ -129,6 +135,25 @@ def run_command(args: argparse.Namespace) -> int:
 
         print(result_metrics_table(result))
     return 0
+
+
+def _load_vi(args: argparse.Namespace):
+    """The VI, with the files and hosts the user allowed it beyond its own folder and loopback."""
+    from labpanel.engines.diagram import load
+
+    vi = load(resolve_vi_path(args.vi))
+    allowed = []
+    for text in args.allow_paths:
+        path = Path(text).expanduser()
+        if not path.exists():
+            raise UserError(f"--allow-path {text}: no such file or folder; give one that exists")
+        allowed.append(path.resolve())
+    vi.allowed_paths = tuple(allowed)
+    if args.allow_hosts:
+        from labpanel.hardware.fieldpoint.hosts import allow_hosts
+
+        allow_hosts(vi, args.allow_hosts)
+    return vi
 
 
 def _warn(message: str) -> None:
@@ -271,5 +296,5 @@ def run_default_example() -> int:
     out.mkdir(exist_ok=True)
     ns = argparse.Namespace(vi="dc_motor", values=[], final_time=None, step=None, solver=None, decimation=None,
                             out=str(out / "dc_motor.csv"), plot=str(out / "dc_motor.png"), metrics=False,
-                            supply=None)
+                            supply=None, kernel=None, allow_paths=[], allow_hosts=[])
     return run_command(ns)

@@ -11,6 +11,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Sequence
 
+MAX_INT = 2**31 - 1  # whole-number parameters are int32-sized in the kernel
+
 
 @dataclass(frozen=True)
 class Param:
@@ -39,6 +41,8 @@ class Param:
                 return f"must be a number{self._unit_hint()}, not {value!r}"
             if kind == "int" and not float(value).is_integer():
                 return f"must be a whole number, not {value!r}"
+            if kind == "int" and abs(value) > MAX_INT:
+                return f"is {float(value):.3g}; a whole-number parameter can be at most {MAX_INT:,}"
             if math.isnan(value):
                 return "is NaN; enter a number"
             return self._range_problem(float(value))

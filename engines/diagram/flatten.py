@@ -4,6 +4,11 @@ A subsystem VI's controls are the subsystem block's inputs and its indicators th
 by their labels (as LabVIEW does). A wire into an input reaches every block the control fed; an
 unwired input keeps the control's own value, as an unwired subVI input keeps its default. Blocks
 inside a subsystem get ids of the form 'subsystem/block'.
+
+Files a VI names (subsystems, .fis files) are read only inside the top VI's folder, the built-in
+examples and the paths the user allowed (`VI.allowed_paths`; engines.userfiles says why). The
+expansion is bounded: at most MAX_EXPANDED_BLOCKS blocks in all and MAX_DEPTH levels, so a few
+kilobytes of subsystems that each use the next one twice end in a message, not an explosion.
 """
 from __future__ import annotations
 
@@ -13,6 +18,10 @@ from typing import Any
 
 from labpanel.engines.diagram.errors import DiagramError
 from labpanel.engines.diagram.model import VI, Block, Endpoint, Wire
+from labpanel.engines.userfiles import examples_folder, is_inside, outside_message, resolve_inside
+
+MAX_EXPANDED_BLOCKS = 20_000
+MAX_DEPTH = 32
 
 
 @dataclass
@@ -22,6 +31,16 @@ class FlatDiagram:
     errors: list[DiagramError] = field(default_factory=list)
     # ids of blocks that stand for something broken (a missing subsystem); not compiled
     broken: set[str] = field(default_factory=set)
+    too_large: bool = False  # the expansion stopped at MAX_EXPANDED_BLOCKS
+
+
+class _Expansion:
+    """What every level of one flatten shares: the folders files may come from, and the block count."""
+
+    def __init__(self, vi: VI) -> None:
+        self.top_folder = vi.folder.resolve()
+        self.roots = (self.top_folder, examples_folder(), *vi.allowed_paths)
+        self.blocks = 0
 
 
 def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
@@ -31,8 +50,11 @@ def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
     return inputs, outputs
 
 
-def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None]:
-    """The VI a Subsystem block names (by relative path or embedded), or (None, "what is wrong; what to do")."""
+def resolve_subsystem(block: Block, folder: Path, roots: tuple[Path, ...] | None = None
+                      ) -> tuple[VI | None, str | None]:
+    """The VI a Subsystem block names (by relative path or embedded), or (None, "what is wrong; what to do").
+
+    A file outside `roots` (default: `folder` and the built-in examples) is not read."""
     from labpanel.engines.diagram.vifile import VIFormatError, from_json, load
 
     params = block.params
@@ -43,12 +65,21 @@ def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None
         except VIFormatError as exc:
             return None, str(exc)
         vi.path = folder / f"{block.id}.lpvi"
+        vi.embedded = True
         return vi, None
     rel = params.get("path")
     if not isinstance(rel, str) or not rel:
         return None, "the subsystem block names no VI; set its path to a .lpvi file or embed one"
-    path = (folder / rel).resolve()
-    if not path.is_file():
+    path = resolve_inside(folder, rel)
+    if path is None:
+        return None, "the subsystem path is not a usable file name (it is empty or holds a NUL); give a .lpvi file"
+    if not is_inside(path, roots if roots is not None else (folder, examples_folder())):
+        return None, outside_message("subsystem file", rel, folder)
+    try:
+        found = path.is_file()
+    except OSError:
+        found = False
+    if not found:
         return None, f"the subsystem file {rel!r} is missing (looked in {folder}); put the file there or fix the path"
     try:
         return load(path), None
@@ -56,42 +87,70 @@ def resolve_subsystem(block: Block, folder: Path) -> tuple[VI | None, str | None
         return None, str(exc)
 
 
-def _with_files_located(block: Block, folder: Path) -> dict[str, Any]:
+def _with_files_located(block: Block, folder: Path, expansion: _Expansion) -> tuple[dict[str, Any], str | None]:
     """The block's parameters with its relative file paths (its type's `file_params`) made absolute
-    against the folder of the VI it sits in, as a subsystem's path is."""
+    against the folder of the VI it sits in, as a subsystem's path is; and the problem, when one of
+    them is outside the allowed folders (that parameter is then left empty: nothing reads it)."""
     from labpanel.engines.blocks import get_block_type
 
     kind = get_block_type(block.type)
     names = [n for n in (kind.file_params if kind else ()) if isinstance(block.params.get(n), str)
-             and block.params[n] and not Path(block.params[n]).is_absolute()]
+             and block.params[n]]
     if not names:
-        return block.params
-    return {**block.params, **{n: str((folder / block.params[n]).resolve()) for n in names}}
+        return block.params, None
+    located, problem = dict(block.params), None
+    for n in names:
+        path = resolve_inside(folder, block.params[n])
+        if path is None or not is_inside(path, expansion.roots):
+            problem = problem or outside_message("file", block.params[n], expansion.top_folder)
+            located[n] = ""
+        else:
+            located[n] = str(path)
+    return located, problem
 
 
 def flatten(vi: VI) -> FlatDiagram:
     """The VI's diagram with every subsystem expanded; problems found on the way are listed."""
     flat = FlatDiagram()
-    _expand(vi, "", flat, ancestry=(vi.path.resolve(),) if vi.path else ())
+    _expand(vi, "", flat, ancestry=(vi.path.resolve(),) if vi.path else (), expansion=_Expansion(vi))
     return flat
 
 
-def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) -> None:
+def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...], expansion: _Expansion) -> None:
     d = vi.diagram
+    expansion.blocks += len(d.blocks)
+    if expansion.blocks > MAX_EXPANDED_BLOCKS:
+        if not flat.too_large:
+            flat.errors.append(DiagramError(prefix.rstrip("/") or "diagram", None,
+                                            f"the VI expands to more than {MAX_EXPANDED_BLOCKS:,} blocks with its "
+                                            "subsystems (a subsystem used many times over, at many levels)",
+                                            "use fewer nested copies of subsystems", kind="too many blocks"))
+        flat.too_large = True
+        return
     # A subsystem's input/output bridges: (subsystem id, port) -> endpoints in the flat diagram.
     feeds_into: dict[Endpoint, list[Endpoint]] = {}  # parent-side input port -> child consumers
     comes_from: dict[Endpoint, Endpoint] = {}  # parent-side output port -> child source
     subsystems: set[str] = set()
     for block in d.blocks:
         full = prefix + block.id
+        if flat.too_large:
+            return
         if block.type != "Subsystem":
-            flat.blocks.append(Block(full, block.type, _with_files_located(block, vi.folder), block.position,
-                                     block.label))
+            params, problem = _with_files_located(block, vi.folder, expansion)
+            if problem:
+                what, _, fix = problem.partition("; ")
+                flat.errors.append(DiagramError(full, None, what, fix, kind="file outside the VI's folder"))
+                flat.broken.add(full)
+            flat.blocks.append(Block(full, block.type, params, block.position, block.label))
             continue
-        child, problem = resolve_subsystem(block, vi.folder)
-        if child is not None and child.path is not None and child.path.resolve() in ancestry:
+        child, problem = resolve_subsystem(block, vi.folder, expansion.roots)
+        # An embedded subsystem has no file of its own, so it cannot include itself by one.
+        if child is not None and not child.embedded and child.path is not None and child.path.resolve() in ancestry:
             child, problem = None, ("the subsystem includes itself (directly or through another subsystem); "
                                     "point it at another VI")
+        elif child is not None and len(ancestry) >= MAX_DEPTH:
+            child, problem = None, (f"subsystems are nested more than {MAX_DEPTH} levels deep here; "
+                                    "use fewer levels of subsystems")
         if child is None:
             what, _, fix = problem.partition("; ")
             flat.errors.append(DiagramError(full, None, what, fix or "fix the subsystem VI and reload",
@@ -101,10 +160,14 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
             continue
         subsystems.add(block.id)
         inner = FlatDiagram()
-        child_ancestry = ancestry + ((child.path.resolve(),) if child.path else ())
-        _expand(child, full + "/", inner, child_ancestry)
+        child_ancestry = ancestry + ((child.path.resolve(),) if child.path and not child.embedded else (None,))
+        child.allowed_paths = vi.allowed_paths
+        _expand(child, full + "/", inner, child_ancestry, expansion)
         flat.errors.extend(inner.errors)
         flat.broken |= inner.broken
+        if inner.too_large:
+            flat.too_large = True
+            return
         inputs, outputs = subsystem_ports(child)
         terminals = {b.id: b for b in child.diagram.blocks if b.type in ("Control", "Indicator")}
         wired_inputs = {w.target.port for w in d.wires if w.target.block == block.id}

@@ -112,6 +112,10 @@ class VI:
     simulation: SimulationParams = field(default_factory=SimulationParams)
     # Where the VI was loaded from; subsystem paths are relative to its folder. Not saved.
     path: Path | None = field(default=None, compare=False)
+    # Files and folders outside its folder that the user allowed it to read (engines.userfiles). Not saved.
+    allowed_paths: tuple[Path, ...] = field(default=(), compare=False)
+    # An embedded subsystem's VI (its path is only where its files resolve). Not saved.
+    embedded: bool = field(default=False, compare=False)
 
     @property
     def folder(self) -> Path:

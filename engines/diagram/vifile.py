@@ -26,25 +26,34 @@ class VIFormatError(Exception):
 
 
 def load(path: str | os.PathLike[str]) -> VI:
-    """Read a VI file."""
+    """Read a VI file (a regular file of at most engines.userfiles.MAX_VI_BYTES)."""
+    from labpanel.engines.userfiles import MAX_VI_BYTES, UnreadableFile, read_bounded
+
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise VIFormatError(f"{path}: no such file; check the path") from None
-    except IsADirectoryError:
-        raise VIFormatError(f"{path} is a folder; give a .lpvi file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise VIFormatError(f"{path}: cannot be read ({exc}); check the file") from None
+        text = read_bounded(path, MAX_VI_BYTES, ".lpvi file").decode("utf-8")
+    except UnreadableFile as exc:
+        raise VIFormatError(str(exc)) from None
+    except UnicodeDecodeError:
+        raise VIFormatError(f"{path}: not a VI file (it is not UTF-8 text); choose a .lpvi file") from None
     vi = loads(text, source=str(path))
     vi.path = path.resolve()
     return vi
 
 
+# JSON numbers with more digits than a float carries become floats (huge ones inf, refused where
+# a finite number is due), so no int-from-text limit or float overflow can escape as a traceback.
+MAX_INT_DIGITS = 18
+
+
+def _json_int(text: str) -> int | float:
+    return int(text) if len(text) <= MAX_INT_DIGITS else float(text)
+
+
 def loads(text: str, source: str = "<VI>") -> VI:
     """Parse a VI from the text of a file."""
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_int=_json_int)
     except json.JSONDecodeError as exc:
         # A string left open or an error at the very end means the text stops early.
         cut = exc.pos >= len(text.rstrip()) or exc.msg.startswith("Unterminated string")
@@ -53,6 +62,9 @@ def loads(text: str, source: str = "<VI>") -> VI:
                             f"{exc.colno} ({exc.msg}); restore it from a copy or re-save it from LabPanel") from None
     except RecursionError:
         raise VIFormatError(f"{source}: the JSON is nested too deeply to be a VI file") from None
+    except (ValueError, OverflowError) as exc:
+        raise VIFormatError(f"{source}: not a readable VI file: {exc}; restore it from a copy or re-save it from "
+                            "LabPanel") from None
     return from_json(data, source)
 
 
@@ -61,7 +73,8 @@ def from_json(data: Any, source: str = "<VI>") -> VI:
     r = _Reader(source)
     r.require(isinstance(data, dict), "", "the file must hold a JSON object")
     fmt = data.get("format")
-    r.require(fmt == FORMAT, "format", f"is {fmt!r}, not {FORMAT!r}: this is not a LabPanel VI file")
+    # The file's own text is not quoted: it may be anyone's file, reached by a path in a VI.
+    r.require(fmt == FORMAT, "format", f"is not {FORMAT!r}: this is not a LabPanel VI file")
     version = data.get("version")
     r.require(isinstance(version, int) and not isinstance(version, bool) and version >= 1, "version",
               f"is {version!r}; a VI file carries a whole version number")
@@ -126,8 +139,8 @@ class _Reader:
                   for k, b in enumerate(self.lst(data.get("blocks", []), "diagram.blocks"))]
         wires = [self.wire(self.obj(w, f"diagram.wires[{k}]"), f"diagram.wires[{k}]")
                  for k, w in enumerate(self.lst(data.get("wires", []), "diagram.wires"))]
-        ids = [b.id for b in blocks]
-        dup = next((i for i in ids if ids.count(i) > 1), None)
+        seen: set[str] = set()
+        dup = next((b.id for b in blocks if b.id in seen or seen.add(b.id)), None)
         self.require(dup is None, "diagram.blocks", f"two blocks share the id {dup!r}")
         bounds = data.get("loop_bounds")
         diagram = Diagram(blocks=blocks, wires=wires)
@@ -190,7 +203,7 @@ def _kind(value: Any) -> str:
     if isinstance(value, bool):
         return "true/false"
     if isinstance(value, (int, float)):
-        return "a number"
+        return "a number" if math.isfinite(value) else "a number beyond float range (or Inf/NaN)"
     if isinstance(value, str):
         return "text"
     if isinstance(value, list):

@@ -18,6 +18,7 @@ FIXED_STEP = {
 }
 VARIABLE_STEP = ("Runge-Kutta 23", "Runge-Kutta 45", "BDF", "Rosenbrock")
 SOLVERS = tuple(FIXED_STEP) + VARIABLE_STEP
+MAX_DECIMATION = 10**9  # the kernel counts steps in 64-bit integers
 
 # Short names accepted on the command line and in files, as students type them.
 SOLVER_ALIASES = {
@@ -108,6 +109,9 @@ class SimulationParams:
             out.append(("discrete_step_size", "must be a positive number of seconds"))
         if isinstance(self.decimation, bool) or not isinstance(self.decimation, int) or self.decimation < 0:
             out.append(("decimation", f"is {self.decimation!r}; enter a whole number ≥ 0 (0 records every step)"))
+        elif self.decimation > MAX_DECIMATION:
+            out.append(("decimation", f"is {self.decimation:.3g}; it can be at most {MAX_DECIMATION:,} (record every "
+                        "n-th step)"))
         if not self.speed_factor > 0:
             out.append(("speed_factor", "must be positive (1 runs in real time)"))
         return out

@@ -26,6 +26,7 @@ from labpanel.engines.sim.tape import TapeUnsupported
 from labpanel.engines.sim.params import FIXED_STEP, SOLVERS, SimulationParams, canonical_solver
 
 CHUNK_SECONDS = 0.025
+CHUNK_BYTES = 8 << 20  # at most this much recorded data in one chunk
 DEFAULT_MEMORY_BUDGET = int(os.environ.get("LABPANEL_MEMORY_BUDGET", 1 << 30))
 STATE_LIMIT = 1e12
 # How far along the negative real axis each fixed-step method stays stable (|h*lambda| below this).
@@ -278,6 +279,8 @@ class Simulation:
         n_records = len(model.records)
         run_fixed = getattr(model.kernel, f"run_fixed_{order}")
         steps = 1000
+        # A chunk's rows stay within CHUNK_BYTES, so an endless run streams in constant memory.
+        max_steps = max(100, CHUNK_BYTES // (8 * (n_records + 1)) * every)
         k = 0
         wall0 = time.perf_counter()
         while not self._abort.is_set():
@@ -301,7 +304,7 @@ class Simulation:
             k = k_next
             if n_total >= 0 and k > n_total:
                 return
-            steps = int(min(max(steps * CHUNK_SECONDS / max(elapsed, 1e-6), 100), 5_000_000))
+            steps = int(min(max(steps * CHUNK_SECONDS / max(elapsed, 1e-6), 100), 5_000_000, max_steps))
             if prm.synchronize_to_timing_source:
                 self._pace(wall0, (k * h) / prm.speed_factor)
 
