@@ -6,6 +6,7 @@ once.
 """
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -50,7 +51,8 @@ def validate(vi: VI) -> list[DiagramError]:
     return analyse(vi).errors
 
 
-NO_LOOP = "Simulation Loop"  # the Error List's name for a diagram without its loop
+NO_LOOP = "Simulation Loop"
+MAX_PORTS = 256  # inputs or outputs of one block: more overflows the kernel compiler's nesting limit  # the Error List's name for a diagram without its loop
 
 
 def analyse(vi: VI) -> Analysis:
@@ -99,6 +101,12 @@ def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, N
             continue
         params = kind.resolved(block.params)
         inputs, outputs = kind.inputs(params), kind.outputs(params)
+        if max(len(inputs), len(outputs)) > MAX_PORTS:
+            many, what = (len(inputs), "inputs") if len(inputs) > MAX_PORTS else (len(outputs), "outputs")
+            errors.append(DiagramError(block.id, None, f"the {kind.name} has {many:,} {what}; a block may have at "
+                                       f"most {MAX_PORTS}", f"split it into several {kind.name} blocks",
+                                       kind="too many ports"))
+            continue
         nodes[block.id] = Node(block, kind, params, inputs, outputs, sources=[None] * len(inputs))
     return nodes
 
@@ -173,11 +181,23 @@ def _connect(flat: FlatDiagram, nodes: dict[str, Node], errors: list[DiagramErro
 
 
 def _propagate_widths(nodes: dict[str, Node], errors: list[DiagramError]) -> None:
-    """Work out every signal's width; feedback loops start from the states' default widths."""
+    """Work out every signal's width; feedback loops start from the states' default widths.
+
+    A work list: a block is looked at again only when one of its sources got its width, so the work
+    grows with the number of wires, not with its square (a 16,000-block chain drawn backwards)."""
+    consumers: dict[str, list[str]] = {n: [] for n in nodes}
+    for node in nodes.values():
+        for source in node.sources:
+            if source is not None:
+                consumers[source[0]].append(node.id)
     pending = dict(nodes)
+    queue = deque(nodes)
     while pending:
-        progressed = False
-        for node_id, node in list(pending.items()):
+        while queue:
+            node_id = queue.popleft()
+            node = pending.get(node_id)
+            if node is None:
+                continue
             widths = [_width_of(nodes, s) for s in node.sources]
             if any(w is None for w in widths):
                 continue
@@ -196,8 +216,8 @@ def _propagate_widths(nodes: dict[str, Node], errors: list[DiagramError]) -> Non
                 return
             node.out_widths = out
             del pending[node_id]
-            progressed = True
-        if not progressed:
+            queue.extend(c for c in consumers[node_id] if c in pending)
+        if pending:
             # A feedback loop: seed one non-feedthrough block (an integrator, say) with its default.
             seed = next((n for n in pending.values() if n.out_widths is None and
                          not n.kind.has_feedthrough(n.params) and n.kind.default_output_widths(n.params)), None)
@@ -207,6 +227,7 @@ def _propagate_widths(nodes: dict[str, Node], errors: list[DiagramError]) -> Non
                                            "break the loop with an Integrator or give a source", kind="width mismatch"))
                 return
             seed.out_widths = seed.kind.default_output_widths(seed.params)
+            queue.extend([c for c in consumers[seed.id] if c in pending] + [seed.id])
 
 
 def _width_of(nodes: dict[str, Node], source: tuple[str, int] | None) -> int | None:
@@ -217,65 +238,84 @@ def _width_of(nodes: dict[str, Node], source: tuple[str, int] | None) -> int | N
 
 
 def _order(nodes: dict[str, Node], errors: list[DiagramError]) -> list[str]:
-    """Topological order of output computation; a cycle through feedthrough blocks is an algebraic loop."""
+    """Topological order of output computation; a cycle through feedthrough blocks is an algebraic loop.
+
+    Blocks come level by level (a block's level is one more than its deepest direct-feedthrough
+    source's), in the diagram's order within a level; found with Kahn's algorithm, linear in size."""
     deps: dict[str, set[str]] = {n: set() for n in nodes}
     for node in nodes.values():
         if node.kind.has_feedthrough(node.params):
             deps[node.id] = {s[0] for s in node.sources if s is not None}
-    order: list[str] = []
-    done: set[str] = set()
-    remaining = list(nodes)  # keep the diagram's order among independent blocks
-    while remaining:
-        ready = [n for n in remaining if deps[n] <= done]
-        if not ready:
-            for loop in _cycles(deps, set(remaining)):
-                names = " → ".join(loop + [loop[0]])
-                errors.append(DiagramError(loop[0], None, f"algebraic loop: {names} (each block's output "
-                                           "depends on its own input at the same instant)",
-                                           "break the loop with an Integrator, a Transfer Function with more "
-                                           "poles than zeros, or a delay", kind="algebraic loop", blocks=tuple(loop)))
-            return []
-        for n in ready:
-            order.append(n)
-            done.add(n)
-        remaining = [n for n in remaining if n not in done]
-    return order
+    users: dict[str, list[str]] = {n: [] for n in nodes}
+    for n, ds in deps.items():
+        for d in ds:
+            users[d].append(n)
+    waiting = {n: len(ds) for n, ds in deps.items()}
+    level = {n: 0 for n in nodes}
+    ready = deque(n for n in nodes if waiting[n] == 0)
+    placed: list[str] = []
+    while ready:
+        n = ready.popleft()
+        placed.append(n)
+        for user in users[n]:
+            level[user] = max(level[user], level[n] + 1)
+            waiting[user] -= 1
+            if waiting[user] == 0:
+                ready.append(user)
+    if len(placed) < len(nodes):
+        remaining = set(nodes) - set(placed)
+        for loop in _cycles(deps, remaining):
+            names = " → ".join(loop + [loop[0]])
+            errors.append(DiagramError(loop[0], None, f"algebraic loop: {names} (each block's output "
+                                       "depends on its own input at the same instant)",
+                                       "break the loop with an Integrator, a Transfer Function with more "
+                                       "poles than zeros, or a delay", kind="algebraic loop", blocks=tuple(loop)))
+        return []
+    position = {n: k for k, n in enumerate(nodes)}
+    return sorted(nodes, key=lambda n: (level[n], position[n]))
 
 
 def _cycles(deps: dict[str, set[str]], among: set[str]) -> list[list[str]]:
-    """The strongly connected components with a cycle (Tarjan), each in loop order."""
+    """The strongly connected components with a cycle (Tarjan's, iterative: a loop of thousands of
+    blocks needs no deep recursion), each in loop order."""
     index: dict[str, int] = {}
     low: dict[str, int] = {}
     stack: list[str] = []
     on_stack: set[str] = set()
     found: list[list[str]] = []
-    counter = [0]
-
-    def visit(v: str) -> None:
-        index[v] = low[v] = counter[0]
-        counter[0] += 1
-        stack.append(v)
-        on_stack.add(v)
-        for w in sorted(deps[v] & among):
-            if w not in index:
-                visit(w)
-                low[v] = min(low[v], low[w])
-            elif w in on_stack:
-                low[v] = min(low[v], index[w])
-        if low[v] == index[v]:
-            component = []
-            while True:
-                w = stack.pop()
-                on_stack.discard(w)
-                component.append(w)
-                if w == v:
-                    break
-            if len(component) > 1 or v in deps[v]:
-                found.append(list(reversed(component)))
-
-    for v in sorted(among):
-        if v not in index:
-            visit(v)
+    for root in sorted(among):
+        if root in index:
+            continue
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        work = [(root, iter(sorted(deps[root] & among)))]
+        while work:
+            v, successors = work[-1]
+            w = next(successors, None)
+            if w is not None:
+                if w not in index:
+                    index[w] = low[w] = len(index)
+                    stack.append(w)
+                    on_stack.add(w)
+                    work.append((w, iter(sorted(deps[w] & among))))
+                elif w in on_stack:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                parent = work[-1][0]
+                low[parent] = min(low[parent], low[v])
+            if low[v] == index[v]:
+                component = []
+                while True:
+                    w = stack.pop()
+                    on_stack.discard(w)
+                    component.append(w)
+                    if w == v:
+                        break
+                if len(component) > 1 or v in deps[v]:
+                    found.append(list(reversed(component)))
     return found
 
 
