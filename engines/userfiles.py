@@ -84,8 +84,13 @@ def is_inside(path: Path, roots: Iterable[Path]) -> bool:
     return False
 
 
+def shown_name(name: str, limit: int = 80) -> str:
+    """A file name as a message quotes it: cut to `limit` characters (a hostile one may be huge)."""
+    return repr(name) if len(name) <= limit else repr(name[:limit]) + f"... ({len(name):,} characters)"
+
+
 def outside_message(what: str, name: str, folder: Path) -> str:
     """The Error List's text for a file outside the allowed folders: what, then '; ' and the fix."""
-    return (f"the {what} {name!r} is outside the VI's folder {folder} and the built-in examples, so it is not "
+    return (f"the {what} {shown_name(name)} is outside the VI's folder {folder} and the built-in examples, so it is not "
             f"read (a VI may only use files beside it); move the file into the VI's folder, or allow it: "
             f"labpanel run --allow-path PATH, or confirm when the app asks")

@@ -192,7 +192,14 @@ class HardwareLoop:
                 from labpanel.hardware.fieldpoint.client import FieldPointClient
 
                 client = FieldPointClient(host, port)
-            client.connect()
+            if client.connect() is False:
+                # Down before the run starts: refuse it rather than run on zeros (an outage later is
+                # ridden out, with the values marked stale).
+                reason = getattr(client, "last_error", "") or "no answer"
+                client.close()
+                raise FieldPointError(f"cannot reach the FieldPoint controller at {host}:{port} ({reason}); start "
+                                      "it (labpanel fieldpoint serve for the simulated one) or correct the block's "
+                                      "host and port")
             self._clients[key] = client
         return self._clients[key]
 

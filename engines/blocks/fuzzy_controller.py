@@ -53,9 +53,9 @@ def load_block_fis(params: dict[str, Any]):
         path = Path(name)
         try:
             stat = os.stat(path)
-        except OSError:
-            raise FISProblem(f"{name!r} does not exist; put the .fis file there (paths are relative to the "
-                             "VI's folder) or correct the path") from None
+        except (OSError, ValueError):
+            raise FISProblem(f"{Path(name).name[:80]!r} does not exist; put the .fis file there (paths are "
+                             "relative to the VI's folder) or correct the path") from None
         key = ("file", str(path.resolve()), stat.st_mtime_ns, stat.st_size)
         loader = lambda: read_fis(path)  # noqa: E731
     if key not in _cache:

@@ -18,7 +18,7 @@ from typing import Any
 
 from labpanel.engines.diagram.errors import DiagramError
 from labpanel.engines.diagram.model import VI, Block, Endpoint, Wire
-from labpanel.engines.userfiles import examples_folder, is_inside, outside_message, resolve_inside
+from labpanel.engines.userfiles import examples_folder, is_inside, outside_message, resolve_inside, shown_name
 
 MAX_EXPANDED_BLOCKS = 20_000
 MAX_DEPTH = 32
@@ -80,7 +80,8 @@ def resolve_subsystem(block: Block, folder: Path, roots: tuple[Path, ...] | None
     except OSError:
         found = False
     if not found:
-        return None, f"the subsystem file {rel!r} is missing (looked in {folder}); put the file there or fix the path"
+        return None, (f"the subsystem file {shown_name(rel)} is missing (looked in {folder}); put the file there or "
+                      "fix the path")
     try:
         return load(path), None
     except VIFormatError as exc:

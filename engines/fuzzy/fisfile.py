@@ -70,15 +70,13 @@ class _Section:
 
 def read_fis(path: str | os.PathLike, *, num_samples: int = DEFAULT_SAMPLES) -> FIS:
     """Read a MATLAB `.fis` file; a malformed one raises FISError naming the line."""
+    from labpanel.engines.userfiles import MAX_FIS_BYTES, UnreadableFile, read_bounded
+
     source = Path(path)
-    if source.is_dir():
-        raise FISError(f"'{source}' is a folder, not a .fis file; give the file's path")
     try:
-        data = source.read_bytes()
-    except FileNotFoundError:
-        raise FISError(f"'{source}' does not exist; check the path") from None
-    except OSError as exc:
-        raise FISError(f"cannot read '{source}': {exc.strerror or exc}") from None
+        data = read_bounded(source, MAX_FIS_BYTES, ".fis file")
+    except UnreadableFile as exc:
+        raise FISError(str(exc)) from None
     if b"\0" in data:
         raise FISError(f"'{source}' is a binary file, not a MATLAB .fis text file")
     try:
