@@ -54,7 +54,9 @@ def load_block_fis(params: dict[str, Any]):
         try:
             stat = os.stat(path)
         except (OSError, ValueError):
-            raise FISProblem(f"{Path(name).name[:80]!r} does not exist; put the .fis file there (paths are "
+            from labpanel.engines.userfiles import shown_name
+
+            raise FISProblem(f"{shown_name(name, 300)} does not exist; put the .fis file there (paths are "
                              "relative to the VI's folder) or correct the path") from None
         key = ("file", str(path.resolve()), stat.st_mtime_ns, stat.st_size)
         loader = lambda: read_fis(path)  # noqa: E731

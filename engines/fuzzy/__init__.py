@@ -8,7 +8,7 @@
 Inside a numba kernel use ``engines.fuzzy.compiled`` (``pack``, ``work_size``, ``evaluate_packed``).
 """
 from labpanel.engines.fuzzy.builtin import automf, fuzzy_pid, load_builtin, speed_controller
-from labpanel.engines.fuzzy.errors import FISError
+from labpanel.engines.fuzzy.errors import FISError, FISWarning
 from labpanel.engines.fuzzy.fisfile import format_fis, parse_fis_text, read_fis, write_fis
 from labpanel.engines.fuzzy.mf import (
     MF_PARAMS, dsigmf, evaluate_mf, gauss2mf, gaussmf, gbellmf, pimf, psigmf, sigmf, smf, trapmf, trimf, zmf,
@@ -16,7 +16,7 @@ from labpanel.engines.fuzzy.mf import (
 from labpanel.engines.fuzzy.model import FIS, EvalResult, Inference, MembershipFunction, OutputInference, Rule, Variable, defuzz
 
 __all__ = [
-    "FIS", "Variable", "MembershipFunction", "Rule", "FISError", "EvalResult", "Inference", "OutputInference",
+    "FIS", "Variable", "MembershipFunction", "Rule", "FISError", "EvalResult", "Inference", "OutputInference", "FISWarning",
     "read_fis", "write_fis", "parse_fis_text", "format_fis",
     "trimf", "trapmf", "gaussmf", "gauss2mf", "gbellmf", "sigmf", "dsigmf", "psigmf", "pimf", "smf", "zmf",
     "evaluate_mf", "MF_PARAMS", "defuzz",

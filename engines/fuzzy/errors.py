@@ -1,4 +1,4 @@
-"""The one exception of the fuzzy package."""
+"""The exception (and the warning) of the fuzzy package."""
 from __future__ import annotations
 
 
@@ -28,3 +28,8 @@ class FISError(ValueError):
     def located(self, *, line: int | None, source: str | None) -> FISError:
         """The same error, placed on a line of a file."""
         return FISError(self.message, line=line, source=source, where=self.where)
+
+
+class FISWarning(UserWarning):
+    """A `.fis` file that is odd but readable as MATLAB reads it (a section given twice, extra
+    parameters); the message names the line and what was made of it."""

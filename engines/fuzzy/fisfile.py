@@ -32,6 +32,12 @@ A rule line is the antecedent MF indices, a comma, the consequent MF indices, th
 parentheses, a colon and the connection (1 AND, 2 OR). Older files may leave out the Num* counts
 and Version; those are inferred from the sections. Unknown keys are ignored.
 
+What MATLAB's ``readfis`` reads is read the same way: numbers may be arithmetic (``[-pi/4 pi/4]``,
+engines.fuzzy.numbers, never eval); a parameter list padded to a common length (``trimf [-10 0 10
+0]``) gives the MF as many as it takes; a Sugeno output may have the range ``[0 0]``. What is odd but
+readable (extra non-zero parameters, a section or MF line given twice: the later one counts) is
+read with a ``FISWarning`` (Python's warnings) naming the line.
+
 We write MATLAB's layout unchanged, with numbers in their shortest exact form, so a file we
 write reads back to an identical FIS (``num_samples`` is an evaluation option, as in MATLAB's
 ``evalfisOptions``, and is not stored in the file). A malformed file raises :class:`FISError`
@@ -42,10 +48,13 @@ from __future__ import annotations
 import math
 import os
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from labpanel.engines.fuzzy.errors import FISError
+from labpanel.engines.fuzzy.errors import FISError, FISWarning
+from labpanel.engines.fuzzy.mf import MF_PARAMS
+from labpanel.engines.fuzzy.numbers import parse_numbers
 from labpanel.engines.fuzzy.model import DEFAULT_SAMPLES, FIS, MembershipFunction, Rule, Variable
 
 _SECTION = re.compile(r"^\[\s*([A-Za-z]+)\s*(\d*)\s*\]$")
@@ -89,13 +98,27 @@ def read_fis(path: str | os.PathLike, *, num_samples: int = DEFAULT_SAMPLES) -> 
 def parse_fis_text(text: str, *, source: str | None = None, num_samples: int = DEFAULT_SAMPLES) -> FIS:
     """Parse the text of a `.fis` file."""
     try:
-        return _Parser(text).build(num_samples)
+        return _Parser(text, source).build(num_samples)
     except FISError as exc:
         raise exc.located(line=exc.line, source=source) from None
 
 
+def _warn(message: str) -> None:
+    warnings.warn(FISWarning(message), stacklevel=5)
+
+
+def _readable(word: str) -> bool:
+    try:
+        parse_numbers(word)
+    except ValueError:
+        return False
+    return True
+
+
 class _Parser:
-    def __init__(self, text: str) -> None:
+    def __init__(self, text: str, source: str | None = None) -> None:
+        self.source = source
+        self.fis_type, self.n_inputs = "mamdani", 0
         self.lines = text.splitlines()
         self.sections: list[_Section] = []
         self.where_lines: dict[tuple, int] = {}
@@ -103,6 +126,10 @@ class _Parser:
 
     def error(self, message: str, line: int | None) -> FISError:
         return FISError(message, line=line)
+
+    def warn(self, line: int, message: str) -> None:
+        place = f"{self.source}, line {line}" if self.source else f"line {line}"
+        _warn(f"{place}: {message.lstrip()}")
 
     def _split(self) -> None:
         current: _Section | None = None
@@ -114,11 +141,14 @@ class _Parser:
             if line.startswith("["):
                 match = _SECTION.match(line)
                 if not match:
-                    raise self.error(f"'{line}' is not a section header; write [System], [Input1], "
+                    # Quote the line only once the file has shown itself a .fis file (it may be anyone's).
+                    shown = f"'{line[:60]}'" if seen else "this line"
+                    raise self.error(f"{shown} is not a section header; write [System], [Input1], "
                                      "[Output1] or [Rules]", n)
                 name, number = match.group(1).lower(), match.group(2)
                 if name not in ("system", "input", "output", "rules"):
-                    raise self.error(f"unknown section [{match.group(1)}{number}]; a .fis file has "
+                    shown = f" [{match.group(1)[:30]}{number}]" if seen else ""
+                    raise self.error(f"unknown section{shown}; a .fis file has "
                                      "[System], [InputN], [OutputN] and [Rules]", n)
                 if name in ("input", "output"):
                     if not number or int(number) < 1:
@@ -130,11 +160,12 @@ class _Parser:
                                      f"[{name.capitalize()}]", n)
                 else:
                     index = 0
-                if (name, index) in seen:
-                    raise self.error(f"section [{match.group(1)}{number}] appears twice (first on line "
-                                     f"{seen[(name, index)]}); keep one", n)
-                seen[(name, index)] = n
                 current = _Section(name, index, n)
+                if (name, index) in seen:
+                    self.warn(n, f" section [{match.group(1)}{number}] appears twice (first on line "
+                          f"{seen[(name, index)]}); the later one is used, as MATLAB reads it")
+                    self.sections = [s for s in self.sections if (s.kind, s.index) != (name, index)]
+                seen[(name, index)] = n
                 self.sections.append(current)
                 continue
             if current is None:
@@ -144,13 +175,14 @@ class _Parser:
                 continue
             match = _KEY.match(line)
             if not match:
-                raise self.error(f"'{line}' is not a Key=value line", n)
+                raise self.error(f"'{line[:60]}' is not a Key=value line", n)
             key, value = match.group(1), match.group(2).strip()
             mf = re.fullmatch(r"MF(\d+)", key, flags=re.IGNORECASE)
             if mf and current.kind in ("input", "output"):
                 k = int(mf.group(1))
                 if k in current.mfs:
-                    raise self.error(f"MF{k} is defined twice (first on line {current.mfs[k][1]}); keep one", n)
+                    self.warn(n, f" MF{k} is defined twice (first on line {current.mfs[k][1]}); the later "
+                          "one is used, as MATLAB reads it")
                 current.mfs[k] = (value, n)
                 continue
             norm = key.lower()
@@ -166,9 +198,11 @@ class _Parser:
         keys = system.keys
         name = self._string(system, "name", required=True)
         fis_type = self._string(system, "type", default="mamdani").lower()
+        self.fis_type = fis_type
         if "version" in keys:
             self._number(keys["version"][0], keys["version"][1], "Version")
         inputs = self._variables("input", system)
+        self.n_inputs = len(inputs)
         outputs = self._variables("output", system)
         rules_section = self._one("rules")
         if rules_section is None:
@@ -230,17 +264,24 @@ class _Parser:
         return value
 
     def _number(self, text: str, line: int, what: str) -> float:
-        try:
-            value = float(text)
-        except ValueError:
-            raise self.error(f"{what}: '{text}' is not a number", line) from None
-        if not math.isfinite(value):
-            raise self.error(f"{what}: '{text}' is not a finite number", line)
-        return value
+        values = self._numbers(text, line, what)
+        if len(values) != 1:
+            raise self.error(f"{what}: '{text.strip()[:40]}' should be one number", line)
+        return values[0]
 
     def _numbers(self, text: str, line: int, what: str) -> tuple[float, ...]:
-        tokens = [t for t in _NUMBER_SPLIT.split(text.strip()) if t]
-        return tuple(self._number(t, line, what) for t in tokens)
+        """Numbers as MATLAB reads them, arithmetic included (engines.fuzzy.numbers; never eval)."""
+        try:
+            values = parse_numbers(text)
+        except ValueError as exc:
+            words = [t for t in _NUMBER_SPLIT.split(text.strip()) if t]
+            bad = next((w for w in words if not _readable(w)), None)
+            shown = f"'{bad[:40]}' is not a number" if bad else f"'{text.strip()[:40]}' cannot be read"
+            raise self.error(f"{what}: {shown} ({exc})", line) from None
+        for value in values:
+            if not math.isfinite(value):
+                raise self.error(f"{what}: '{text.strip()[:40]}' is not a finite number", line)
+        return values
 
     def _count(self, section: _Section, key: str, label: str) -> int | None:
         if key not in section.keys:
@@ -305,8 +346,25 @@ class _Parser:
             if not match:
                 raise self.error(f"MF{k}={text_k} should look like MF{k}='name':'trimf',[0 0.5 1]", line_k)
             params = self._numbers(match.group(3), line_k, f"parameters of MF{k}")
-            mfs.append(MembershipFunction(match.group(1), match.group(2).strip().lower(), params))
+            mf_type = match.group(2).strip().lower()
+            params = self._as_many_as_needed(mf_type, params, kind, k, line_k)
+            mfs.append(MembershipFunction(match.group(1), mf_type, params))
         return Variable(name, limits, mfs)
+
+    def _as_many_as_needed(self, mf_type: str, params: tuple[float, ...], kind: str, k: int, line: int
+                           ) -> tuple[float, ...]:
+        """MATLAB pads every MF's parameters to one length and each MF takes what it needs."""
+        if kind == "output" and self.fis_type == "sugeno":
+            need = 1 if mf_type == "constant" else self.n_inputs + 1 if mf_type == "linear" else None
+        else:
+            need = len(MF_PARAMS[mf_type]) if mf_type in MF_PARAMS else None
+        if need is None or len(params) <= need:
+            return params
+        extra = params[need:]
+        if any(v != 0 for v in extra):
+            self.warn(line, f" MF{k} ({mf_type}) takes {need} parameter(s) but has {len(params)}; the extra "
+                  f"{' '.join(f'{v:g}' for v in extra)} are ignored, as MATLAB does")
+        return params[:need]
 
     def _rule(self, text: str, line: int, n_in: int, n_out: int) -> Rule:
         match = _RULE.match(text)

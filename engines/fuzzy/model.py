@@ -357,11 +357,13 @@ def _validate_variable(fis: FIS, kind: str, i: int, var: Variable) -> None:
     if not (math.isfinite(lo) and math.isfinite(hi)):
         raise FISError(f"{what} has a range [{lo:g} {hi:g}] that is not finite; give finite limits",
                        where=(kind, i, "range"))
-    if lo >= hi:
+    # A Sugeno output's range only gives the value when no rule fires (its midpoint), so MATLAB
+    # accepts, and ships, outputs with the range [0 0].
+    sugeno_out = kind == "output" and fis.type == SUGENO
+    if lo > hi or (lo == hi and not sugeno_out):
         fix = f"write it as [{hi:g} {lo:g}]" if lo > hi else "make the upper limit larger than the lower"
         raise FISError(f"{what} has an inverted range [{lo:g} {hi:g}]: the lower limit must be less than the "
                        f"upper; {fix}", where=(kind, i, "range"))
-    sugeno_out = kind == "output" and fis.type == SUGENO
     for j, mf in enumerate(var.mfs):
         if not isinstance(mf, MembershipFunction):
             raise FISError(f"MF {j + 1} of {what} is a {type(mf).__name__}, not a MembershipFunction",

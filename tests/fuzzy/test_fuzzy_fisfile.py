@@ -150,7 +150,7 @@ def _line_of(text: str, fragment: str) -> int:
 
 @pytest.mark.parametrize("old, new, fragment, message", [
     ("'trapmf',[0 0 1 3]", "'trapezoid',[0 0 1 3]", "trapezoid", "unknown membership function type 'trapezoid'"),
-    ("'gaussmf',[1.5 5]", "'gaussmf',[1.5 5 2]", "[1.5 5 2]", r"gaussmf takes 2 parameters \[sigma c\], got 3"),
+    ("'gaussmf',[1.5 5]", "'gaussmf',[1.5]", "[1.5]", r"gaussmf takes 2 parameters \[sigma c\], got 1"),
     ("'trimf',[10 15 20]", "'trimf',[15 10 20]", "[15 10 20]", r"trimf needs a <= b <= c, got \[15 10 20\] \(a > b\)"),
     ("3 2, 3 (1) : 2", "3 4, 3 (1) : 2", "3 4, 3", r"rule 3 names MF 4 of input 2 'food', which has 2 MF\(s\)"),
     ("Range=[0 30]", "Range=[30 0]", "Range=[30 0]", r"output 1 'tip' has an inverted range \[30 0\]"),
@@ -167,11 +167,12 @@ def _line_of(text: str, fragment: str) -> int:
     ("AndMethod='min'", "AndMethod='minimum'", "AndMethod", "AndMethod 'minimum' is not supported"),
     ("DefuzzMethod='centroid'", "DefuzzMethod='wtaver'", "DefuzzMethod", "'wtaver' is for Sugeno"),
     ("[Output1]", "[Outputs1]", "[Outputs1]", "unknown section"),
-    ("[Input2]", "[Input1]", "last:[Input1]", "appears twice"),
+    ("[Input2]", "[Input1]", "NumInputs=2", r"the section \[Input2\] is missing"),
     ("Name='service'\n", "", "[Input1]", r"\[Input1\] has no Name= line"),
     ("MF1='poor':'gaussmf',[1.5 0]", "MF1='poor' 'gaussmf' [1.5 0]", "MF1='poor'", "should look like MF1="),
     ("Name='food'", "Name='food", "Name='food", "unbalanced quotes"),
 ])
+@pytest.mark.filterwarnings("ignore::labpanel.engines.fuzzy.FISWarning")
 def test_malformed_files_name_the_line(old, new, fragment, message):
     text = _broken(old, new)
     with pytest.raises(FISError, match=message) as info:
@@ -197,7 +198,7 @@ def test_missing_sections():
 
 
 def test_read_errors_say_what_to_do(tmp_path):
-    with pytest.raises(FISError, match="does not exist; check the path"):
+    with pytest.raises(FISError, match="no such file; check the path"):
         read_fis(tmp_path / "nope.fis")
     with pytest.raises(FISError, match="is a folder"):
         read_fis(tmp_path)
