@@ -19,6 +19,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     serve.add_argument("--modules", default=DEFAULT_SPEC,
                        help=f"modules by slot, e.g. '{DEFAULT_SPEC}' or '1:AI-110,3:TC-120' (default: {DEFAULT_SPEC})")
     serve.add_argument("--allow-remote", action="store_true", help="allow listening on a non-loopback address")
+    serve.add_argument("--idle-timeout", type=float, default=60.0, metavar="SECONDS",
+                       help="close a connection that sends no request for this long (default 60)")
+    serve.add_argument("--max-clients", type=int, default=16, metavar="N",
+                       help="serve at most N connections at once; further ones are closed (default 16)")
     serve.set_defaults(func=serve_command)
     parser.set_defaults(func=lambda args: (parser.print_help(), 2)[1])
 
@@ -26,7 +30,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def serve_command(args: argparse.Namespace, stop: threading.Event | None = None) -> int:
     """Serve until Ctrl+C (or until `stop` is set, which tests use)."""
     try:
-        server = FieldPointServer(args.modules, args.host, args.port, allow_remote=args.allow_remote).start()
+        server = FieldPointServer(args.modules, args.host, args.port, allow_remote=args.allow_remote,
+                                  idle_timeout=getattr(args, "idle_timeout", 60.0),
+                                  max_clients=getattr(args, "max_clients", 16)).start()
     except HardwareError as exc:
         raise UserError(str(exc)) from exc
     print(f"Simulated Compact FieldPoint listening on {server.host}:{server.port} (Modbus/TCP, unit 1)", flush=True)

@@ -4,6 +4,11 @@
 background thread with its own asyncio loop; pymodbus handles the protocol and calls back into
 the `Backplane` on every request, so readings are always the current state and writes land at
 once. The address map is documented in `hardware.fieldpoint.address_map`.
+
+A refused request changes nothing: a multi-register or multi-coil write is checked whole before
+any of it is applied. A write-single-coil value other than 0x0000 or 0xFF00 is an illegal data
+value, as the Modbus specification says. A connection idle for `idle_timeout` seconds is closed,
+and at most `max_clients` connections are served at once (a further one is closed at once).
 """
 from __future__ import annotations
 
@@ -11,11 +16,15 @@ import asyncio
 import ipaddress
 import logging
 import math
+import struct
 import threading
 from typing import Any
 
 from pymodbus.constants import ExcCodes
+from pymodbus.pdu import ExceptionResponse
+from pymodbus.pdu.bit_message import WriteSingleCoilRequest
 from pymodbus.server import ModbusTcpServer
+from pymodbus.server.requesthandler import ServerRequestHandler
 from pymodbus.simulator import DataType, SimData, SimDevice
 
 from labpanel.hardware.errors import FieldPointError
@@ -24,6 +33,9 @@ from labpanel.hardware.fieldpoint.modules import DEFAULT_SPEC, OVERRANGE_FRACTIO
 from labpanel.hardware.fieldpoint.points import Point, point_name, resolve_point
 
 DEFAULT_PORT = 5020  # 502 needs root; a real cFP-180x listens on 502
+DEFAULT_IDLE_TIMEOUT = 60.0  # seconds without a request before a connection is closed
+DEFAULT_MAX_CLIENTS = 16
+COIL_ON, COIL_OFF = 0xFF00, 0x0000
 
 
 class Backplane:
@@ -94,26 +106,55 @@ class Backplane:
         with self._lock:
             return self._range.get((slot, channel), 0)
 
-    def write_output(self, slot: int, channel: int, value: float) -> ExcCodes | None:
+    def output_problem(self, slot: int, channel: int, value: float) -> ExcCodes | None:
+        """Why writing `value` to an output would be refused (None: it would be accepted)."""
         module = self.modules.get(slot)
         if module is None or channel >= module.channels or module.is_input:
             return ExcCodes.ILLEGAL_ADDRESS
+        if not math.isfinite(value):
+            return ExcCodes.ILLEGAL_VALUE
         if module.kind == "ao":
             rng = module.ranges[self._range[slot, channel]]
             if not (rng.low <= value <= rng.high):
                 return ExcCodes.ILLEGAL_VALUE
+        return None
+
+    def write_output(self, slot: int, channel: int, value: float) -> ExcCodes | None:
+        if problem := self.output_problem(slot, channel, value):
+            return problem
         with self._lock:
             self._signal[slot, channel] = float(value)
         return None
 
-    def write_range(self, slot: int, channel: int, code: int) -> ExcCodes | None:
+    def write_outputs(self, writes: list[tuple[int, int, float]]) -> ExcCodes | None:
+        """Several outputs at once: all are checked first, so a refused request changes nothing."""
+        for slot, channel, value in writes:
+            if problem := self.output_problem(slot, channel, value):
+                return problem
+        with self._lock:
+            for slot, channel, value in writes:
+                self._signal[slot, channel] = float(value)
+        return None
+
+    def range_problem(self, slot: int, channel: int, code: int) -> ExcCodes | None:
         module = self.modules.get(slot)
         if module is None or channel >= module.channels:
             return ExcCodes.ILLEGAL_ADDRESS
         if not 0 <= code < len(module.ranges):
             return ExcCodes.ILLEGAL_VALUE
+        return None
+
+    def write_range(self, slot: int, channel: int, code: int) -> ExcCodes | None:
+        return self.write_ranges([(slot, channel, code)])
+
+    def write_ranges(self, writes: list[tuple[int, int, int]]) -> ExcCodes | None:
+        """Several range codes at once, all checked before any is applied."""
+        for slot, channel, code in writes:
+            if problem := self.range_problem(slot, channel, code):
+                return problem
         with self._lock:
-            self._range[slot, channel] = code
+            for slot, channel, code in writes:
+                self._range[slot, channel] = code
         return None
 
 
@@ -173,32 +214,26 @@ class ModbusImage:
 
     def _write_registers(self, address: int, values: list[int]) -> ExcCodes | None:
         if address >= amap.RANGE_BASE:
-            for i, code in enumerate(values):
-                if result := self.backplane.write_range(*_slot_channel(address + i - amap.RANGE_BASE, 16), code):
-                    return result
-            return None
+            return self.backplane.write_ranges([(*_slot_channel(address + i - amap.RANGE_BASE, 16), code)
+                                                for i, code in enumerate(values)])
         if address % 2 or len(values) % 2:  # a float is two registers, written together
             return ExcCodes.ILLEGAL_ADDRESS
-        for i in range(0, len(values), 2):
-            slot, channel = _slot_channel(address + i, 32, 2)
-            value = amap.registers_to_float(values[i], values[i + 1])
-            if not math.isfinite(value):
-                return ExcCodes.ILLEGAL_VALUE
-            if result := self.backplane.write_output(slot, channel, value):
-                return result
-        return None
+        writes = [(*_slot_channel(address + i, 32, 2), amap.registers_to_float(values[i], values[i + 1]))
+                  for i in range(0, len(values), 2)]
+        return self.backplane.write_outputs(writes)
 
     def _bits(self, function_code: int, start_address: int, address: int, registers: list[int],
               set_values: list[bool] | None) -> ExcCodes | None:
         bp = self.backplane
         if set_values is not None:
+            writes = []
             for i, level in enumerate(set_values):
                 slot, channel = _slot_channel(address + i, 16)
                 module = bp.modules.get(slot)
                 if module is None or module.kind != "do" or channel >= module.channels:
                     return ExcCodes.ILLEGAL_ADDRESS
-                bp.write_output(slot, channel, 1.0 if level else 0.0)
-            return None
+                writes.append((slot, channel, 1.0 if level else 0.0))
+            return bp.write_outputs(writes)
         wanted = "di" if function_code == 2 else "do"
         for reg in range(len(registers) - 1):  # the block ends with one guard register
             bits = 0
@@ -216,7 +251,13 @@ class FieldPointServer:
     """The simulated cFP controller, serving its backplane on Modbus/TCP in a background thread."""
 
     def __init__(self, modules: str | dict[int, ModuleType] = DEFAULT_SPEC, host: str = "127.0.0.1",
-                 port: int = DEFAULT_PORT, *, allow_remote: bool = False) -> None:
+                 port: int = DEFAULT_PORT, *, allow_remote: bool = False,
+                 idle_timeout: float = DEFAULT_IDLE_TIMEOUT, max_clients: int = DEFAULT_MAX_CLIENTS) -> None:
+        if not (idle_timeout > 0 and math.isfinite(idle_timeout)):
+            raise FieldPointError(f"idle timeout {idle_timeout!r}: give a positive number of seconds")
+        if int(max_clients) < 1:
+            raise FieldPointError(f"max clients {max_clients!r}: give a whole number of at least 1")
+        self.idle_timeout, self.max_clients = float(idle_timeout), int(max_clients)
         if not _is_loopback(host) and not allow_remote:
             raise FieldPointError(f"{host} is not a loopback address; the simulated controller listens on 127.0.0.1 "
                                   "unless you allow remote access explicitly (allow_remote=True / --allow-remote)")
@@ -258,7 +299,9 @@ class FieldPointServer:
             self._loop = asyncio.get_running_loop()
             self._stop_event = asyncio.Event()
             try:
-                server = ModbusTcpServer(ModbusImage(self.backplane).device(), address=(self.host, self.port))
+                server = _GuardedServer(ModbusImage(self.backplane).device(), address=(self.host, self.port),
+                                        custom_pdu=[_StrictWriteCoil])
+                server.idle_timeout, server.max_clients = self.idle_timeout, self.max_clients
                 await server.serve_forever(background=True)
                 sockets = getattr(server.transport, "sockets", None)
                 if sockets:
@@ -301,6 +344,56 @@ class FieldPointServer:
             lines.append(f"  slot {slot}: {module.model:<11} {module.description}; "
                          f"{module.model}@{slot}/ch0..ch{module.channels - 1}; ranges: {ranges}")
         return lines
+
+
+class _StrictWriteCoil(WriteSingleCoilRequest):
+    """Write Single Coil (FC 5) that keeps the raw value: only 0xFF00 (on) and 0x0000 (off) are values."""
+
+    def decode(self, data: bytes) -> None:
+        self.address, self.raw_value = struct.unpack(">HH", data[:4])
+        self.bits = [self.raw_value == COIL_ON]
+
+    async def datastore_update(self, context: Any, device_id: int) -> Any:
+        if getattr(self, "raw_value", COIL_ON) not in (COIL_ON, COIL_OFF):
+            return ExceptionResponse(self.function_code, ExcCodes.ILLEGAL_VALUE)
+        return await super().datastore_update(context, device_id)
+
+
+class _GuardedHandler(ServerRequestHandler):
+    """One client connection: closed when idle for the server's idle_timeout, or over its max_clients."""
+
+    def connection_made(self, transport: Any) -> None:
+        super().connection_made(transport)
+        server = self.server
+        if len(server.active_connections) > server.max_clients:
+            transport.close()
+            return
+        loop = asyncio.get_running_loop()
+        self._last_request = loop.time()
+        self._idle_timer = loop.call_later(server.idle_timeout, self._close_if_idle)
+
+    def data_received(self, data: bytes) -> None:
+        self._last_request = asyncio.get_running_loop().time()
+        super().data_received(data)
+
+    def _close_if_idle(self) -> None:
+        transport = getattr(self, "transport", None)
+        if transport is None or transport.is_closing():
+            return
+        loop = asyncio.get_running_loop()
+        left = self._last_request + self.server.idle_timeout - loop.time()
+        if left <= 0:
+            transport.close()
+        else:
+            self._idle_timer = loop.call_later(left, self._close_if_idle)
+
+
+class _GuardedServer(ModbusTcpServer):
+    idle_timeout = DEFAULT_IDLE_TIMEOUT
+    max_clients = DEFAULT_MAX_CLIENTS
+
+    def callback_new_connection(self) -> ServerRequestHandler:
+        return _GuardedHandler(self, self.trace_packet, self.trace_pdu, self.trace_connect)
 
 
 def _is_loopback(host: str) -> bool:
