@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from dataclasses import dataclass, field
 from typing import Any, Callable, Iterator
 
@@ -63,6 +64,8 @@ class _Binding:
     last_written: float | None = None
     seen_warnings: int = 0
     failed: bool = False
+    stale: bool = False  # a FieldPoint input whose last read found the link down (its value is the last one)
+    stale_since: float = 0.0
 
 
 @dataclass
@@ -140,13 +143,29 @@ class HardwareLoop:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+    @property
+    def stale_inputs(self) -> list[_Binding]:
+        return [b for b in self.inputs if b.kind == "FieldPoint Input"]
+
+    @property
+    def record_names(self) -> list[str]:
+        """The recorded signals of the chunks this loop yields: the model's, then a stale flag per
+        FieldPoint input ('NAME stale': 1 while the link is down and the value is the last one read)."""
+        return list(self.sim.model.record_names) + [f"{b.name} stale" for b in self.stale_inputs]
+
     def chunks(self) -> Iterator[Any]:
         """The Simulation's chunks, with inputs read before each and outputs written after each."""
         self.open()
+        flagged = self.stale_inputs
+        names = self.record_names
         try:
             self.read_inputs()
             for chunk in self.sim.chunks():
                 self.write_outputs(chunk)
+                if flagged:
+                    # The flags of the reads this chunk was computed with (they came just before it).
+                    flags = np.array([1.0 if b.stale else 0.0 for b in flagged])
+                    chunk = type(chunk)(chunk.t, np.hstack([chunk.values, np.tile(flags, (len(chunk.t), 1))]), names)
                 yield chunk
                 self.read_inputs()
         finally:
@@ -224,10 +243,16 @@ class HardwareLoop:
             except FieldPointError as exc:
                 self._warn(f"{b.name}: {exc}")
                 return None, True
-            if reading.stale:
-                self._warn(f"{b.name}: the FieldPoint controller at {b.params['host']}:{b.params['port']} does not "
-                           f"answer; {b.params['point']} keeps its last value")
-            elif reading.fault:
+            where = f"the FieldPoint controller at {b.params['host']}:{b.params['port']}"
+            if reading.stale and not b.stale:
+                b.stale, b.stale_since = True, time.monotonic()
+                self._tell(f"{b.name}: {where} does not answer; {b.params['point']} keeps its last value, marked "
+                           f"in the '{b.name} stale' column")
+            elif not reading.stale and b.stale:
+                b.stale = False
+                self._tell(f"{b.name}: {where} answers again after {time.monotonic() - b.stale_since:.1f} s; "
+                           f"{b.params['point']} is live again")
+            if reading.fault and not reading.stale:
                 self._warn(f"{b.name}: {b.params['point']} reports {reading.fault}")
             if reading.value is None or (isinstance(reading.value, float) and math.isnan(reading.value)):
                 return None, reading.stale
@@ -298,6 +323,13 @@ class HardwareLoop:
         for message in warnings[b.seen_warnings:]:
             self._warn(f"{b.name}: {message}")
         b.seen_warnings = len(warnings)
+
+    def _tell(self, message: str) -> None:
+        """A change of a link's state: said every time it happens (a warning is said once)."""
+        with self._lock:
+            self.warnings.append(message)
+        if self.on_warning is not None:
+            self.on_warning(message)
 
     def _warn(self, message: str) -> None:
         with self._lock:

@@ -9,6 +9,8 @@ import sys
 import threading
 from pathlib import Path
 
+import numpy as np
+
 from labpanel.app.errors import UserError
 
 
@@ -175,17 +177,16 @@ def _stream_run(sim, out: Path, keep_samples: bool):
     from labpanel.engines.datafiles import CsvWriter, partial_name
     from labpanel.engines.sim.run import Diverged
 
-    names = list(sim.model.record_names)
     recent = _RecentSamples(sim, keep_samples)
-    with CsvWriter(out, names, dict(sim.model.units)) as csv_out, _StopOnSignals(sim) as stop:
+    with _chunk_source(sim) as (names, chunks), CsvWriter(out, names, dict(sim.model.units)) as csv_out, \
+            _StopOnSignals(sim) as stop:
         try:
-            with _chunk_source(sim) as chunks:
-                for chunk in chunks:
-                    csv_out.append(chunk.t, chunk.values)
-                    recent.add(chunk)
-                    csv_out.flush()
-                    if stop.signum is not None:
-                        break
+            for chunk in chunks:
+                csv_out.append(chunk.t, chunk.values)
+                recent.add(chunk)
+                csv_out.flush()
+                if stop.signum is not None:
+                    break
         except Diverged as exc:
             if not csv_out.samples:
                 raise
@@ -205,7 +206,7 @@ def _stream_run(sim, out: Path, keep_samples: bool):
             return code
         csv_out.commit()
     print(f"wrote {csv_out.samples} samples of {', '.join(names) or 'no signals'} to {out}")
-    return recent.result() if keep_samples else None
+    return recent.result(names) if keep_samples else None
 
 
 def _unchanged(out: Path, joint: str = ";") -> str:
@@ -224,9 +225,9 @@ def _chunk_source(sim):
 
     if needs_hardware(sim.analysis):
         with HardwareLoop(sim, on_warning=_warn) as loop:
-            yield loop.chunks()
+            yield loop.record_names, loop.chunks()  # the model's signals and a stale flag per FieldPoint input
     else:
-        yield sim.chunks()
+        yield list(sim.model.record_names), sim.chunks()
 
 
 class _RecentSamples:
@@ -252,8 +253,14 @@ class _RecentSamples:
             self.held -= len(self.ts.pop(0))
             self.vs.pop(0)
 
-    def result(self):
-        return self.sim.result_from(self.ts, self.vs)
+    def result(self, names: list[str]):
+        """A Result of what was kept; `names` are the chunks' columns (the model's, then a hardware
+        loop's stale flags, which become signals of their own)."""
+        n = len(self.sim.model.record_names)
+        result = self.sim.result_from(self.ts, [v[:, :n] for v in self.vs])
+        for k, name in enumerate(names[n:], start=n):
+            result.signals[name] = np.concatenate([v[:, k] for v in self.vs]) if self.vs else np.zeros(0)
+        return result
 
 
 class _StopOnSignals:
