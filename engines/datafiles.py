@@ -713,6 +713,23 @@ def write_tdms(
             writer.write_segment(objects)
 
 
+@contextlib.contextmanager
+def _quiet_nptdms() -> Iterator[None]:
+    """npTDMS logs each oddity of a damaged file (with kilobytes of its bytes); the error we raise says it."""
+    import logging
+
+    names = ["nptdms"] + [n for n in logging.Logger.manager.loggerDict if n.startswith("nptdms.")]
+    loggers = [logging.getLogger(n) for n in names]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
+
+
 def read_tdms(path: str | os.PathLike, group: str | None = None) -> tuple[np.ndarray, Signals, Units]:
     """Read one group of a TDMS file (the first unless ``group`` names one).
 
@@ -725,7 +742,8 @@ def read_tdms(path: str | os.PathLike, group: str | None = None) -> tuple[np.nda
     if not source.is_file():
         raise DataFileError(f"Cannot read '{source}': no such file. Check the path.")
     try:
-        tdms = TdmsFile.read(str(source))
+        with _quiet_nptdms():
+            tdms = TdmsFile.read(str(source))
     except Exception as exc:  # npTDMS raises assorted types for a corrupt file; all mean "not TDMS"
         raise DataFileError(f"Cannot read '{source}': not a valid TDMS file ({exc}).") from None
     groups = tdms.groups()
