@@ -207,6 +207,10 @@ class FIS:
         """
         x, single = self._as_batch(x)
         plan = self.plan
+        if single:
+            fast = plan.point(x[0])
+            if fast is not None:
+                return fast
         xc, clipped = plan.clip(x)
         w = plan.firing(xc)
         y, no_fire = plan.outputs(xc, w)
@@ -219,7 +223,11 @@ class FIS:
         x, single = self._as_batch(x)
         if not single:
             raise FISError("evaluate_detailed takes one input vector; call it once per row")
-        return self.plan.detailed(x)
+        inference = self.plan.detailed(x)
+        # The outputs are evaluate()'s to the bit (one point runs compiled; the steps here are numpy's).
+        outputs = np.asarray(self.evaluate(x[0]), dtype=np.float64)
+        details = tuple(dataclasses.replace(d, value=float(v)) for d, v in zip(inference.output_details, outputs))
+        return dataclasses.replace(inference, outputs=outputs, output_details=details)
 
     def _as_batch(self, x) -> tuple[np.ndarray, bool]:
         try:
@@ -467,6 +475,7 @@ class _Plan:
 
     def __init__(self, fis: FIS) -> None:
         self.fis = fis
+        self._compiled = None  # (evaluate_packed, packed FIS, work buffer), made on the first single point
         self.lo = np.array([v.range[0] for v in fis.inputs])
         self.hi = np.array([v.range[1] for v in fis.inputs])
         rules = fis.rules
@@ -492,6 +501,24 @@ class _Plan:
                 grid = output_samples(var, fis.num_samples)
                 table = mf_grades(var, grid).T if n else np.zeros((0, grid.shape[0]))
                 self.sampled.append((grid, np.vstack([table, 1.0 - table])))
+
+    def point(self, x: np.ndarray) -> "EvalResult | None":
+        """One input vector through the compiled evaluator (engines.fuzzy.compiled, within 1e-12 of the
+        vectorised path): a few microseconds instead of a hundred and more of numpy calls, for scripts
+        that evaluate in a loop. None when which outputs had no rule firing needs the full path."""
+        if self._compiled is None:
+            from labpanel.engines.fuzzy.compiled import evaluate_packed, pack, work_size
+
+            packed = pack(self.fis)
+            self._compiled = (evaluate_packed, packed, np.zeros(work_size(packed)))
+        evaluate_packed, packed, work = self._compiled
+        xc = np.ascontiguousarray(x, dtype=np.float64)
+        y = np.empty(self.fis.n_outputs)
+        evaluate_packed(packed, xc, y, work)
+        n_none = int(work[1])
+        if 0 < n_none < y.shape[0]:
+            return None
+        return EvalResult.build(y, (x < self.lo) | (x > self.hi), np.full(y.shape[0], n_none > 0))
 
     def clip(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         clipped = (x < self.lo) | (x > self.hi)

@@ -109,15 +109,20 @@ def test_a_killed_writer_leaves_the_old_output_and_its_temporary_is_swept_by_the
 
 
 def test_an_endless_run_streams_to_its_file_in_bounded_memory(tmp_path, monkeypatch):
-    """2 million samples (48 MB as arrays, twice that to concatenate them) pass through in a fraction of that."""
+    """1.8 million samples (43 MB as arrays, twice that to concatenate them) pass through while the
+    memory held stays at a few chunks' worth (a chunk is at most 8 MB of samples)."""
     from labpanel.app.cli import main
     from labpanel.engines import datafiles
 
     append = datafiles.CsvWriter.append
     target = 2_000_000
+    started = {}
 
     def append_then_stop_when_enough(self, t, values):
         append(self, t, values)
+        if "at" not in started and self.samples >= 200_000:  # running: what it holds from now on counts
+            started["at"] = self.samples
+            tracemalloc.reset_peak()
         if self.samples >= target:
             signal.raise_signal(signal.SIGINT)  # as Ctrl+C: the run stops after this chunk
 
@@ -133,4 +138,4 @@ def test_an_endless_run_streams_to_its_file_in_bounded_memory(tmp_path, monkeypa
     assert code == 130
     samples = _check_partial(tmp_path / "m.interrupted.csv")
     assert samples >= target
-    assert peak < 30e6, f"peak {peak / 1e6:.0f} MB"
+    assert peak < 25e6, f"peak {peak / 1e6:.0f} MB"

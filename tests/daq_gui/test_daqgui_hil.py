@@ -1,7 +1,6 @@
 """Hardware in the loop: the myDAQ supply drives the motor VI; outputs reach the devices; FieldPoint points."""
 from __future__ import annotations
 
-import math
 
 import pytest
 
@@ -123,7 +122,8 @@ def test_fieldpoint_points_in_the_loop(fieldpoint_server):
     assert loop.warnings == []
 
 
-def test_a_controller_that_does_not_answer_is_a_warning_not_a_crash(fieldpoint_server):
+def test_a_controller_that_does_not_answer_at_the_start_refuses_the_run_in_one_line(fieldpoint_server):
+    """Down before the run: refused, never run on zeros (an outage during the run is marked stale)."""
     port = fieldpoint_server.port
     fieldpoint_server.stop()
     d = Diagram()
@@ -132,6 +132,6 @@ def test_a_controller_that_does_not_answer_is_a_warning_not_a_crash(fieldpoint_s
     d.connect("fp.value", "ind.in")
     vi = VI("fp", diagram=d, simulation=SimulationParams(final_time=0.01, step_size=1e-3, solver="Runge-Kutta 1 (Euler)"))
     loop = HardwareLoop(Simulation(vi))
-    chunks = list(loop.chunks())
-    assert not math.isnan(chunks[-1].signals["Reading"][-1])
-    assert loop.warnings and all("FieldPoint" in w or "cannot reach" in w for w in loop.warnings)
+    with pytest.raises(HilError, match=f"cannot reach the FieldPoint controller at 127.0.0.1:{port}") as info:
+        list(loop.chunks())
+    assert "\n" not in str(info.value) and "labpanel fieldpoint serve" in str(info.value)
