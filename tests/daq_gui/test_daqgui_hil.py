@@ -1,7 +1,6 @@
 """Hardware in the loop: the myDAQ supply drives the motor VI; outputs reach the devices; FieldPoint points."""
 from __future__ import annotations
 
-
 import pytest
 
 from labpanel.engines.diagram import VI, Block, Diagram, load
