@@ -50,7 +50,8 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
-def _parse_values(pairs: list[str]) -> dict[str, float]:
+def parse_values(pairs: list[str]) -> dict[str, float]:
+    """`--set NAME=VALUE` pairs as a name -> number mapping; a UserError for a pair that is not one."""
     values = {}
     for pair in pairs:
         name, eq, text = pair.partition("=")
@@ -84,7 +85,6 @@ def run_command(args: argparse.Namespace) -> int:
     from labpanel.engines.diagram import VIFormatError
     from labpanel.engines.sim.limits import RunLimitError, check_run_limits
     from labpanel.engines.sim.run import Simulation, SimulationError
-    from labpanel.hardware.hil import HilError
 
     overrides = {}
     if args.final_time is not None:
@@ -104,20 +104,19 @@ def run_command(args: argparse.Namespace) -> int:
         raise UserError(f"--plot {args.plot}: give a file name ending in .png")
     if args.plot and not Path(args.plot).parent.exists():
         raise UserError(f"--plot {args.plot}: the folder {Path(args.plot).parent} does not exist; create it or choose another")
-    values = _parse_values(args.values)
+    values = parse_values(args.values)
     if args.supply is not None:
         _set_bench_supply(args.supply)
     sweep_stale_temporaries(out.parent)  # left by a run that was killed (SIGKILL, power cut)
     keep_samples = bool(args.plot or args.metrics)
     try:
-        sim = Simulation(_load_vi(args), values=values, kernel=args.kernel, **overrides)
+        # DAQ and FieldPoint blocks trade values with their devices inside the run's chunks.
+        sim = Simulation(_load_vi(args), values=values, kernel=args.kernel, on_warning=_warn, **overrides)
         if not keep_samples:
             sim.memory_budget = math.inf  # every sample goes to the file, none stays in memory
         for warning in sim.warnings + check_run_limits(sim, out_file=out, in_memory=keep_samples):
             _warn(warning)
         result = _stream_run(sim, out, keep_samples)
-    except HilError as exc:
-        raise UserError(str(exc)) from None
     except (SimulationError, VIFormatError, DataFileError, RunLimitError, _PartialRunError) as exc:
         raise UserError(str(exc)) from None
     if result is None:
@@ -173,38 +172,44 @@ def _stream_run(sim, out: Path, keep_samples: bool):
     Only a complete run replaces `out`. Ctrl+C or SIGTERM stops the run between chunks and keeps
     what was simulated as OUT.interrupted.csv (OUT.terminated.csv); a divergence keeps it as
     OUT.diverged.csv; any other failure deletes the partial file. `out` itself is never touched then.
+    The file's columns are the chunks' (the model's signals, then any device flags such as a
+    FieldPoint input's 'NAME stale'), so it is opened with the first chunk, once the devices are.
     """
     from labpanel.engines.datafiles import CsvWriter, partial_name
     from labpanel.engines.sim.run import Diverged
 
     recent = _RecentSamples(sim, keep_samples)
-    with _chunk_source(sim) as (names, chunks), CsvWriter(out, names, dict(sim.model.units)) as csv_out, \
-            _StopOnSignals(sim) as stop:
+    units = dict(sim.model.units)
+    with contextlib.ExitStack() as files, _StopOnSignals(sim) as stop:
+        csv_out = None
         try:
-            for chunk in chunks:
+            for chunk in sim.chunks():
+                if csv_out is None:
+                    csv_out = files.enter_context(CsvWriter(out, list(chunk.names), units))
                 csv_out.append(chunk.t, chunk.values)
                 recent.add(chunk)
                 csv_out.flush()
                 if stop.signum is not None:
                     break
         except Diverged as exc:
-            if not csv_out.samples:
+            if csv_out is None or not csv_out.samples:
                 raise
             kept = csv_out.keep_as(partial_name(out, "diverged"))
             raise _PartialRunError(f"{exc} (the {csv_out.samples:,} samples before it are in {kept}{_unchanged(out)})") \
                 from None
         if stop.signum is not None:
             why, code = STOPPED_BY[stop.signum]
-            at = f"t = {csv_out.last_time:.6g} s" if csv_out.last_time is not None else "the start"
-            if not csv_out.samples:
-                csv_out.discard()
-                print(f"labpanel: {why} at {at}, before any sample was recorded{_unchanged(out, ';')}", file=sys.stderr)
+            if csv_out is None or not csv_out.samples:
+                print(f"labpanel: {why} before any sample was recorded{_unchanged(out, ';')}", file=sys.stderr)
                 return code
             kept = csv_out.keep_as(partial_name(out, why))
-            print(f"labpanel: {why} at {at}: the {csv_out.samples:,} samples simulated so far are in {kept}"
-                  f"{_unchanged(out)}", file=sys.stderr)
+            print(f"labpanel: {why} at t = {csv_out.last_time:.6g} s: the {csv_out.samples:,} samples simulated so "
+                  f"far are in {kept}{_unchanged(out)}", file=sys.stderr)
             return code
+        if csv_out is None:  # a run that recorded nothing still writes its header
+            csv_out = files.enter_context(CsvWriter(out, list(sim.model.record_names) + sim.flag_names, units))
         csv_out.commit()
+        names = csv_out.names
     print(f"wrote {csv_out.samples} samples of {', '.join(names) or 'no signals'} to {out}")
     return recent.result(names) if keep_samples else None
 
@@ -215,19 +220,6 @@ def _unchanged(out: Path, joint: str = ";") -> str:
 
 class _PartialRunError(Exception):
     pass
-
-
-@contextlib.contextmanager
-def _chunk_source(sim):
-    """The run's chunks: the Simulation's own, or a hardware loop's around them (DAQ and FieldPoint
-    blocks trade values with their devices between chunks)."""
-    from labpanel.hardware.hil import HardwareLoop, needs_hardware
-
-    if needs_hardware(sim.analysis):
-        with HardwareLoop(sim, on_warning=_warn) as loop:
-            yield loop.record_names, loop.chunks()  # the model's signals and a stale flag per FieldPoint input
-    else:
-        yield list(sim.model.record_names), sim.chunks()
 
 
 class _RecentSamples:

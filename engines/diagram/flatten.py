@@ -41,6 +41,7 @@ class _Expansion:
         self.top_folder = vi.folder.resolve()
         self.roots = (self.top_folder, examples_folder(), *vi.allowed_paths)
         self.blocks = 0
+    files: list[Path] = field(default_factory=list)  # the subsystem files read, nested ones included
 
 
 def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
@@ -160,12 +161,15 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...], 
             flat.blocks.append(Block(full, block.type, block.params, block.position, block.label))
             continue
         subsystems.add(block.id)
+        if child.path is not None and block.params.get("vi") is None:
+            flat.files.append(child.path)
         inner = FlatDiagram()
         child_ancestry = ancestry + ((child.path.resolve(),) if child.path and not child.embedded else (None,))
         child.allowed_paths = vi.allowed_paths
         _expand(child, full + "/", inner, child_ancestry, expansion)
         flat.errors.extend(inner.errors)
         flat.broken |= inner.broken
+        flat.files.extend(inner.files)
         if inner.too_large:
             flat.too_large = True
             return

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from labpanel.engines.blocks import BlockType, WidthError, get_block_type
@@ -40,6 +41,7 @@ class Analysis:
     nodes: dict[str, Node]
     order: list[str]  # output computation order (direct-feedthrough dependencies first)
     errors: list[DiagramError]
+    files: list[Path] = field(default_factory=list)  # the subsystem files it read (a cache checks their stamps)
 
     @property
     def ok(self) -> bool:
@@ -71,7 +73,7 @@ def analyse(vi: VI) -> Analysis:
         _propagate_widths(nodes, errors)
     if not errors:
         errors.extend(_duplicate_names(nodes))
-    return Analysis(nodes, order, errors)
+    return Analysis(nodes, order, errors, list(flat.files))
 
 
 def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, Node]:

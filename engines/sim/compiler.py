@@ -10,14 +10,11 @@ written to the kernel cache folder so numba's on-disk cache serves any later pro
 """
 from __future__ import annotations
 
-import hashlib
-import re
-import importlib.util
 import os
-import sys
+import re
 import threading
+import time
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import ModuleType
 from typing import Any
 
@@ -25,19 +22,15 @@ import numpy as np
 
 from labpanel.engines.blocks import Emit
 from labpanel.engines.diagram.validate import Analysis, Node
+from labpanel.engines.sim.interpreter import TapeKernel
+from labpanel.engines.sim.kernel_cache import CODEGEN_VERSION, helper_imports, kernel_key, load_kernel
+from labpanel.engines.sim import tape as tape_translator
+from labpanel.engines.sim.tape import TapeUnsupported
 
-CODEGEN_VERSION = "6"
 KERNELS = ("auto", "compiled", "interpreted")
 # Lines of block code above which "auto" interprets: about twice the fuzzy-PID motor (46 lines),
 # where numba's first compile would pass 4 s.
 INTERPRET_ABOVE = 80
-
-
-def cache_dir() -> Path:
-    """Where compiled kernels are kept: $LABPANEL_CACHE_DIR, else the user's cache folder."""
-    root = os.environ.get("LABPANEL_CACHE_DIR")
-    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "labpanel"
-    return base / "kernels"
 
 
 @dataclass
@@ -88,6 +81,16 @@ class CompiledModel:
         values = node.kind.pack(node.params, node.in_widths)
         start = self.layout.p_offset[node.id]
         self.p[start:start + len(values)] = values
+
+    def reset_node(self, node: Node) -> None:
+        """Pack a node's values and its initial states and memory (before a run starts)."""
+        self.pack_node(node)
+        xs = node.kind.initial_states(node.params, node.in_widths)
+        start = self.layout.x_offset[node.id]
+        self.x0[start:start + len(xs)] = xs
+        zs = node.kind.initial_memory(node.params, node.in_widths)
+        start = self.layout.z_offset[node.id]
+        self.z0[start:start + len(zs)] = zs
 
     def breakpoints(self, t0: float, t1: float) -> np.ndarray:
         times: set[float] = set()
@@ -156,7 +159,7 @@ def generate(analysis: Analysis, layout: Layout, code: BlockCode | None = None) 
     nodes = analysis.nodes
     code = code or block_code(analysis, layout)
     outputs, derivs, update = code.outputs, code.derivatives, code.update
-    imports = _helper_imports(code.helpers)
+    imports = helper_imports(code.helpers)
     parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
              "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports,
              _function("outputs(t, tm, x, z, p, s)", outputs),
@@ -166,34 +169,6 @@ def generate(analysis: Analysis, layout: Layout, code: BlockCode | None = None) 
     record_slots = [slot for node_id in analysis.order for _, slot in _records_of(nodes[node_id], layout)]
     parts += [_run_fixed(order, outputs, derivs, update, record_slots) for order in (1, 2, 3, 4)]
     return "\n\n".join(parts) + "\n"
-
-
-def _helper_imports(helpers: set[str]) -> str:
-    """Import lines for the helpers blocks call: 'name' comes from engines.sim.kernel_lib and
-    'package.module:name' from that module (a block's own njit helpers, the compiled FIS).
-
-    Each line carries a hash of the helper module's source: numba's disk cache checks only the
-    kernel's own file, so without it a changed helper would keep running as its old machine code.
-    """
-    by_module: dict[str, set[str]] = {}
-    for entry in helpers:
-        module, _, name = entry.rpartition(":")
-        by_module.setdefault(module or "labpanel.engines.sim.kernel_lib", set()).add(name)
-    return "".join(f"from {module} import {', '.join(sorted(names))}  # source {_source_hash(module)}\n"
-                   for module, names in sorted(by_module.items()))
-
-
-def _source_hash(module: str) -> str:
-    """A module's `ABI_TAG` when it declares one (a hash covering the modules it compiles in, as the
-    compiled FIS does), else a hash of its own source."""
-    tag = getattr(sys.modules.get(module) or importlib.import_module(module), "ABI_TAG", None)
-    if isinstance(tag, str):
-        return tag
-    spec = importlib.util.find_spec(module)
-    origin = spec.origin if spec else None
-    if not origin or not os.path.isfile(origin):
-        return "unknown"
-    return hashlib.sha256(Path(origin).read_bytes()).hexdigest()[:12]
 
 
 def _function(signature: str, lines: list[str]) -> str:
@@ -348,35 +323,45 @@ def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, ou
 """
 
 
-_loaded: dict[str, ModuleType] = {}
-_lock = threading.Lock()
+class KernelUpgrade:
+    """numba's compile of a model's own kernel on a background thread while its tape runs.
 
+    A run that started interpreted (a large diagram under "auto") checks `module` between chunks
+    and carries on with the compiled loop once it is there: both kernels compute every step with
+    the same operations in the same order, so the result is the same bit for bit.
+    """
 
-def kernel_key(source: str) -> str:
-    return hashlib.sha256(source.encode()).hexdigest()[:20]
+    def __init__(self, model: CompiledModel, order: int):
+        self.module: ModuleType | None = None
+        self.error: str = ""
+        self.seconds = 0.0
+        self._model, self._order = model, order
+        self._done = threading.Event()
+        self._thread = threading.Thread(target=self._compile, name="labpanel-kernel-compile", daemon=True)
+        self._thread.start()
 
+    def _compile(self) -> None:
+        started = time.perf_counter()
+        try:
+            _, module = load_kernel(self._model.source)
+            m = self._model
+            # A call that takes no step compiles run_fixed for the argument types of every real call.
+            getattr(module, f"run_fixed_{self._order}")(0.0, 1.0, 0, 0, 0, m.x0.copy(), m.z0.copy(), m.p.copy(),
+                                                         np.zeros(0), 1, np.empty(0), np.empty((0, len(m.records))),
+                                                         True)
+            self.module = module
+        except Exception as exc:  # noqa: BLE001 - the tape goes on; the reason is kept for whoever asks
+            self.error = f"{type(exc).__name__}: {exc}"
+        finally:
+            self.seconds = time.perf_counter() - started
+            self._done.set()
 
-def load_kernel(source: str) -> tuple[str, ModuleType]:
-    """The compiled kernel module for this source: from this process, from disk, or newly written."""
-    key = kernel_key(source)
-    with _lock:
-        if key in _loaded:
-            return key, _loaded[key]
-        folder = cache_dir()
-        folder.mkdir(parents=True, exist_ok=True)
-        path = folder / f"lpk_{key}.py"
-        if not path.exists() or path.read_text(encoding="utf-8") != source:
-            tmp = path.with_suffix(f".{os.getpid()}.tmp")
-            tmp.write_text(source, encoding="utf-8")
-            os.replace(tmp, path)
-        name = f"labpanel_kernel_{key}"
-        spec = importlib.util.spec_from_file_location(name, path)
-        assert spec and spec.loader
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)  # codegen-ok: our own generated kernel, never a user's file
-        _loaded[key] = module
-        return key, module
+    @property
+    def ready(self) -> bool:
+        return self._done.is_set()
+
+    def wait(self, timeout: float | None = None) -> bool:
+        return self._done.wait(timeout)
 
 
 def default_kernel() -> str:
@@ -435,11 +420,8 @@ def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledMode
 
 def _tape_kernel(code: BlockCode, layout: Layout, record_slots: list[int], required: bool):
     """The model's tape on the interpreter, or None when its code is beyond the tape (numba then)."""
-    from labpanel.engines.sim.interpreter import TapeKernel
-    from labpanel.engines.sim.tape import TapeUnsupported, translate
-
     try:
-        tape = translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,
+        tape = tape_translator.translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,
                          n_params=layout.n_params, n_states=layout.n_states, n_memory=layout.n_memory)
     except TapeUnsupported as exc:
         if required:

@@ -31,15 +31,16 @@ def test_an_outage_is_flagged_per_sample_and_its_end_announced():
     port = server.port
     server.backplane.set_input(POINT, 1.5)
     told: list[str] = []
-    sim = Simulation(_vi(port))
-    loop = HardwareLoop(sim, on_warning=told.append,
-                        fieldpoint_client=lambda host, p: FieldPointClient(host, p, timeout=0.3, backoff_initial=0.05,
-                                                                           backoff_max=0.1))
-    assert loop.record_names == ["y", "AI stale"]
+
+    def fieldpoint(sim, nodes, on_warning):  # the installed provider, with a client that retries quickly
+        return HardwareLoop(sim, nodes, on_warning=on_warning, fieldpoint_client=lambda host, p: FieldPointClient(
+            host, p, timeout=0.3, backoff_initial=0.05, backoff_max=0.1))
+
+    sim = Simulation(_vi(port), devices={"FieldPoint": fieldpoint}, on_warning=told.append)
     ts, rows, restarted = [], [], None
     phase = "before"
     try:
-        for chunk in loop.chunks():
+        for chunk in sim.chunks():
             assert chunk.names == ["y", "AI stale"]
             ts.append(chunk.t)
             rows.append(chunk.values)
