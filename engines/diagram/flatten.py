@@ -32,6 +32,7 @@ class FlatDiagram:
     # ids of blocks that stand for something broken (a missing subsystem); not compiled
     broken: set[str] = field(default_factory=set)
     too_large: bool = False  # the expansion stopped at MAX_EXPANDED_BLOCKS
+    files: list[Path] = field(default_factory=list)  # the subsystem files read, nested ones included
 
 
 class _Expansion:
@@ -41,7 +42,6 @@ class _Expansion:
         self.top_folder = vi.folder.resolve()
         self.roots = (self.top_folder, examples_folder(), *vi.allowed_paths)
         self.blocks = 0
-    files: list[Path] = field(default_factory=list)  # the subsystem files read, nested ones included
 
 
 def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:

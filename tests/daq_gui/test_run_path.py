@@ -47,6 +47,7 @@ def test_the_app_worker_runs_the_same_samples(mydaq, qtbot):
     worker_vapp = np.concatenate([c.signals["Vapp"] for c in chunks])
     assert np.array_equal(worker_vapp, simulate(vi, **FAST).signals["Vapp"])
     assert worker_vapp[-1] == pytest.approx(3.0, abs=LSB_10V)
+    assert thread.wait(10_000)  # a QThread collected while its run() is still returning aborts the process
 
 
 def test_a_vi_whose_device_provider_is_missing_is_refused_before_it_runs():
