@@ -259,6 +259,12 @@ class VIController(QObject):
 
     def run(self, continuous: bool = False) -> bool:
         """Start a run on a worker thread; a broken VI opens the Error List instead."""
+        from labpanel.app.outside_access import confirm_outside_access  # files and hosts beyond the VI
+
+        if not self.running and not confirm_outside_access(self.panel_window, self.vi):
+            self.run_continuously_action.setChecked(False)
+            self.panel_window.statusBar().showMessage("Not run: the VI's FieldPoint hosts were not allowed.", 8000)
+            return False
         self.recheck()
         if self.broken:
             self.run_continuously_action.setChecked(False)

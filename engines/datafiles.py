@@ -713,6 +713,13 @@ def write_tdms(
             writer.write_segment(objects)
 
 
+def _printable(text: str, limit: int = 100) -> str:
+    """A library's message about a damaged file, as one short line: it may quote the file's bytes."""
+    kept = "".join(c if c.isprintable() else " " for c in text)
+    kept = " ".join(kept.split())
+    return kept if len(kept) <= limit else kept[:limit] + "..."
+
+
 @contextlib.contextmanager
 def _quiet_nptdms() -> Iterator[None]:
     """npTDMS logs each oddity of a damaged file (with kilobytes of its bytes); the error we raise says it."""
@@ -745,7 +752,7 @@ def read_tdms(path: str | os.PathLike, group: str | None = None) -> tuple[np.nda
         with _quiet_nptdms():
             tdms = TdmsFile.read(str(source))
     except Exception as exc:  # npTDMS raises assorted types for a corrupt file; all mean "not TDMS"
-        raise DataFileError(f"Cannot read '{source}': not a valid TDMS file ({exc}).") from None
+        raise DataFileError(f"Cannot read '{source}': not a valid TDMS file ({_printable(str(exc))}).") from None
     groups = tdms.groups()
     if not groups:
         raise DataFileError(f"Cannot read '{source}': the TDMS file has no groups of channels.")

@@ -33,6 +33,7 @@ class FlatDiagram:
     broken: set[str] = field(default_factory=set)
     too_large: bool = False  # the expansion stopped at MAX_EXPANDED_BLOCKS
     files: list[Path] = field(default_factory=list)  # the subsystem files read, nested ones included
+    refused: list[Path] = field(default_factory=list)  # files not read: outside the allowed folders
 
 
 class _Expansion:
@@ -89,7 +90,8 @@ def resolve_subsystem(block: Block, folder: Path, roots: tuple[Path, ...] | None
         return None, str(exc)
 
 
-def _with_files_located(block: Block, folder: Path, expansion: _Expansion) -> tuple[dict[str, Any], str | None]:
+def _with_files_located(block: Block, folder: Path, expansion: _Expansion, refused: list[Path]
+                        ) -> tuple[dict[str, Any], str | None]:
     """The block's parameters with its relative file paths (its type's `file_params`) made absolute
     against the folder of the VI it sits in, as a subsystem's path is; and the problem, when one of
     them is outside the allowed folders (that parameter is then left empty: nothing reads it)."""
@@ -106,9 +108,16 @@ def _with_files_located(block: Block, folder: Path, expansion: _Expansion) -> tu
         if path is None or not is_inside(path, expansion.roots):
             problem = problem or outside_message("file", block.params[n], expansion.top_folder)
             located[n] = ""
+            if path is not None:
+                refused.append(path)
         else:
             located[n] = str(path)
     return located, problem
+
+
+def refused_files(vi: VI) -> list[Path]:
+    """The files this VI names outside its folder and the examples, not read until the user allows them."""
+    return list(dict.fromkeys(flatten(vi).refused))
 
 
 def flatten(vi: VI) -> FlatDiagram:
@@ -138,7 +147,7 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...], 
         if flat.too_large:
             return
         if block.type != "Subsystem":
-            params, problem = _with_files_located(block, vi.folder, expansion)
+            params, problem = _with_files_located(block, vi.folder, expansion, flat.refused)
             if problem:
                 what, _, fix = problem.partition("; ")
                 flat.errors.append(DiagramError(full, None, what, fix, kind="file outside the VI's folder"))
@@ -146,6 +155,10 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...], 
             flat.blocks.append(Block(full, block.type, params, block.position, block.label))
             continue
         child, problem = resolve_subsystem(block, vi.folder, expansion.roots)
+        if child is None and block.params.get("vi") is None:
+            refused = resolve_inside(vi.folder, block.params.get("path") or "")
+            if refused is not None and not is_inside(refused, expansion.roots):
+                flat.refused.append(refused)
         # An embedded subsystem has no file of its own, so it cannot include itself by one.
         if child is not None and not child.embedded and child.path is not None and child.path.resolve() in ancestry:
             child, problem = None, ("the subsystem includes itself (directly or through another subsystem); "

@@ -83,7 +83,8 @@ def structure_key(vi: VI, kernel: str) -> tuple[tuple, dict[str, dict[str, Any]]
                                                            if n not in plain))))
         values[b.id] = {n: v for n, v in b.params.items() if n in plain}
     wires = tuple((w.source.block, w.source.port, w.target.block, w.target.port) for w in vi.diagram.wires)
-    where = (str(vi.path) if vi.path else "", str(vi.folder))
+    # The files the user allowed the VI to read beyond its folder change what its analysis may read.
+    where = (str(vi.path) if vi.path else "", str(vi.folder), tuple(str(p) for p in vi.allowed_paths))
     return (kernel, where, vi.diagram.loop_bounds is None, tuple(blocks), wires), values
 
 
