@@ -69,9 +69,12 @@ class CsvStream:
         self._file.flush()
 
     def write_block(self, block: np.ndarray, first_index: int) -> None:
+        # One %-format of the whole block (a number at a time cost most of a core at 2 x 200 kS/s).
         index = np.arange(first_index, first_index + block.shape[1])
         t = index / self._rate if self._rate else index
-        self._csv.writerows(zip((f"{v:.9g}" for v in t), *([f"{v:.7g}" for v in row] for row in block)))
+        table = np.column_stack([t, np.asarray(block, dtype=np.float64).T])
+        line = ",".join(["%.9g"] + ["%.7g"] * block.shape[0]) + "\r\n"  # csv.writer's line end, as the header
+        self._file.write((line * table.shape[0]) % tuple(table.ravel().tolist()))
         self._file.flush()
 
     def close(self) -> None:
