@@ -543,6 +543,8 @@ class VIController(QObject):
         if new_folder != old_folder:
             edit.relocate_files(self.vi, new_folder)
             self.diagram_window.editor.relocate_history(old_folder, new_folder)
+            # The files it used beside its old place are the student's own: still readable from the new one.
+            self.vi.allowed_paths = tuple(dict.fromkeys((*self.vi.allowed_paths, old_folder)))
         self.vi.path = written.path
         self.set_modified(False)
         remember_recent(path)
