@@ -498,6 +498,8 @@ def _rebase_files(vi: VI, block: Block, source_folder: Path) -> None:
     for name in _file_param_names(block.type):
         if name in block.params:
             block.params[name] = _moved_path(block.params[name], source_folder, vi.folder if vi.path else None)
+            # The student copied it from there: its files stay readable (engines.userfiles), this session.
+            vi.allowed_paths = tuple(dict.fromkeys((*vi.allowed_paths, Path(source_folder).resolve())))
 
 
 def relocate_files(vi: VI, new_folder: Path) -> None:

@@ -56,7 +56,8 @@ def resolve_subsystem(block: Block, folder: Path, roots: tuple[Path, ...] | None
                       ) -> tuple[VI | None, str | None]:
     """The VI a Subsystem block names (by relative path or embedded), or (None, "what is wrong; what to do").
 
-    A file outside `roots` (default: `folder` and the built-in examples) is not read."""
+    With `roots` (a run's analysis), a file outside them is not read; without (the editor showing a
+    block's ports), any regular VI file of bounded size is (engines.userfiles.read_bounded)."""
     from labpanel.engines.diagram.vifile import VIFormatError, from_json, load
 
     params = block.params
@@ -75,7 +76,7 @@ def resolve_subsystem(block: Block, folder: Path, roots: tuple[Path, ...] | None
     path = resolve_inside(folder, rel)
     if path is None:
         return None, "the subsystem path is not a usable file name (it is empty or holds a NUL); give a .lpvi file"
-    if not is_inside(path, roots if roots is not None else (folder, examples_folder())):
+    if roots is not None and not is_inside(path, roots):
         return None, outside_message("subsystem file", rel, folder)
     try:
         found = path.is_file()

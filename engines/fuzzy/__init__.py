@@ -7,6 +7,7 @@
 
 Inside a numba kernel use ``engines.fuzzy.compiled`` (``pack``, ``work_size``, ``evaluate_packed``).
 """
+from labpanel.engines.fuzzy import compiled as _compiled  # noqa: F401 - gives FIS.evaluate its one-point path
 from labpanel.engines.fuzzy.builtin import automf, fuzzy_pid, load_builtin, speed_controller
 from labpanel.engines.fuzzy.errors import FISError, FISWarning
 from labpanel.engines.fuzzy.fisfile import format_fis, parse_fis_text, read_fis, write_fis

@@ -38,7 +38,7 @@ from labpanel.engines.fuzzy.errors import FISError
 from labpanel.engines.fuzzy.mf import MF_CODES, TRIMF, mf_scalar, padded_params
 from labpanel.engines.fuzzy.model import (
     AGG_METHODS, AND_METHODS, FIS, IMP_METHODS, MAMDANI, MAMDANI_DEFUZZ, OR_METHODS, SUGENO_DEFUZZ,
-    mf_grades, output_samples, term_index,
+    mf_grades, output_samples, term_index, use_point_evaluator,
 )
 
 # The packed layouts carry their version in their first element, so code compiled for another
@@ -623,3 +623,7 @@ def evaluate_table(packed, x, y):
         if weight != 0.0:
             for m in range(n_out):
                 y[m] += weight * packed[base + offset + m]
+
+
+# FIS.evaluate runs one input vector through this evaluator (engines.fuzzy.model has no import of it).
+use_point_evaluator(evaluate_packed, pack, work_size)

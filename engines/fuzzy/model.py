@@ -470,6 +470,16 @@ def term_index(k: int, n_mfs: int) -> int:
     return k - 1 if k > 0 else n_mfs - k - 1
 
 
+# (evaluate_packed, pack, work_size) of engines.fuzzy.compiled, which registers them when imported
+# (the package's __init__ does): the compiled module builds on this one, so it is not imported here.
+_point_evaluator = None
+
+
+def use_point_evaluator(evaluate_packed, pack, work_size) -> None:
+    global _point_evaluator
+    _point_evaluator = (evaluate_packed, pack, work_size)
+
+
 class _Plan:
     """Arrays derived once from a FIS for vectorised evaluation."""
 
@@ -506,9 +516,10 @@ class _Plan:
         """One input vector through the compiled evaluator (engines.fuzzy.compiled, within 1e-12 of the
         vectorised path): a few microseconds instead of a hundred and more of numpy calls, for scripts
         that evaluate in a loop. None when which outputs had no rule firing needs the full path."""
+        if _point_evaluator is None:
+            return None
         if self._compiled is None:
-            from labpanel.engines.fuzzy.compiled import evaluate_packed, pack, work_size
-
+            evaluate_packed, pack, work_size = _point_evaluator
             packed = pack(self.fis)
             self._compiled = (evaluate_packed, packed, np.zeros(work_size(packed)))
         evaluate_packed, packed, work = self._compiled
