@@ -307,6 +307,12 @@ class VIController(QObject):
 
     def run(self, continuous: bool = False) -> bool:
         """Start a run on a worker thread; a broken VI opens the Error List instead."""
+        from labpanel.app.outside_access import confirm_outside_access  # files and hosts beyond the VI
+
+        if not self.running and not confirm_outside_access(self.panel_window, self.vi):
+            self.run_continuously_action.setChecked(False)
+            self.panel_window.statusBar().showMessage("Not run: the VI's FieldPoint hosts were not allowed.", 8000)
+            return False
         self.recheck()
         if self.broken:
             self.run_continuously_action.setChecked(False)
@@ -580,6 +586,8 @@ class VIController(QObject):
         if new_folder != old_folder:
             edit.relocate_files(self.vi, new_folder)
             self.document.relocate(old_folder, new_folder)
+            # The files it used beside its old place are the student's own: still readable from the new one.
+            self.vi.allowed_paths = tuple(dict.fromkeys((*self.vi.allowed_paths, old_folder)))
         self.vi.path = written.path
         self.set_modified(False)
         remember_recent(path)

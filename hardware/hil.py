@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -72,6 +73,8 @@ class _Binding:
     last_written: float | None = None
     seen_warnings: int = 0
     failed: bool = False
+    stale: bool = False  # a FieldPoint input whose last read found the link down (its value is the last one)
+    stale_since: float = 0.0
 
 
 @dataclass
@@ -108,6 +111,7 @@ class HardwareLoop:
         """Create every task and client; raises HilError naming the block whose channel is refused."""
         if self._open:
             return
+        self._check_hosts()
         try:
             for binding in self.inputs + self.outputs:
                 self._connect(binding)
@@ -115,6 +119,16 @@ class HardwareLoop:
             self.close()
             raise HilError(f"{binding.name}: {exc}") from exc
         self._open = True
+
+    def _check_hosts(self) -> None:
+        """FieldPoint blocks reach loopback freely, other hosts only once the user allowed them for this VI."""
+        from labpanel.hardware.fieldpoint.hosts import refusal_message, refused_hosts
+
+        fieldpoint = [b for b in self.inputs + self.outputs if b.kind.startswith("FieldPoint")]
+        refused = set(refused_hosts(getattr(self.sim, "vi", None), [str(b.params["host"]) for b in fieldpoint]))
+        for b in fieldpoint:
+            if str(b.params["host"]) in refused:
+                raise HilError(refusal_message(b.name, b.params["host"], int(b.params["port"])))
 
     def close(self) -> None:
         for binding in self.inputs + self.outputs:
@@ -131,6 +145,27 @@ class HardwareLoop:
                 pass
         self._clients.clear()
         self._open = False
+
+    def __enter__(self) -> "HardwareLoop":
+        self.open()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- stale flags: the run appends one column per FieldPoint input to its chunks ----------------
+    @property
+    def stale_inputs(self) -> list[_Binding]:
+        return [b for b in self.inputs if b.kind == "FieldPoint Input"]
+
+    @property
+    def flag_names(self) -> list[str]:
+        """'NAME stale' per FieldPoint input: 1 while its link is down and the value is the last one read."""
+        return [f"{b.name} stale" for b in self.stale_inputs]
+
+    def flags(self) -> list[float]:
+        """The flags of the reads the coming chunk is computed with (engines.sim.devices)."""
+        return [1.0 if b.stale else 0.0 for b in self.stale_inputs]
 
     # -- connecting ---------------------------------------------------------------------------
     def _connect(self, b: _Binding) -> None:
@@ -172,7 +207,14 @@ class HardwareLoop:
                 from labpanel.hardware.fieldpoint.client import FieldPointClient
 
                 client = FieldPointClient(host, port)
-            client.connect()
+            if client.connect() is False:
+                # Down before the run starts: refuse it rather than run on zeros (an outage later is
+                # ridden out, with the values marked stale).
+                reason = getattr(client, "last_error", "") or "no answer"
+                client.close()
+                raise FieldPointError(f"cannot reach the FieldPoint controller at {host}:{port} ({reason}); start "
+                                      "it (labpanel fieldpoint serve for the simulated one) or correct the block's "
+                                      "host and port")
             self._clients[key] = client
         return self._clients[key]
 
@@ -197,10 +239,16 @@ class HardwareLoop:
             except FieldPointError as exc:
                 self._warn(f"{b.name}: {exc}")
                 return None, True
-            if reading.stale:
-                self._warn(f"{b.name}: the FieldPoint controller at {b.params['host']}:{b.params['port']} does not "
-                           f"answer; {b.params['point']} keeps its last value")
-            elif reading.fault:
+            where = f"the FieldPoint controller at {b.params['host']}:{b.params['port']}"
+            if reading.stale and not b.stale:
+                b.stale, b.stale_since = True, time.monotonic()
+                self._tell(f"{b.name}: {where} does not answer; {b.params['point']} keeps its last value, marked "
+                           f"in the '{b.name} stale' column")
+            elif not reading.stale and b.stale:
+                b.stale = False
+                self._tell(f"{b.name}: {where} answers again after {time.monotonic() - b.stale_since:.1f} s; "
+                           f"{b.params['point']} is live again")
+            if reading.fault and not reading.stale:
                 self._warn(f"{b.name}: {b.params['point']} reports {reading.fault}")
             if reading.value is None or (isinstance(reading.value, float) and math.isnan(reading.value)):
                 return None, reading.stale
@@ -271,6 +319,13 @@ class HardwareLoop:
         for message in warnings[b.seen_warnings:]:
             self._warn(f"{b.name}: {message}")
         b.seen_warnings = len(warnings)
+
+    def _tell(self, message: str) -> None:
+        """A change of a link's state: said every time it happens (a warning is said once)."""
+        with self._lock:
+            self.warnings.append(message)
+        if self.on_warning is not None:
+            self.on_warning(message)
 
     def _warn(self, message: str) -> None:
         with self._lock:

@@ -39,6 +39,7 @@ from labpanel.engines.sim.variable_step import variable_chunks
 __all__ = ["CHUNK_SECONDS", "STATE_LIMIT", "Chunk", "DeviceUnavailable", "Diverged", "InvalidModel", "Result",
            "Simulation", "SimulationError", "loop_errors", "run_errors", "simulate"]
 
+CHUNK_BYTES = 8 << 20  # at most this much recorded data in one chunk
 DEFAULT_MEMORY_BUDGET = int(os.environ.get("LABPANEL_MEMORY_BUDGET", 1 << 30))
 LOOP = "Simulation Loop"  # the Error List's name for the loop's settings
 # How far along the negative real axis each fixed-step method stays stable (|h*lambda| below this).
@@ -132,6 +133,7 @@ class Simulation:
         #: output); the run goes on.
         self.warnings: list[str] = self._step_warnings()
         self._abort = threading.Event()
+        self.flag_names: list[str] = []  # the device sessions' flag columns of the last run (see chunks)
         self._pending: list[tuple[Node, dict[str, Any]]] = []
         self._lock = threading.Lock()
 
@@ -281,7 +283,7 @@ class Simulation:
 
     def result_from(self, ts: list[np.ndarray], vs: list[np.ndarray]) -> Result:
         """A Result from collected chunk times and values."""
-        names = self.model.record_names
+        names = list(self.model.record_names) + self.flag_names
         t = np.concatenate(ts) if ts else np.zeros(0)
         values = np.concatenate(vs) if vs else np.zeros((0, len(names)))
         return Result(t, {n: values[:, k].copy() for k, n in enumerate(names)}, self.params,
@@ -303,12 +305,19 @@ class Simulation:
         """
         self.check_memory()
         sessions = self._open_devices()
+        # A session may flag its inputs per chunk (a FieldPoint link down: 'NAME stale'), as columns after the model's.
+        flagged = [s for s in sessions if getattr(s, "flag_names", None)]
+        self.flag_names = [name for s in flagged for name in s.flag_names]
+        names = list(self.model.record_names) + self.flag_names
         try:
             for session in sessions:
                 session.read_inputs()
             for chunk in self._fixed_chunks() if self.params.fixed_step else variable_chunks(self):
                 for session in sessions:
                     session.write_outputs(chunk)
+                if flagged:  # the flags of the reads this chunk was computed with (they came just before it)
+                    flags = np.array([f for s in flagged for f in s.flags()], dtype=np.float64)
+                    chunk = Chunk(chunk.t, np.hstack([chunk.values, np.tile(flags, (len(chunk.t), 1))]), names)
                 yield chunk
                 for session in sessions:
                     session.read_inputs()
@@ -343,6 +352,8 @@ class Simulation:
         n_records = len(model.records)
         run_fixed = getattr(model.kernel, f"run_fixed_{order}")
         steps = 1000
+        # A chunk's rows stay within CHUNK_BYTES, so an endless run streams in constant memory.
+        max_steps = max(100, CHUNK_BYTES // (8 * (n_records + 1)) * every)
         k = 0
         wall0 = time.perf_counter()
         while not self._abort.is_set():
@@ -376,7 +387,7 @@ class Simulation:
             k = k_next
             if n_total >= 0 and k > n_total:
                 return
-            steps = int(min(max(steps * CHUNK_SECONDS / max(elapsed, 1e-6), 100), 5_000_000))
+            steps = int(min(max(steps * CHUNK_SECONDS / max(elapsed, 1e-6), 100), 5_000_000, max_steps))
             if prm.synchronize_to_timing_source:
                 self.pace(wall0, (k * h) / prm.speed_factor)
 

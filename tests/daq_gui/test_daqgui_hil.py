@@ -1,8 +1,6 @@
 """Hardware in the loop: the myDAQ supply drives the motor VI; outputs reach the devices; FieldPoint points."""
 from __future__ import annotations
 
-import math
-
 import pytest
 
 from labpanel.engines.diagram import VI, Block, Diagram, load
@@ -11,7 +9,7 @@ from labpanel.engines.plants.dc_motor import MANUAL
 from labpanel.engines.sim.params import SimulationParams
 from labpanel.engines.sim import simulate
 from labpanel.engines.sim.run import DeviceUnavailable, Simulation
-from labpanel.hardware.hil import needs_hardware
+from labpanel.hardware.hil import HilError, needs_hardware
 
 LSB_10V = 20.0 / 65536
 FAST = dict(final_time=0.05, synchronize_to_timing_source=False)
@@ -119,7 +117,8 @@ def test_fieldpoint_points_in_the_loop(fieldpoint_server):
     assert result.warnings == []
 
 
-def test_a_controller_that_does_not_answer_is_a_warning_not_a_crash(fieldpoint_server):
+def test_a_controller_that_does_not_answer_at_the_start_refuses_the_run_in_one_line(fieldpoint_server):
+    """Down before the run: refused, never run on zeros (an outage during the run is marked stale)."""
     port = fieldpoint_server.port
     fieldpoint_server.stop()
     d = Diagram()
@@ -127,6 +126,6 @@ def test_a_controller_that_does_not_answer_is_a_warning_not_a_crash(fieldpoint_s
     d.add(Block("ind", "Indicator", {}, label="Reading"))
     d.connect("fp.value", "ind.in")
     vi = VI("fp", diagram=d, simulation=SimulationParams(final_time=0.01, step_size=1e-3, solver="Runge-Kutta 1 (Euler)"))
-    result = simulate(vi)
-    assert not math.isnan(result.signals["Reading"][-1])
-    assert result.warnings and all("FieldPoint" in w or "cannot reach" in w for w in result.warnings)
+    with pytest.raises(HilError, match=f"cannot reach the FieldPoint controller at 127.0.0.1:{port}") as info:
+        simulate(vi)
+    assert "\n" not in str(info.value) and "labpanel fieldpoint serve" in str(info.value)
