@@ -1,10 +1,13 @@
-"""Hardware in the loop: device tasks run beside a `Simulation` and trade values with it per chunk.
+"""Hardware in the loop: the device provider of the engine's runs for DAQ and FieldPoint blocks.
 
-    sim = Simulation(vi)                       # a VI with DAQ Assistant / FieldPoint blocks
-    loop = HardwareLoop(sim, on_warning=print)
-    for chunk in loop.chunks():                # instead of sim.chunks()
+The engine runs every VI the same way (engines.sim.run.Simulation) and asks the provider of each
+device family for a session (engines.sim.devices); pyproject.toml declares `provider` below for
+the "DAQ" and "FieldPoint" families, so the CLI, the app, the tuning panel and scripts all get it:
+
+    sim = Simulation(vi, on_warning=print)     # a VI with DAQ Assistant / FieldPoint blocks
+    for chunk in sim.chunks():                 # the devices are opened, read and written in there
         ...
-    loop.warnings                              # overrange, stale FieldPoint links, clipped outputs
+    sim.warnings                               # overrange, stale FieldPoint links, clipped outputs
 
 Before each chunk every input block's channel is read once ("1 Sample (On Demand)": one
 `Task.read()` per chunk; buffered modes keep a continuous acquisition running and take its
@@ -15,40 +18,47 @@ timing source" on, a chunk is about 20 ms of real time, so the model follows the
 
 Nothing here raises on a device problem while running: a read that fails keeps the last value and
 adds a warning (one per distinct message); callbacks run on the simulation's thread, so a GUI hands
-them on through a queue. Opening a channel the device does not offer raises `HilError` before the
-run starts, with the hardware layer's message (the valid choices).
+them on through a queue. Opening a channel the device does not offer raises `HilError` (an
+engines.sim DeviceUnavailable) before the run starts, with the hardware layer's message (the valid
+choices).
 """
 from __future__ import annotations
 
 import math
 import threading
+import time
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterator
+from typing import Any, Callable
 
 import numpy as np
 
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.sim.results import DeviceUnavailable
 from labpanel.hardware.errors import ConfigurationError, FieldPointError, HardwareError
 from labpanel.hardware.task import READ_ALL_AVAILABLE, Task
 
-INPUT_TYPES = ("DAQ Assistant", "FieldPoint Input")
-OUTPUT_TYPES = ("DAQ Assistant Output", "FieldPoint Output")
 
-
-class HilError(HardwareError):
+class HilError(HardwareError, DeviceUnavailable):
     """A hardware block cannot be connected; the message says which and what to change."""
 
 
 def hardware_blocks(vi_or_analysis: Any) -> list[Any]:
-    """The DAQ and FieldPoint blocks of a VI (its diagram's blocks) or of an Analysis (its nodes)."""
+    """The device blocks of a VI (its diagram's blocks) or of an Analysis (its nodes)."""
     nodes = getattr(vi_or_analysis, "nodes", None)
     if nodes is not None:
-        return [n for n in nodes.values() if n.kind.name in INPUT_TYPES + OUTPUT_TYPES]
-    return [b for b in vi_or_analysis.diagram.blocks if b.type in INPUT_TYPES + OUTPUT_TYPES]
+        return [n for n in nodes.values() if n.kind.device]
+    return [b for b in vi_or_analysis.diagram.blocks
+            if (kind := get_block_type(b.type)) is not None and kind.device]
 
 
 def needs_hardware(vi_or_analysis: Any) -> bool:
-    """Whether running this VI needs a HardwareLoop (it holds a DAQ or FieldPoint block)."""
+    """Whether running this VI trades values with devices (it holds a DAQ or FieldPoint block)."""
     return bool(hardware_blocks(vi_or_analysis))
+
+
+def provider(sim: Any, nodes: list[Any], on_warning: Callable[[str], None] | None = None) -> "HardwareLoop":
+    """The engine's device provider for the DAQ and FieldPoint families (engines.sim.devices)."""
+    return HardwareLoop(sim, nodes, on_warning=on_warning)
 
 
 @dataclass
@@ -63,6 +73,8 @@ class _Binding:
     last_written: float | None = None
     seen_warnings: int = 0
     failed: bool = False
+    stale: bool = False  # a FieldPoint input whose last read found the link down (its value is the last one)
+    stale_since: float = 0.0
 
 
 @dataclass
@@ -73,9 +85,10 @@ class Reading:
 
 
 class HardwareLoop:
-    """Runs the device tasks of a Simulation's DAQ and FieldPoint blocks beside its chunks."""
+    """The device tasks of a run's DAQ and FieldPoint blocks (`nodes`; all of the run's when None),
+    opened, read and written by the run between its chunks (an engines.sim.devices.DeviceSession)."""
 
-    def __init__(self, sim: Any, *, on_warning: Callable[[str], None] | None = None,
+    def __init__(self, sim: Any, nodes: list[Any] | None = None, *, on_warning: Callable[[str], None] | None = None,
                  on_reading: Callable[[Reading], None] | None = None,
                  fieldpoint_client: Callable[[str, int], Any] | None = None) -> None:
         self.sim = sim
@@ -88,9 +101,9 @@ class HardwareLoop:
         self._clients: dict[tuple[str, int], Any] = {}
         self.inputs: list[_Binding] = []
         self.outputs: list[_Binding] = []
-        for node in hardware_blocks(sim.analysis):
+        for node in hardware_blocks(sim.analysis) if nodes is None else nodes:
             binding = _Binding(node.id, node.block.name, dict(node.params), node.kind.name)
-            (self.inputs if node.kind.name in INPUT_TYPES else self.outputs).append(binding)
+            (self.inputs if node.kind.device_input else self.outputs).append(binding)
         self._open = False
 
     # -- life cycle ---------------------------------------------------------------------------
@@ -98,6 +111,7 @@ class HardwareLoop:
         """Create every task and client; raises HilError naming the block whose channel is refused."""
         if self._open:
             return
+        self._check_hosts()
         try:
             for binding in self.inputs + self.outputs:
                 self._connect(binding)
@@ -105,6 +119,16 @@ class HardwareLoop:
             self.close()
             raise HilError(f"{binding.name}: {exc}") from exc
         self._open = True
+
+    def _check_hosts(self) -> None:
+        """FieldPoint blocks reach loopback freely, other hosts only once the user allowed them for this VI."""
+        from labpanel.hardware.fieldpoint.hosts import refusal_message, refused_hosts
+
+        fieldpoint = [b for b in self.inputs + self.outputs if b.kind.startswith("FieldPoint")]
+        refused = set(refused_hosts(getattr(self.sim, "vi", None), [str(b.params["host"]) for b in fieldpoint]))
+        for b in fieldpoint:
+            if str(b.params["host"]) in refused:
+                raise HilError(refusal_message(b.name, b.params["host"], int(b.params["port"])))
 
     def close(self) -> None:
         for binding in self.inputs + self.outputs:
@@ -129,17 +153,19 @@ class HardwareLoop:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def chunks(self) -> Iterator[Any]:
-        """The Simulation's chunks, with inputs read before each and outputs written after each."""
-        self.open()
-        try:
-            self.read_inputs()
-            for chunk in self.sim.chunks():
-                self.write_outputs(chunk)
-                yield chunk
-                self.read_inputs()
-        finally:
-            self.close()
+    # -- stale flags: the run appends one column per FieldPoint input to its chunks ----------------
+    @property
+    def stale_inputs(self) -> list[_Binding]:
+        return [b for b in self.inputs if b.kind == "FieldPoint Input"]
+
+    @property
+    def flag_names(self) -> list[str]:
+        """'NAME stale' per FieldPoint input: 1 while its link is down and the value is the last one read."""
+        return [f"{b.name} stale" for b in self.stale_inputs]
+
+    def flags(self) -> list[float]:
+        """The flags of the reads the coming chunk is computed with (engines.sim.devices)."""
+        return [1.0 if b.stale else 0.0 for b in self.stale_inputs]
 
     # -- connecting ---------------------------------------------------------------------------
     def _connect(self, b: _Binding) -> None:
@@ -181,7 +207,14 @@ class HardwareLoop:
                 from labpanel.hardware.fieldpoint.client import FieldPointClient
 
                 client = FieldPointClient(host, port)
-            client.connect()
+            if client.connect() is False:
+                # Down before the run starts: refuse it rather than run on zeros (an outage later is
+                # ridden out, with the values marked stale).
+                reason = getattr(client, "last_error", "") or "no answer"
+                client.close()
+                raise FieldPointError(f"cannot reach the FieldPoint controller at {host}:{port} ({reason}); start "
+                                      "it (labpanel fieldpoint serve for the simulated one) or correct the block's "
+                                      "host and port")
             self._clients[key] = client
         return self._clients[key]
 
@@ -206,10 +239,16 @@ class HardwareLoop:
             except FieldPointError as exc:
                 self._warn(f"{b.name}: {exc}")
                 return None, True
-            if reading.stale:
-                self._warn(f"{b.name}: the FieldPoint controller at {b.params['host']}:{b.params['port']} does not "
-                           f"answer; {b.params['point']} keeps its last value")
-            elif reading.fault:
+            where = f"the FieldPoint controller at {b.params['host']}:{b.params['port']}"
+            if reading.stale and not b.stale:
+                b.stale, b.stale_since = True, time.monotonic()
+                self._tell(f"{b.name}: {where} does not answer; {b.params['point']} keeps its last value, marked "
+                           f"in the '{b.name} stale' column")
+            elif not reading.stale and b.stale:
+                b.stale = False
+                self._tell(f"{b.name}: {where} answers again after {time.monotonic() - b.stale_since:.1f} s; "
+                           f"{b.params['point']} is live again")
+            if reading.fault and not reading.stale:
                 self._warn(f"{b.name}: {b.params['point']} reports {reading.fault}")
             if reading.value is None or (isinstance(reading.value, float) and math.isnan(reading.value)):
                 return None, reading.stale
@@ -280,6 +319,13 @@ class HardwareLoop:
         for message in warnings[b.seen_warnings:]:
             self._warn(f"{b.name}: {message}")
         b.seen_warnings = len(warnings)
+
+    def _tell(self, message: str) -> None:
+        """A change of a link's state: said every time it happens (a warning is said once)."""
+        with self._lock:
+            self.warnings.append(message)
+        if self.on_warning is not None:
+            self.on_warning(message)
 
     def _warn(self, message: str) -> None:
         with self._lock:

@@ -2,9 +2,14 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import signal
 import sys
+import threading
 from pathlib import Path
+
+import numpy as np
 
 from labpanel.app.errors import UserError
 
@@ -27,6 +32,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="how the model runs: compiled by numba for this model (fastest per step, a compile "
                         "the first time), interpreted (starts at once, slower per step), or auto: compiled "
                         "unless the diagram is large (the default, or $LABPANEL_KERNEL)")
+    p.add_argument("--allow-path", dest="allow_paths", metavar="PATH", action="append", default=[],
+                   help="let the VI read this file or folder although it is outside the VI's folder (its "
+                        "subsystems and .fis files are otherwise read only beside it); repeatable")
+    p.add_argument("--allow-host", dest="allow_hosts", metavar="HOST", action="append", default=[],
+                   help="let the VI's FieldPoint blocks connect to this controller (loopback needs no leave); "
+                        "remembered for this VI; repeatable")
     p.add_argument("--supply", type=_number, metavar="VOLTS",
                    help="set the simulated myDAQ's 0-30 V bench supply (wired to AI0) before the run")
     p.set_defaults(func=run_command)
@@ -39,7 +50,8 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
-def _parse_values(pairs: list[str]) -> dict[str, float]:
+def parse_values(pairs: list[str]) -> dict[str, float]:
+    """`--set NAME=VALUE` pairs as a name -> number mapping; a UserError for a pair that is not one."""
     values = {}
     for pair in pairs:
         name, eq, text = pair.partition("=")
@@ -69,10 +81,10 @@ def resolve_vi_path(text: str) -> Path:
 
 
 def run_command(args: argparse.Namespace) -> int:
-    from labpanel.engines.datafiles import DataFileError, write_csv
+    from labpanel.engines.datafiles import DataFileError, sweep_stale_temporaries
     from labpanel.engines.diagram import VIFormatError
-    from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
-    from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
+    from labpanel.engines.sim.limits import RunLimitError, check_run_limits
+    from labpanel.engines.sim.run import Simulation, SimulationError
 
     overrides = {}
     if args.final_time is not None:
@@ -92,35 +104,25 @@ def run_command(args: argparse.Namespace) -> int:
         raise UserError(f"--plot {args.plot}: give a file name ending in .png")
     if args.plot and not Path(args.plot).parent.exists():
         raise UserError(f"--plot {args.plot}: the folder {Path(args.plot).parent} does not exist; create it or choose another")
-    values = _parse_values(args.values)
+    values = parse_values(args.values)
     if args.supply is not None:
         _set_bench_supply(args.supply)
+    sweep_stale_temporaries(out.parent)  # left by a run that was killed (SIGKILL, power cut)
+    keep_samples = bool(args.plot or args.metrics)
     try:
-        sim = Simulation(resolve_vi_path(args.vi), values=values, kernel=args.kernel, **overrides)
-        for warning in sim.warnings:
-            print(f"labpanel: warning: {warning}", file=sys.stderr)
-        if needs_hardware(sim.analysis):
-            # DAQ and FieldPoint blocks trade values with their devices between chunks.
-            with HardwareLoop(sim, on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr)) as loop:
-                result = sim.collect(loop.chunks())
-        elif math.isinf(sim.params.final_time):
-            result = sim.collect(sim.chunks())  # until Ctrl+C
-        else:
-            result = sim.run()
-    except HilError as exc:
+        # DAQ and FieldPoint blocks trade values with their devices inside the run's chunks.
+        sim = Simulation(_load_vi(args), values=values, kernel=args.kernel, on_warning=_warn, **overrides)
+        if not keep_samples:
+            sim.memory_budget = math.inf  # every sample goes to the file, none stays in memory
+        for warning in sim.warnings + check_run_limits(sim, out_file=out, in_memory=keep_samples):
+            _warn(warning)
+        result = _stream_run(sim, out, keep_samples)
+    except (SimulationError, VIFormatError, DataFileError, RunLimitError, _PartialRunError) as exc:
         raise UserError(str(exc)) from None
-    except Diverged as exc:
-        if exc.result is not None and exc.result.t.size:
-            write_csv(out, exc.result.t, exc.result.signals, exc.result.units)
-            raise UserError(f"{exc} (the {exc.result.t.size} samples before it are in {out})") from None
-        raise UserError(str(exc)) from None
-    except (SimulationError, VIFormatError, DataFileError) as exc:
-        raise UserError(str(exc)) from None
-    try:
-        write_csv(out, result.t, result.signals, result.units)
-    except DataFileError as exc:
-        raise UserError(str(exc)) from None
-    print(f"wrote {result.t.size} samples of {', '.join(result.signals) or 'no signals'} to {out}")
+    if result is None:
+        return 0
+    if isinstance(result, int):
+        return result
     if args.plot:
         from labpanel.widgets.charts import render_charts_png
 
@@ -134,6 +136,149 @@ def run_command(args: argparse.Namespace) -> int:
 
         print(result_metrics_table(result))
     return 0
+
+
+def _load_vi(args: argparse.Namespace):
+    """The VI, with the files and hosts the user allowed it beyond its own folder and loopback."""
+    from labpanel.engines.diagram import load
+
+    vi = load(resolve_vi_path(args.vi))
+    allowed = []
+    for text in args.allow_paths:
+        path = Path(text).expanduser()
+        if not path.exists():
+            raise UserError(f"--allow-path {text}: no such file or folder; give one that exists")
+        allowed.append(path.resolve())
+    vi.allowed_paths = tuple(allowed)
+    if args.allow_hosts:
+        from labpanel.hardware.fieldpoint.hosts import allow_hosts
+
+        allow_hosts(vi, args.allow_hosts)
+    return vi
+
+
+def _warn(message: str) -> None:
+    print(f"labpanel: warning: {message}", file=sys.stderr)
+
+
+STOPPED_BY = {signal.SIGINT: ("interrupted", 130), signal.SIGTERM: ("terminated", 143)}
+
+
+def _stream_run(sim, out: Path, keep_samples: bool):
+    """Run, writing every chunk to `out` as it comes; returns the Result (samples kept in memory only
+    for a plot or metrics: all of a finite run, the last chart history of an endless one), None when
+    nothing is kept, or the exit code of a stopped run.
+
+    Only a complete run replaces `out`. Ctrl+C or SIGTERM stops the run between chunks and keeps
+    what was simulated as OUT.interrupted.csv (OUT.terminated.csv); a divergence keeps it as
+    OUT.diverged.csv; any other failure deletes the partial file. `out` itself is never touched then.
+    The file's columns are the chunks' (the model's signals, then any device flags such as a
+    FieldPoint input's 'NAME stale'), so it is opened with the first chunk, once the devices are.
+    """
+    from labpanel.engines.datafiles import CsvWriter, partial_name
+    from labpanel.engines.sim.run import Diverged
+
+    recent = _RecentSamples(sim, keep_samples)
+    units = dict(sim.model.units)
+    with contextlib.ExitStack() as files, _StopOnSignals(sim) as stop:
+        csv_out = None
+        try:
+            for chunk in sim.chunks():
+                if csv_out is None:
+                    csv_out = files.enter_context(CsvWriter(out, list(chunk.names), units))
+                csv_out.append(chunk.t, chunk.values)
+                recent.add(chunk)
+                csv_out.flush()
+                if stop.signum is not None:
+                    break
+        except Diverged as exc:
+            if csv_out is None or not csv_out.samples:
+                raise
+            kept = csv_out.keep_as(partial_name(out, "diverged"))
+            raise _PartialRunError(f"{exc} (the {csv_out.samples:,} samples before it are in {kept}{_unchanged(out)})") \
+                from None
+        if stop.signum is not None:
+            why, code = STOPPED_BY[stop.signum]
+            if csv_out is None or not csv_out.samples:
+                print(f"labpanel: {why} before any sample was recorded{_unchanged(out, ';')}", file=sys.stderr)
+                return code
+            kept = csv_out.keep_as(partial_name(out, why))
+            print(f"labpanel: {why} at t = {csv_out.last_time:.6g} s: the {csv_out.samples:,} samples simulated so "
+                  f"far are in {kept}{_unchanged(out)}", file=sys.stderr)
+            return code
+        if csv_out is None:  # a run that recorded nothing still writes its header
+            csv_out = files.enter_context(CsvWriter(out, list(sim.model.record_names) + sim.flag_names, units))
+        csv_out.commit()
+        names = csv_out.names
+    print(f"wrote {csv_out.samples} samples of {', '.join(names) or 'no signals'} to {out}")
+    return recent.result(names) if keep_samples else None
+
+
+def _unchanged(out: Path, joint: str = ";") -> str:
+    return f"{joint} {out} is unchanged" if out.exists() else ""
+
+
+class _PartialRunError(Exception):
+    pass
+
+
+class _RecentSamples:
+    """What a plot or metrics need in memory: every chunk of a finite run (the memory budget was
+    checked before it started), the last chart history of an endless one (the file has the rest)."""
+
+    def __init__(self, sim, keep: bool) -> None:
+        self.sim, self.keep = sim, keep
+        charts = sim.chart_configs()
+        self.limit = None if math.isfinite(sim.params.final_time) else \
+            max([int(c.get("history_length", 1024)) for c in charts] or [1024])
+        self.ts: list = []
+        self.vs: list = []
+        self.held = 0
+
+    def add(self, chunk) -> None:
+        if not self.keep:
+            return
+        self.ts.append(chunk.t)
+        self.vs.append(chunk.values)
+        self.held += len(chunk.t)
+        while self.limit is not None and len(self.ts) > 1 and self.held - len(self.ts[0]) >= self.limit:
+            self.held -= len(self.ts.pop(0))
+            self.vs.pop(0)
+
+    def result(self, names: list[str]):
+        """A Result of what was kept; `names` are the chunks' columns (the model's, then a hardware
+        loop's stale flags, which become signals of their own)."""
+        n = len(self.sim.model.record_names)
+        result = self.sim.result_from(self.ts, [v[:, :n] for v in self.vs])
+        for k, name in enumerate(names[n:], start=n):
+            result.signals[name] = np.concatenate([v[:, k] for v in self.vs]) if self.vs else np.zeros(0)
+        return result
+
+
+class _StopOnSignals:
+    """Ctrl+C (SIGINT) and SIGTERM during a run ask it to stop between chunks, so every row written
+    stays whole; a second Ctrl+C stops at once (the partial file is then deleted)."""
+
+    def __init__(self, sim) -> None:
+        self.sim = sim
+        self.signum: int | None = None
+        self._previous: dict[int, object] = {}
+
+    def _handle(self, signum, frame) -> None:
+        if self.signum is not None:
+            raise KeyboardInterrupt
+        self.signum = signum
+        self.sim.abort()
+
+    def __enter__(self) -> "_StopOnSignals":
+        if threading.current_thread() is threading.main_thread():
+            for signum in STOPPED_BY:
+                self._previous[signum] = signal.signal(signum, self._handle)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)
 
 
 def _set_bench_supply(volts: float) -> None:
@@ -150,5 +295,5 @@ def run_default_example() -> int:
     out.mkdir(exist_ok=True)
     ns = argparse.Namespace(vi="dc_motor", values=[], final_time=None, step=None, solver=None, decimation=None,
                             out=str(out / "dc_motor.csv"), plot=str(out / "dc_motor.png"), metrics=False,
-                            supply=None)
+                            supply=None, kernel=None, allow_paths=[], allow_hosts=[])
     return run_command(ns)

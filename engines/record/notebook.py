@@ -104,16 +104,14 @@ class Entry:
 
 
 def default_notebook_path() -> Path:
-    """$LABPANEL_NOTEBOOK (`labpanel --record FILE` sets it), else the notebook in the platform's user
-    data folder (~/.local/share/labpanel on Linux, %LOCALAPPDATA%\\labpanel on Windows)."""
+    """$LABPANEL_NOTEBOOK (`labpanel --record FILE` sets it), else notebook.sqlite in LabPanel's user data
+    folder (engines.places: ~/.local/share/labpanel on Linux, the user's AppData on Windows)."""
     import os
 
-    import platformdirs
+    from labpanel.engines.places import data_dir
 
     chosen = os.environ.get("LABPANEL_NOTEBOOK")
-    if chosen:
-        return Path(chosen).expanduser()
-    return Path(platformdirs.user_data_dir("labpanel", appauthor=False)) / "notebook.sqlite"
+    return Path(chosen).expanduser() if chosen else data_dir() / "notebook.sqlite"
 
 
 def _now() -> str:

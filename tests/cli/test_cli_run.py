@@ -76,12 +76,17 @@ def test_bad_files_are_reported(tmp_path, capsys):
     assert code == 1 and "examples are:" in err
 
 
-def test_divergence_keeps_the_samples_before_it(tmp_path, capsys):
+def test_divergence_keeps_the_samples_before_it_beside_the_old_output(tmp_path, capsys):
     out = tmp_path / "div.csv"
+    out.write_text("the previous result\n")
     code, _, err = run(["run", "dc_motor", "--step", "5e-3", "--final-time", "5", "--out", str(out)], capsys)
     assert code == 1 and "diverged" in err and "smaller step" in err
-    t, signals, _ = read_csv(out)
+    errors = [line for line in err.splitlines() if line.startswith("labpanel: error:")]
+    assert len(errors) == 1 and "div.diverged.csv" in errors[0] and "div.csv is unchanged" in errors[0]
+    assert out.read_text() == "the previous result\n"
+    t, signals, _ = read_csv(tmp_path / "div.diverged.csv")
     assert t.size > 1 and np.all(np.isfinite(signals["omega"]))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["div.csv", "div.diverged.csv"]
 
 
 def test_examples_list_and_copy(tmp_path, capsys):
@@ -160,7 +165,8 @@ def test_run_interpreted_writes_the_same_samples_and_a_bad_kernel_is_refused(tmp
 def test_precompile_fills_the_kernel_cache_for_every_example(capsys):
     from labpanel.engines.diagram import analyse, load
     from labpanel.engines.examples import examples
-    from labpanel.engines.sim.compiler import cache_dir, compile_model
+    from labpanel.engines.sim.compiler import compile_model
+    from labpanel.engines.sim.kernel_cache import cache_dir
 
     code, stdout, err = run(["precompile"], capsys)
     assert code == 0 and err == "" and stdout.rstrip().splitlines()[-1].startswith("done in")

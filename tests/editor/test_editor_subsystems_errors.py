@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import pytest
 import numpy as np
 from hypothesis import HealthCheck, example, given, settings, strategies as st
 from PySide6.QtCore import QPointF, Qt
@@ -23,6 +24,7 @@ def short(vi):
     return vi
 
 
+@pytest.mark.slow
 def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_path):
     vi = short(electrical_subsystem())
     save(vi, tmp_path / "electrical.lpvi")
@@ -54,7 +56,7 @@ def test_create_subsystem_on_a_selection_keeps_the_result(qtbot, student, tmp_pa
     inner.subsystem_action.trigger()
     save(inner.vi, inner.vi.path)
     assert np.array_equal(simulate(ed.vi).signals["i"], before.signals["i"])
-    ed.undo_stack.undo()
+    ed.document.undo()
     assert [b.id for b in ed.vi.diagram.blocks] == [b.id for b in vi.diagram.blocks]
 
 
@@ -153,13 +155,14 @@ def assert_model_and_scene_in_step(editor):
 
 # Each example takes a few milliseconds (about 12 s in all here). At this many the search found the
 # broken-wires subsystem desync on its own (tried without the explicit example below, which pins it).
+@pytest.mark.slow
 @settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(ops=OPS)
 @example(ops=BROKEN_WIRES_INTO_A_SUBSYSTEM)
 def test_random_edits_keep_model_and_scene_in_step(editor, tmp_path, ops):
     from labpanel.engines.diagram import Endpoint, edit
 
-    editor.undo_stack.clear()
+    editor.document.clear_history()
     editor.vi.diagram.blocks.clear()
     editor.vi.diagram.wires.clear()
     editor.vi.panel.items.clear()
@@ -199,9 +202,9 @@ def test_random_edits_keep_model_and_scene_in_step(editor, tmp_path, ops):
             bid = blocks[a % len(blocks)].id
             editor.apply("Move", lambda vi: edit.move_blocks(vi, {bid: (10.0 * a, 10.0 * b)}))
         elif op == "undo":
-            editor.undo_stack.undo()
+            editor.document.undo()
         elif op == "redo":
-            editor.undo_stack.redo()
+            editor.document.redo()
         elif op == "broken":
             editor.remove_broken_wires()
             assert broken_wires(editor.vi) == []
