@@ -291,13 +291,22 @@ class Launcher(QMainWindow):
         self.fuzzy_designer.show()
         return self.fuzzy_designer
 
+    def battery_bank(self):
+        """The lab's one microgrid bench, whose 300 V bank feeds the FACTS benches' inverters and which the
+        microgrid window shows; made on first use."""
+        if getattr(self, "lab_microgrid", None) is None:
+            from labpanel.hardware.sim.microgrid_bench import MicrogridBench
+
+            self.lab_microgrid = MicrogridBench()
+        return self.lab_microgrid
+
     def open_microgrid(self):
         """The hybrid microgrid bench, its procedure "Battery charging" (spec 9)."""
         from labpanel.app.microgrid.window import MicrogridWindow
 
         window = getattr(self, "microgrid_window", None)
         if window is None or not window.isVisible():  # one bench: opening it again brings it to the front
-            window = self.microgrid_window = MicrogridWindow()
+            window = self.microgrid_window = MicrogridWindow(self.battery_bank())
         window.show()
         window.raise_()
         return window
@@ -311,7 +320,12 @@ class Launcher(QMainWindow):
             self.facts_benches: dict[int, FactsBenchWindow] = {}  # rig -> its window, kept alive here
         window = self.facts_benches.get(rig)
         if window is None or not window.isVisible():
-            window = self.facts_benches[rig] = FactsBenchWindow(rig)
+            from labpanel.hardware.sim.facts_bench import FactsBench
+
+            # the inverters' DC link is the battery bank (manual: "the DC link voltage of the battery bank is
+            # converted into three phase 110 V"), so a low bank shows at the source (spec G3, 7.3)
+            bench = FactsBench(rig, dc_source=self.battery_bank().dc_bus)
+            window = self.facts_benches[rig] = FactsBenchWindow(rig, bench=bench)
         window.show()
         window.raise_()
         self.facts_bench = window
