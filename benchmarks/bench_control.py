@@ -1,13 +1,19 @@
 """Speed-control benchmark: a 0.1 s run at Euler 1e-5 s (10,000 steps) of each controller example.
 
-Times `Simulation.run()` after compilation (best of several, after a warm-up run), and splits it
-into the kernel (`run_fixed`, the compiled loop) and the engine's per-run overhead around it
-(chunking, result arrays). Targets: dc_motor_pid under 2 ms, dc_motor_fuzzy_pid under 16 ms.
+Times `Simulation.run()` after compilation (best of several, after a warm-up run) and splits that
+same run into the time spent inside the compiled loop (`run_fixed`, timed around each of its calls
+during the run) and the engine's overhead around it (chunking, result arrays): overhead = run −
+kernel of one run, never a difference of two separately timed runs, so it cannot go negative.
+The FIS column is the model's FIS evaluations alone: the inputs each fuzzy block's FIS received in
+the run (replayed step by step through the kernel's own functions), evaluated again in a compiled
+loop, so it is a share of the kernel (the "of kernel" column). Targets: dc_motor_pid under 2 ms,
+dc_motor_fuzzy_pid under 16 ms.
 
     .venv/bin/python -m benchmarks.bench_control
 """
 from __future__ import annotations
 
+import re
 import time
 
 import numpy as np
@@ -27,50 +33,90 @@ def _best(fn, repeats: int = REPEATS) -> float:
 
 
 def measure(name: str) -> dict[str, float]:
-    """Best wall times (s) of a whole run and of the bare kernel loop over the same 10,000 steps."""
+    """Best wall time (s) of a whole run, and of the kernel's calls inside that same run."""
     from labpanel.engines.examples import example_path
     from labpanel.engines.sim.params import FIXED_STEP
     from labpanel.engines.sim.run import Simulation
 
     sim = Simulation(example_path(name))
     sim.run()  # warm-up: compiles (or loads) the kernel
-    run_s = _best(lambda: sim.run())
-    model, prm = sim.model, sim.params
+    kernel, attribute = sim.model.kernel, f"run_fixed_{FIXED_STEP[sim.params.solver]}"
+    loop = getattr(kernel, attribute)
+    inside = [0.0]
+
+    def timed_loop(*args):
+        started = time.perf_counter()
+        try:
+            return loop(*args)
+        finally:
+            inside[0] += time.perf_counter() - started
+
+    best_run, best_kernel = float("inf"), float("inf")
+    setattr(kernel, attribute, timed_loop)
+    try:
+        for _ in range(REPEATS):
+            inside[0] = 0.0
+            started = time.perf_counter()
+            sim.run()
+            run_s = time.perf_counter() - started
+            if run_s < best_run:
+                best_run, best_kernel = run_s, inside[0]
+    finally:
+        setattr(kernel, attribute, loop)
+    prm = sim.params
     n_total = int(round((prm.final_time - prm.initial_time) / prm.step_size))
-    rec = model.record_slots
-    bps = model.breakpoints(prm.initial_time - prm.step_size, prm.final_time)
-    loop = getattr(model.kernel, f"run_fixed_{FIXED_STEP[prm.solver]}")
+    return {"run": best_run, "kernel": best_kernel, "steps": n_total, **_fis_share(sim, n_total)}
 
-    def kernel_only() -> None:
-        x, z = model.x0.copy(), model.z0.copy()
-        out_t, out_y = np.empty(n_total + 1), np.empty((n_total + 1, rec.size))
-        loop(prm.initial_time, prm.step_size, 0, n_total + 1, n_total, x, z, model.p, bps, 1, out_t, out_y, True)
 
-    kernel_s = _best(kernel_only)
-    return {"run": run_s, "kernel": kernel_s, "steps": n_total, **_fis_share(sim, n_total)}
+def _fis_inputs(sim, n_total: int) -> dict[tuple[int, int], list[np.ndarray]]:
+    """The inputs every FIS call of the kernel saw over the run, by its (first, end) memory slots:
+    the Euler loop of run_fixed_1 replayed with the kernel's outputs/update/derivatives."""
+    model, prm = sim.model, sim.params
+    calls = {(int(a), int(b)): [] for a, b in re.findall(r"evaluate_packed\(p\[\d+:\d+\], z\[(\d+):(\d+)\]",
+                                                        model.source)}
+    if not calls:
+        return calls
+    k = model.kernel
+    x, z, p = model.x0.copy(), model.z0.copy(), model.p
+    s, dx = np.zeros(max(1, model.layout.n_signals)), np.zeros(x.size)
+    fresh = "fresh = True" in model.source  # no memory update: the stage reuses the step's outputs
+    h, t0 = prm.step_size, prm.initial_time
+
+    def seen():
+        for (a, b), rows in calls.items():
+            rows.append(z[a:b].copy())
+
+    for n in range(n_total):
+        t = t0 + n * h
+        k.outputs(t, t, x, z, p, s)
+        seen()
+        if fresh:
+            k.rates(t, t, x, z, p, s, dx)
+        else:
+            k.update(t, h, x, z, p, s)
+            k.derivatives(t, t, x, z, p, s, dx)
+            seen()
+        x += h * dx
+    return calls
 
 
 def _fis_share(sim, n_total: int) -> dict[str, float]:
-    """The time the model's FIS evaluations alone take over the run: each fuzzy block's FIS evaluated
-    as often as the kernel does (once per Euler step, twice when a block with a memory update, such
-    as the Derivative, makes the loop recompute the outputs after the update)."""
+    """The time the model's FIS evaluations alone take over the run, on the inputs they had in it."""
     from labpanel.engines.blocks.fuzzy_controller import load_block_fis
     from labpanel.engines.fuzzy.compiled import pack, work_size
 
+    inputs = _fis_inputs(sim, n_total)
+    nodes = (sim.analysis.nodes[node_id] for node_id in sim.analysis.order)  # the kernel's order
+    fis_nodes = [n for n in nodes if "fis_source" in n.params]
     evaluate_all = _evaluate_all()
-    per_step = 1 if "fresh = True" in sim.model.source else 2
     total, count = 0.0, 0
-    for node in sim.analysis.nodes.values():
-        if "fis_source" not in node.params:
-            continue
+    for node, rows in zip(fis_nodes, inputs.values()):
         fis = load_block_fis(node.params)
         packed, work, y = pack(fis), np.empty(work_size(fis)), np.empty(fis.n_outputs)
-        lo = np.array([v.range[0] for v in fis.inputs])
-        hi = np.array([v.range[1] for v in fis.inputs])
-        xs = np.random.default_rng(0).uniform(lo, hi, (per_step * n_total, fis.n_inputs))
+        xs = np.array(rows)
         evaluate_all(packed, xs[:10], y, work)
         total += _best(lambda: evaluate_all(packed, xs, y, work))
-        count += per_step * n_total
+        count += len(rows)
     return {"fis": total, "fis_evals": count}
 
 
@@ -90,17 +136,19 @@ def _evaluate_all():
 def main() -> None:
     print("Speed-control examples, Euler 1e-5 s, 0.1 s simulated (10,000 steps); best of "
           f"{REPEATS} Simulation.run() after a warm-up")
-    print("  run: Simulation.run(); kernel: the compiled loop alone; overhead: run − kernel (the engine's "
-          "chunking and result arrays);\n  FIS: the model's FIS evaluations alone (evaluate_packed, as many as the "
-          "kernel makes, on inputs spread over the universes)")
-    print(f"  {'VI':<20} {'run':>9} {'kernel':>9} {'overhead':>9} {'FIS':>9} {'evals':>6} {'per step':>8}  target")
+    print("  run: Simulation.run(); kernel: the time inside the compiled loop during that run; overhead: run − "
+          "kernel (the engine's\n  chunking and result arrays); FIS: the model's FIS evaluations alone, on the "
+          "inputs they had in the run; of kernel: FIS / kernel")
+    print(f"  {'VI':<20} {'run':>9} {'kernel':>9} {'overhead':>9} {'FIS':>9} {'of kernel':>9} {'evals':>6} "
+          f"{'per step':>8}  target")
     for name in VIS:
         m = measure(name)
         target = TARGETS_MS.get(name)
         verdict = "" if target is None else f"< {target:g} ms {'met' if m['run'] * 1e3 < target else 'MISSED'}"
         fis = f"{m['fis'] * 1e3:6.2f} ms" if m["fis_evals"] else f"{'-':>9}"
+        share = f"{m['fis'] / m['kernel']:9.0%}" if m["fis_evals"] else f"{'-':>9}"
         print(f"  {name:<20} {m['run'] * 1e3:6.2f} ms {m['kernel'] * 1e3:6.2f} ms {(m['run'] - m['kernel']) * 1e3:6.2f} ms "
-              f"{fis} {m['fis_evals']:6d} {m['kernel'] / m['steps'] * 1e9:5.0f} ns  {verdict}")
+              f"{fis} {share} {m['fis_evals']:6d} {m['kernel'] / m['steps'] * 1e9:5.0f} ns  {verdict}")
 
 
 if __name__ == "__main__":

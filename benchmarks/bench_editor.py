@@ -1,6 +1,10 @@
 """Diagram editor benchmark: a generated 500-block diagram, its open time, pan/zoom frames per second,
 and validate + compile time. Targets: open < 2 s, >= 30 frames/s, validate + compile < 5 s.
 
+"compile" is what Run does with the default ("auto") kernel: a diagram this size is interpreted from
+its tape, so no numba compile happens here; the lines say so, and `-m benchmarks interpreter` times
+numba's compile of the same diagram on an empty cache.
+
     QT_QPA_PLATFORM=offscreen .venv/bin/python -m benchmarks.bench_editor
 """
 from __future__ import annotations
@@ -36,7 +40,8 @@ def generated_vi(n_blocks: int = 500):
     for k, b in enumerate(d.blocks):
         b.position = (60.0 + 150.0 * (k % 25), 60.0 + 80.0 * (k // 25))
     d.loop_bounds = (20.0, 20.0, 150.0 * 25 + 80, 80.0 * (len(d.blocks) // 25 + 1) + 80)
-    return VI("bench 500", diagram=d, simulation=SimulationParams(final_time=0.01, step_size=1e-3))
+    return VI("bench 500", diagram=d, simulation=SimulationParams(final_time=0.01, step_size=1e-3,
+                                                                  solver="Runge-Kutta 1 (Euler)"))
 
 
 def main() -> None:
@@ -91,14 +96,18 @@ def main() -> None:
     analysis = analyse(vi)
     model = compile_model(analysis)
     vc = time.perf_counter() - t0
-    how = "interpreted from its tape" if model.interpreted else "compiled by numba"
-    print(f"validate + compile: {vc:.3f} s (target < 5 s; errors: {len(errors)}; {how}; "
-          "`-m benchmarks interpreter` compares with numba's compile on an empty cache)")
-    from labpanel.engines.sim import simulate
+    how = "interpreted from its tape, no numba compile" if model.interpreted else "compiled by numba"
+    print(f"validate + compile (auto kernel: {how}): {vc:.3f} s (target < 5 s; errors: {len(errors)}; "
+          "`-m benchmarks interpreter` times numba's compile of it on an empty cache)")
+    from labpanel.engines.sim.run import Simulation
 
     t0 = time.perf_counter()
-    simulate(vi)
-    print(f"validate + compile + numba jit + a 10-step run (simulate): {time.perf_counter() - t0:.3f} s")
+    sim = Simulation(vi)
+    sim.run()
+    whole = time.perf_counter() - t0
+    how = "interpreted" if sim.model.interpreted else "compiled by numba"
+    print(f"simulate: validate + compile + a 10-step Euler run ({how}): {whole:.3f} s "
+          f"({whole / vc:.2f}x validate + compile alone)")
     ok = open_s < 2 and fps >= 30 and vc < 5
     print("targets met" if ok else "targets NOT met")
 

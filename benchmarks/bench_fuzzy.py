@@ -122,12 +122,16 @@ def main() -> None:
     print(f"  compiled, batch of {n_batch:,}           {_per_second(compiled_batch, n_batch)}")
     print(f"  scikit-fuzzy, array input of {n_sk_batch}      {_per_second(sk_batch, n_sk_batch)}")
     sk_each, kernel_each = sk / n_sk, kernel / n_kernel
+    sk_batch_each = sk_batch / n_sk_batch
     ratio = sk_each / kernel_each
     verdict = "meets" if ratio >= TARGET_RATIO else "MISSES"
-    print(f"  ratio, single evaluation: compiled is {ratio:,.0f}x faster than scikit-fuzzy "
-          f"({verdict} the {TARGET_RATIO:,}x target); FIS.evaluate {sk_each / (single / n_single):,.0f}x")
-    print(f"  ratio, batch: FIS.evaluate {(sk_batch / n_sk_batch) / (batch / n_batch):,.0f}x, "
-          f"compiled {(sk_batch / n_sk_batch) / (compiled_batch / n_batch):,.0f}x faster than scikit-fuzzy")
+    # The target compares with scikit-fuzzy's one-vector compute(), its slowest way; its array input is
+    # its fastest, so both ratios are given, each against the same run's scikit-fuzzy figure.
+    print(f"  ratio against scikit-fuzzy one vector at a time (its slowest way): compiled from njit {ratio:,.0f}x "
+          f"({verdict} the {TARGET_RATIO:,}x target), FIS.evaluate {sk_each / (single / n_single):,.0f}x")
+    print(f"  ratio against scikit-fuzzy array input (its fastest way, {sk_batch_each * 1e6:.1f} us each): "
+          f"compiled from njit {sk_batch_each / kernel_each:,.0f}x, compiled batch "
+          f"{sk_batch_each / (compiled_batch / n_batch):,.0f}x, FIS.evaluate batch {sk_batch_each / (batch / n_batch):,.0f}x")
 
     pid = fuzzy_pid()
     pid_seconds = _kernel_seconds(pid, rng.uniform(-1.0, 1.0, (n_kernel, 2)))

@@ -283,6 +283,16 @@ class BlockType:
         """Times in (t0, t1] where the block's output jumps; solvers never step over them."""
         return []
 
+    def zero_crossings(self, params: dict[str, Any], in_widths: Sequence[int]) -> "ZeroCrossings":
+        """The block's discontinuities that depend on signals (a limit reached, a switch thrown):
+        how many held modes and zero-crossing surfaces it has (see `Modes`). Their memory slots are
+        the last `ZeroCrossings.slots` of the block's memory, so `n_memory` counts them."""
+        return NO_ZERO_CROSSINGS
+
+    def zero_crossing_offset(self, params: dict[str, Any], in_widths: Sequence[int]) -> int:
+        """Where the zero-crossing slots start in the block's memory."""
+        return self.n_memory(params, in_widths) - self.zero_crossings(params, in_widths).slots
+
     # -- generated code ------------------------------------------------------------------------------
     def emit_outputs(self, e: Emit, params: dict[str, Any]) -> None:
         pass
@@ -297,6 +307,71 @@ class BlockType:
     def icon_text(self, params: dict[str, Any]) -> str:
         """The short text drawn on the block's icon: its key parameter."""
         return self.name
+
+
+@dataclass(frozen=True)
+class ZeroCrossings:
+    """How many held modes and zero-crossing surfaces a block declares."""
+
+    modes: int = 0
+    surfaces: int = 0
+
+    @property
+    def slots(self) -> int:
+        """Memory slots: a mode and a candidate per mode, one per surface."""
+        return 2 * self.modes + self.surfaces
+
+
+NO_ZERO_CROSSINGS = ZeroCrossings()
+
+
+class Modes:
+    """The memory slots of a block's discontinuities, held as Simulink holds them.
+
+    A discontinuity (a limit, a switch) is a choice between branches. `mode(k)` is the branch the
+    block takes: 0.0 means "decide at every evaluation" (fixed-step solvers, which never see the
+    modes); 1.0, 2.0, ... are branches a variable-step solver holds for a whole step, so the model
+    is smooth inside each step. `candidate(k)` is the branch the block would choose at this
+    evaluation; the solver copies it into the mode at the start and at every located event.
+    `surface(j)` is a signal whose sign change, computed with the modes held, is such an event:
+    the solver locates it and restarts there (engines.sim.events).
+
+    The code writing candidates and surfaces must sit where the signals it reads are computed: in
+    emit_outputs for blocks with direct feedthrough, in emit_derivatives otherwise (an Integrator's
+    input). Blocks emit both kinds of line at every evaluation; what a fixed-step run computes is
+    unchanged, the free branch being the block's exact expression.
+    """
+
+    def __init__(self, e: Emit, first: int, declared: ZeroCrossings):
+        self.e, self.first, self.declared = e, first, declared
+
+    def mode(self, k: int = 0) -> str:
+        return self.e.z(self.first + k)
+
+    def candidate(self, k: int = 0) -> str:
+        return self.e.z(self.first + self.declared.modes + k)
+
+    def surface(self, j: int) -> str:
+        return self.e.z(self.first + 2 * self.declared.modes + j)
+
+    def branch(self, k: int, free: str, held: dict[int, str], otherwise: str) -> str:
+        """An expression: `free` while mode k is not held, else the held branch's expression
+        (`held` maps branch numbers to expressions, `otherwise` is the remaining branch)."""
+        chosen = otherwise
+        for number, expression in reversed(list(held.items())):
+            chosen = f"({expression} if {self.mode(k)} == {float(number)!r} else {chosen})"
+        return f"({free} if {self.mode(k)} == 0.0 else {chosen})"
+
+    def choose(self, k: int, cases: dict[int, str], otherwise: int) -> None:
+        """Emit the line choosing candidate k: the first case whose condition holds, else `otherwise`."""
+        chosen = f"{float(otherwise)!r}"
+        for number, condition in reversed(list(cases.items())):
+            chosen = f"{float(number)!r} if {condition} else {chosen}"
+        self.e.line(f"{self.candidate(k)} = {chosen}")
+
+    def watch(self, j: int, expression: str) -> None:
+        """Emit the line computing surface j."""
+        self.e.line(f"{self.surface(j)} = {expression}")
 
 
 class SingleInputBlock(BlockType):

@@ -1,5 +1,7 @@
 """Dead Zone: zero output inside [start, end], the input shifted by the zone's edge outside it."""
-from labpanel.engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import Modes, Param, SingleInputBlock, ZeroCrossings, register
+
+INSIDE, ABOVE, BELOW = 1, 2, 3  # held modes of each element
 
 
 @register
@@ -18,7 +20,21 @@ class DeadZone(SingleInputBlock):
     def pack(self, params, in_widths):
         return [float(params["start"]), float(params["end"])]
 
+    def zero_crossings(self, params, in_widths):
+        # Per element: one mode (inside, above or below the zone) and a surface per edge.
+        return ZeroCrossings(modes=in_widths[0], surfaces=2 * in_widths[0])
+
+    def n_memory(self, params, in_widths):
+        return self.zero_crossings(params, in_widths).slots
+
     def emit_outputs(self, e, params):
-        for k in range(e.out_width(0)):
+        w = e.out_width(0)
+        modes = Modes(e, 0, ZeroCrossings(w, 2 * w))
+        start, end = e.p(0), e.p(1)
+        for k in range(w):
             u = e.u(0, k)
-            e.line(f"{e.y(0, k)} = {u} - {e.p(1)} if {u} > {e.p(1)} else ({u} - {e.p(0)} if {u} < {e.p(0)} else 0.0)")
+            free = f"({u} - {end} if {u} > {end} else ({u} - {start} if {u} < {start} else 0.0))"
+            e.line(f"{e.y(0, k)} = " + modes.branch(k, free, {ABOVE: f"{u} - {end}", BELOW: f"{u} - {start}"}, "0.0"))
+            modes.choose(k, {ABOVE: f"{u} > {end}", BELOW: f"{u} < {start}"}, INSIDE)
+            modes.watch(2 * k, f"{u} - {end}")
+            modes.watch(2 * k + 1, f"{u} - {start}")

@@ -15,7 +15,7 @@ from labpanel.engines.blocks.base import BlockType, Param, register
 from labpanel.engines.blocks.fuzzy_controller import (
     EMBEDDED, FIS_HELPER, FIS_PARAMS, FISCall, fis_param_name, fis_problems, load_block_fis,
 )
-from labpanel.engines.blocks.pid import COMMON_PARAMS, ControlTerms, common_packed, common_problems, controller_inputs, scalar_widths
+from labpanel.engines.blocks.pid import COMMON_PARAMS, ZERO_CROSSINGS, ControlTerms, common_packed, common_problems, controller_inputs, scalar_widths
 
 ADD, DIRECT = "add to base gains", "gains from FIS"
 N_GAINS = 8  # packed before the common values: G_e, G_de, Kp0, Ki0, Kd0 (zero when direct), ΔKp, ΔKi, ΔKd
@@ -79,8 +79,11 @@ class FuzzyPID(BlockType):
     def _call(self, params) -> FISCall:
         return FISCall(load_block_fis(params), N_GAINS + len(common_packed(params)), _SCRATCH)
 
+    def zero_crossings(self, params, in_widths):
+        return ZERO_CROSSINGS
+
     def n_memory(self, params, in_widths):
-        return _SCRATCH + self._call(params).n_memory
+        return _SCRATCH + self._call(params).n_memory + ZERO_CROSSINGS.slots
 
     def pack(self, params, in_widths):
         base = [float(params[k]) for k in ("Kp", "Ki", "Kd")] if params["gain_mode"] == ADD else [0.0] * 3
@@ -90,7 +93,7 @@ class FuzzyPID(BlockType):
 
     def emit_outputs(self, e, params):
         call = self._call(params)
-        terms = ControlTerms(e, params, N_GAINS)
+        terms = ControlTerms(e, params, N_GAINS, _SCRATCH + call.n_memory)
         terms.error_and_derivative()
         e.line(f"{call.x_slot(e, 0)} = {e.p(0)} * {terms.err}")
         e.line(f"{call.x_slot(e, 1)} = {e.p(1)} * {terms.deriv}")
@@ -104,7 +107,7 @@ class FuzzyPID(BlockType):
             e.line(f"{e.z(k)} = {value}")
 
     def emit_derivatives(self, e, params):
-        terms = ControlTerms(e, params, N_GAINS)
+        terms = ControlTerms(e, params, N_GAINS, _SCRATCH + self._call(params).n_memory)
         for k, name in enumerate((terms.err, terms.deriv, terms.raw, terms.out)):
             e.line(f"{name} = {e.z(k)}")
         terms.rates(e.y(1, 1))

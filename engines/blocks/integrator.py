@@ -1,7 +1,9 @@
 """Integrator: the continuous state of the model, with an initial condition and optional limits."""
 import math
 
-from labpanel.engines.blocks.base import Param, SingleInputBlock, register
+from labpanel.engines.blocks.base import NO_ZERO_CROSSINGS, Modes, Param, SingleInputBlock, ZeroCrossings, register
+
+INTEGRATING, AT_UPPER, AT_LOWER = 1, 2, 3  # held modes of each element (when limited)
 
 
 @register
@@ -45,14 +47,33 @@ class Integrator(SingleInputBlock):
             else:
                 e.line(f"{e.y(0, k)} = {e.x(k)}")
 
+    def zero_crossings(self, params, in_widths):
+        # Limited, per element: one mode (integrating, held at the upper or the lower limit) and two
+        # surfaces: the state against each limit while integrating, the input's sign while held.
+        if not params["limited"]:
+            return NO_ZERO_CROSSINGS
+        width = self.n_states(params, in_widths)
+        return ZeroCrossings(modes=width, surfaces=2 * width)
+
+    def n_memory(self, params, in_widths):
+        return self.zero_crossings(params, in_widths).slots
+
     def emit_derivatives(self, e, params):
-        for k in range(e.out_width(0)):
-            if params["limited"]:
-                # At a limit, integration stops while the input pushes further out.
-                e.line(f"{e.dx(k)} = 0.0 if ({e.x(k)} >= {e.p(1)} and {e.u(0, k)} > 0.0) or "
-                       f"({e.x(k)} <= {e.p(0)} and {e.u(0, k)} < 0.0) else {e.u(0, k)}")
-            else:
-                e.line(f"{e.dx(k)} = {e.u(0, k)}")
+        w = e.out_width(0)
+        modes = Modes(e, 0, ZeroCrossings(w, 2 * w))
+        lo, hi = e.p(0), e.p(1)
+        for k in range(w):
+            x, u, m = e.x(k), e.u(0, k), modes.mode(k)
+            if not params["limited"]:
+                e.line(f"{e.dx(k)} = {u}")
+                continue
+            # At a limit, integration stops while the input pushes further out.
+            at_limit = f"({x} >= {hi} and {u} > 0.0)", f"({x} <= {lo} and {u} < 0.0)"
+            free = f"(0.0 if {at_limit[0]} or {at_limit[1]} else {u})"
+            e.line(f"{e.dx(k)} = " + modes.branch(k, free, {INTEGRATING: u}, "0.0"))
+            modes.choose(k, {AT_UPPER: at_limit[0], AT_LOWER: at_limit[1]}, INTEGRATING)
+            modes.watch(2 * k, f"{x} - {hi} if {m} == {float(INTEGRATING)!r} else {u}")
+            modes.watch(2 * k + 1, f"{x} - {lo} if {m} == {float(INTEGRATING)!r} else 1.0")
 
     def emit_update(self, e, params):
         if params["limited"]:

@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from typing import Any, Sequence
 
-from labpanel.engines.blocks.base import BlockType, Emit, Param, WidthError, register
+from labpanel.engines.blocks.base import BlockType, Emit, Modes, Param, WidthError, ZeroCrossings, register
 
 SP_PV = "setpoint and process variable"
 ERROR = "error"
@@ -51,6 +51,12 @@ COMMON_PARAMS = (
     Param("initial_integral", "float", 0.0, description="the integral term's value at the start, in output units"),
 )
 
+# Held modes (engines.blocks.base.Modes): mode 0 the output limit, mode 1 the clamping of the integral;
+# surfaces 0 and 1 the unlimited output against each limit, surface 2 the sign of Ki·e.
+LINEAR, AT_HIGH, AT_LOW = 1, 2, 3
+INTEGRATING, CLAMPED = 1, 2
+ZERO_CROSSINGS = ZeroCrossings(modes=2, surfaces=3)
+
 # Packed layout shared with the Fuzzy PID block, after its own gains.
 _COMMON_PACKED = ("filter_rate", "low", "high", "windup_mode", "Kb", "derivative_weight")
 
@@ -85,11 +91,13 @@ class ControlTerms:
     """Names the generated code's local variables of one PID-like block and emits the shared lines.
 
     `c0` is the packed index of the first common value; states are x(0) = integral term I and
-    x(1) = derivative filter state.
+    x(1) = derivative filter state; `modes_at` is where the block's ZERO_CROSSINGS slots start in
+    its memory.
     """
 
-    def __init__(self, e: Emit, params: dict[str, Any], c0: int):
+    def __init__(self, e: Emit, params: dict[str, Any], c0: int, modes_at: int):
         self.e, self.params, self.c0 = e, params, c0
+        self.modes = Modes(e, modes_at, ZERO_CROSSINGS)
         tag = f"_c{e.x_offset}"
         self.err, self.d_in, self.deriv, self.raw, self.out = (f"{tag}_{n}" for n in ("e", "ed", "d", "v", "u"))
 
@@ -107,9 +115,17 @@ class ControlTerms:
             e.line(f"{self.d_in} = {self.err}")
         e.line(f"{self.deriv} = ({self.d_in} - {e.x(1)}) * {self.cp('filter_rate')}")
 
-    def limited(self, unlimited: str) -> None:
-        self.e.line(f"{self.raw} = {unlimited}")
-        self.e.line(f"{self.out} = min(max({self.raw}, {self.cp('low')}), {self.cp('high')})")
+    def limited(self, unlimited: str, watch: bool = True) -> None:
+        """The unlimited output `raw` and the limited `out`; `watch`: also the limit's candidate and
+        surfaces (once per evaluation is enough)."""
+        low, high, raw, modes = self.cp("low"), self.cp("high"), self.raw, self.modes
+        self.e.line(f"{raw} = {unlimited}")
+        self.e.line(f"{self.out} = " + modes.branch(0, f"min(max({raw}, {low}), {high})",
+                                                    {AT_HIGH: high, AT_LOW: low}, raw))
+        if watch:
+            modes.choose(0, {AT_HIGH: f"{raw} > {high}", AT_LOW: f"{raw} < {low}"}, LINEAR)
+            modes.watch(0, f"{raw} - {high}")
+            modes.watch(1, f"{raw} - {low}")
 
     def rates(self, ki: str) -> None:
         """dxf/dt = D; dI/dt = Ki·e, held by clamping or corrected by back-calculation."""
@@ -117,8 +133,12 @@ class ControlTerms:
         e.line(f"{e.dx(1)} = {self.deriv}")
         mode = self.cp("windup_mode")
         # Clamping: stop while the output is past a limit and Ki·e pushes it further out.
+        pushing = f"{self.raw} != {self.out} and ({self.raw} - {self.out}) * {e.dx(0)} > 0.0"
+        clamp = self.modes.mode(1)
         e.line(f"{e.dx(0)} = {ki} * {self.err}")
-        e.line(f"if {mode} == 1.0 and {self.raw} != {self.out} and ({self.raw} - {self.out}) * {e.dx(0)} > 0.0:")
+        self.modes.choose(1, {CLAMPED: pushing}, INTEGRATING)
+        self.modes.watch(2, f"{e.dx(0)} if {self.raw} != {self.out} else 1.0")  # only at a limit
+        e.line(f"if {mode} == 1.0 and (({clamp} == 0.0 and {pushing}) or {clamp} == {float(CLAMPED)!r}):")
         e.line(f"    {e.dx(0)} = 0.0")
         e.line(f"elif {mode} == 2.0:")
         e.line(f"    {e.dx(0)} += {self.cp('Kb')} * ({self.out} - {self.raw})")
@@ -167,6 +187,12 @@ class PID(BlockType):
     def n_states(self, params, in_widths):
         return 2  # integral term, derivative filter
 
+    def zero_crossings(self, params, in_widths):
+        return ZERO_CROSSINGS
+
+    def n_memory(self, params, in_widths):
+        return ZERO_CROSSINGS.slots
+
     def initial_states(self, params, in_widths):
         return [float(params["initial_integral"]), 0.0]
 
@@ -174,15 +200,15 @@ class PID(BlockType):
         return list(parallel_gains(params)) + common_packed(params)
 
     def emit_outputs(self, e, params):
-        terms = ControlTerms(e, params, 3)
+        terms = ControlTerms(e, params, 3, 0)
         terms.error_and_derivative()
         terms.limited(f"{e.p(0)} * {terms.err} + {e.x(0)} + {e.p(2)} * {terms.deriv}")
         e.line(f"{e.y(0)} = {terms.out}")
 
     def emit_derivatives(self, e, params):
-        terms = ControlTerms(e, params, 3)
+        terms = ControlTerms(e, params, 3, 0)
         terms.error_and_derivative()
-        terms.limited(f"{e.p(0)} * {terms.err} + {e.x(0)} + {e.p(2)} * {terms.deriv}")
+        terms.limited(f"{e.p(0)} * {terms.err} + {e.x(0)} + {e.p(2)} * {terms.deriv}", watch=False)
         terms.rates(e.p(1))
 
     def icon_text(self, params):

@@ -1,4 +1,11 @@
-"""Transfer Function: num(s)/den(s), realised in controllable canonical form."""
+"""Transfer Function: num(s)/den(s), realised in controllable canonical form, scaled.
+
+The canonical states are w, w', w'', ... with w = u/den(s), so y = num(s)·w: for 1e6/(s² + 2e3 s + 1e6)
+they are a millionth of the output, and a solver's absolute tolerance on them would be a million
+times looser than on the signals. The states are therefore multiplied by the largest output
+coefficient, which makes them the output and its derivatives in a numerator-only case and keeps
+them in the output's units always, as the same system built from Integrators would be.
+"""
 from labpanel.engines.blocks.base import Param, SingleInputBlock, WidthError, register
 
 
@@ -62,11 +69,12 @@ class TransferFunction(SingleInputBlock):
     def pack(self, params, in_widths):
         n, a, b = _normalised(params)
         c = [b[k] - b[0] * a[k - 1] for k in range(1, n + 1)]
-        return a + c + [b[0]]
+        scale = max((abs(v) for v in c), default=0.0) or 1.0
+        return a + [v / scale for v in c] + [b[0], scale]
 
     def emit_outputs(self, e, params):
         n = len(params["denominator"]) - 1
-        # q_j = w^(j), y = b0 u + sum_k c_k q_(n-k)
+        # x_j = scale·w^(j), y = b0 u + sum_k (c_k/scale) x_(n-k)
         terms = [f"{e.p(n + k - 1)} * {e.x(n - k)}" for k in range(1, n + 1)]
         if self.has_feedthrough(params):  # a strictly proper one never reads its input here
             terms.append(f"{e.p(2 * n)} * {e.u(0)}")
@@ -79,7 +87,7 @@ class TransferFunction(SingleInputBlock):
             e.line(f"{e.dx(j)} = {e.x(j + 1)}")
         if n:
             feedback = " - ".join(f"{e.p(k - 1)} * {e.x(n - k)}" for k in range(1, n + 1))
-            e.line(f"{e.dx(n - 1)} = {e.u(0)} - {feedback}")
+            e.line(f"{e.dx(n - 1)} = {e.p(2 * n + 1)} * {e.u(0)} - {feedback}")
 
     def icon_text(self, params):
         return f"({_poly(params['numerator'])}) / ({_poly(params['denominator'])})"

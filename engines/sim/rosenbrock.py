@@ -3,6 +3,9 @@
 This is the modified Rosenbrock method of Shampine and Reichelt (MATLAB's ode23s): linearly
 implicit, so each step solves linear systems with W = I - h*d*J instead of iterating a Newton
 solve. The Jacobian J and the time derivative T are finite differences of the model's rates.
+Between its steps it interpolates as ode23s does (MATLAB's ntrp23s), from the step's own stages:
+a Hermite cubic from the end slopes would be wrong on a stiff model, whose slopes change within a
+step far faster than a cubic can follow.
 """
 from __future__ import annotations
 
@@ -44,18 +47,19 @@ class Rosenbrock(OdeSolver):
             if h < 10 * np.spacing(t):
                 return False, "the step size fell below what the time resolution allows"
             hs = h * self.direction
-            w = lu_factor(np.eye(y.size) - hs * _D * jac)
-            k1 = lu_solve(w, f + hs * _D * dfdt)
+            w = lu_factor(np.eye(y.size) - hs * _D * jac, check_finite=False)  # the checks cost more than the solve
+            solve = lambda b: lu_solve(w, b, check_finite=False)  # noqa: E731
+            k1 = solve(f + hs * _D * dfdt)
             f1 = self.fun(t + 0.5 * hs, y + 0.5 * hs * k1)
-            k2 = lu_solve(w, f1 - k1) + k1
+            k2 = solve(f1 - k1) + k1
             y_new = y + hs * k2
             f2 = self.fun(t + hs, y_new)
-            k3 = lu_solve(w, f2 - _E32 * (k2 - f1) - 2.0 * (k1 - f) + hs * _D * dfdt)
+            k3 = solve(f2 - _E32 * (k2 - f1) - 2.0 * (k1 - f) + hs * _D * dfdt)
             err = hs / 6.0 * (k1 - 2.0 * k2 + k3)
             scale = self.atol + self.rtol * np.maximum(np.abs(y), np.abs(y_new))
             norm = float(np.sqrt(np.mean((err / scale) ** 2))) if y.size else 0.0
             if norm <= 1.0:
-                self._dense = (t, t + hs, y.copy(), y_new.copy(), f.copy(), f2.copy())
+                self._dense = (t, t + hs, y.copy(), k1, k2)
                 self.t, self.y, self.f = t + hs, y_new, f2
                 self.h_abs = h * min(5.0, 0.8 * norm ** (-1.0 / 3.0)) if norm > 0 else h * 5.0
                 self.step_size_taken = h
@@ -63,23 +67,22 @@ class Rosenbrock(OdeSolver):
             self.h_abs = h * max(0.2, 0.8 * norm ** (-1.0 / 3.0))
 
     def _dense_output_impl(self):
-        return _Hermite(*self._dense)
+        return _StageInterpolant(*self._dense)
 
 
-class _Hermite(DenseOutput):
-    """Cubic Hermite interpolation between the step's ends, from their values and slopes."""
+class _StageInterpolant(DenseOutput):
+    """ode23s's interpolant: y(t_old + s·h) = y0 + h·(s(1-s)/(1-2d)·k1 + s(s-2d)/(1-2d)·k2), which is
+    y0 at s = 0 and the step's result y0 + h·k2 at s = 1, and second-order accurate between them
+    however stiff the model (it is built from the stages, which were solved with W)."""
 
-    def __init__(self, t_old, t, y0, y1, f0, f1):
+    def __init__(self, t_old, t, y0, k1, k2):
         super().__init__(t_old, t)
         self.h = t - t_old
-        self.y0, self.y1, self.f0, self.f1 = y0, y1, f0, f1
+        self.y0, self.k1, self.k2 = y0, k1, k2
 
     def _call_impl(self, t):
-        s = (np.asarray(t) - self.t_old) / self.h
-        h00 = 2 * s**3 - 3 * s**2 + 1
-        h10 = s**3 - 2 * s**2 + s
-        h01 = -2 * s**3 + 3 * s**2
-        h11 = s**3 - s**2
-        out = (np.multiply.outer(self.y0, h00) + np.multiply.outer(self.f0, h10 * self.h)
-               + np.multiply.outer(self.y1, h01) + np.multiply.outer(self.f1, h11 * self.h))
-        return out
+        s = (np.atleast_1d(t) - self.t_old) / self.h
+        w1 = s * (1.0 - s) / (1.0 - 2.0 * _D)
+        w2 = s * (s - 2.0 * _D) / (1.0 - 2.0 * _D)
+        out = self.y0[:, None] + self.h * (np.multiply.outer(self.k1, w1) + np.multiply.outer(self.k2, w2))
+        return out[:, 0] if np.ndim(t) == 0 else out

@@ -352,6 +352,8 @@ class Simulation:
             bound = _STABILITY_REACH[FIXED_STEP[prm.solver]] * tau
             return (f"{text}, so {prm.solver} is stable only for steps below about {bound:.3g} s (the step is "
                     f"{prm.step_size:g} s): choose a smaller step such as {tau / 10:.2g} s, or a variable-step solver")
+        if prm.solver in ("BDF", "Rosenbrock"):  # already a stiff solver: suggest what else can help
+            return f"{text}; tighten the tolerances or lower the maximum step size"
         return f"{text}; tighten the tolerances or choose BDF or Rosenbrock for a stiff model"
 
 
