@@ -102,7 +102,8 @@ class RunThread(QThread):
             with self._lock:
                 values = dict(self.values)
                 self._pending.clear()
-            sim = Simulation(self.vi, values=values, **self.overrides)
+            # The engine validates, compiles and finds the devices of DAQ and FieldPoint blocks.
+            sim = Simulation(self.vi, values=values, on_warning=self.hardwareWarning.emit, **self.overrides)
         except InvalidModel as exc:
             return RunOutcome("invalid", str(exc), list(exc.errors))
         except SimulationError as exc:
@@ -113,19 +114,9 @@ class RunThread(QThread):
         if self._abort.is_set():
             return RunOutcome("aborted", "aborted before the run started")
         self.compiled.emit(list(sim.model.record_names))
-        from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
-
-        loop = None
-        if needs_hardware(sim.analysis):
-            # DAQ and FieldPoint blocks trade values with their devices between chunks.
-            loop = HardwareLoop(sim, on_warning=self.hardwareWarning.emit)
-            try:
-                loop.open()
-            except HilError as exc:
-                return RunOutcome("failed", str(exc))
         samples = 0
         try:
-            for chunk in (loop.chunks() if loop else sim.chunks()):
+            for chunk in sim.chunks():  # devices are opened, read and written in there
                 samples += len(chunk.t)
                 self._post(chunk)
                 self._apply_pending(sim)
@@ -140,9 +131,6 @@ class RunThread(QThread):
         except Exception as exc:  # an engine fault must not kill the app silently; say what happened
             return RunOutcome("failed", f"the run stopped on an internal error ({type(exc).__name__}: {exc}); "
                                         "please report it with the VI file", samples=samples)
-        finally:
-            if loop is not None:
-                loop.close()
         if sim.aborted or self._abort.is_set():
             return RunOutcome("aborted", "aborted", samples=samples)
         return RunOutcome("done", "", samples=samples)

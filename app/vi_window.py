@@ -22,7 +22,7 @@ from labpanel.app.icons import icon
 from labpanel.app.run_worker import RunOutcome, RunThread
 from labpanel.app.tuning import attach_tuning
 from labpanel.engines.blocks import get_block_type
-from labpanel.engines.diagram import VI, DiagramError, edit, load, save, validate
+from labpanel.engines.diagram import VI, DiagramError, edit, load, save
 from labpanel.engines.examples import FOLDER as EXAMPLES_FOLDER
 from labpanel.widgets.diagram.editor import DiagramEditor
 from labpanel.widgets.dialogs import ErrorListDialog, SimulationParamsDialog
@@ -31,13 +31,10 @@ ABORT_WAIT_MS = 3000  # closing during a run: how long to wait for the worker to
 
 
 def vi_errors(vi: VI) -> list[DiagramError]:
-    """Everything that keeps the VI from running: the diagram's errors and bad loop settings."""
-    errors = list(validate(vi))
-    for field, message in vi.simulation.problems():
-        errors.append(DiagramError("Simulation Loop", None, f"{field.replace('_', ' ')} {message}",
-                                   "right-click the Simulation Loop border and choose Configure Simulation Parameters",
-                                   "simulation parameter"))
-    return errors
+    """Everything that keeps the VI from running: the engine's check (engines.sim.run.run_errors)."""
+    from labpanel.engines.sim.run import run_errors
+
+    return run_errors(vi)
 
 
 class VIController(QObject):

@@ -1,10 +1,13 @@
-"""Hardware in the loop: device tasks run beside a `Simulation` and trade values with it per chunk.
+"""Hardware in the loop: the device provider of the engine's runs for DAQ and FieldPoint blocks.
 
-    sim = Simulation(vi)                       # a VI with DAQ Assistant / FieldPoint blocks
-    loop = HardwareLoop(sim, on_warning=print)
-    for chunk in loop.chunks():                # instead of sim.chunks()
+The engine runs every VI the same way (engines.sim.run.Simulation) and asks the provider of each
+device family for a session (engines.sim.devices); pyproject.toml declares `provider` below for
+the "DAQ" and "FieldPoint" families, so the CLI, the app, the tuning panel and scripts all get it:
+
+    sim = Simulation(vi, on_warning=print)     # a VI with DAQ Assistant / FieldPoint blocks
+    for chunk in sim.chunks():                 # the devices are opened, read and written in there
         ...
-    loop.warnings                              # overrange, stale FieldPoint links, clipped outputs
+    sim.warnings                               # overrange, stale FieldPoint links, clipped outputs
 
 Before each chunk every input block's channel is read once ("1 Sample (On Demand)": one
 `Task.read()` per chunk; buffered modes keep a continuous acquisition running and take its
@@ -15,40 +18,46 @@ timing source" on, a chunk is about 20 ms of real time, so the model follows the
 
 Nothing here raises on a device problem while running: a read that fails keeps the last value and
 adds a warning (one per distinct message); callbacks run on the simulation's thread, so a GUI hands
-them on through a queue. Opening a channel the device does not offer raises `HilError` before the
-run starts, with the hardware layer's message (the valid choices).
+them on through a queue. Opening a channel the device does not offer raises `HilError` (an
+engines.sim DeviceUnavailable) before the run starts, with the hardware layer's message (the valid
+choices).
 """
 from __future__ import annotations
 
 import math
 import threading
 from dataclasses import dataclass, field
-from typing import Any, Callable, Iterator
+from typing import Any, Callable
 
 import numpy as np
 
+from labpanel.engines.blocks import get_block_type
+from labpanel.engines.sim.results import DeviceUnavailable
 from labpanel.hardware.errors import ConfigurationError, FieldPointError, HardwareError
 from labpanel.hardware.task import READ_ALL_AVAILABLE, Task
 
-INPUT_TYPES = ("DAQ Assistant", "FieldPoint Input")
-OUTPUT_TYPES = ("DAQ Assistant Output", "FieldPoint Output")
 
-
-class HilError(HardwareError):
+class HilError(HardwareError, DeviceUnavailable):
     """A hardware block cannot be connected; the message says which and what to change."""
 
 
 def hardware_blocks(vi_or_analysis: Any) -> list[Any]:
-    """The DAQ and FieldPoint blocks of a VI (its diagram's blocks) or of an Analysis (its nodes)."""
+    """The device blocks of a VI (its diagram's blocks) or of an Analysis (its nodes)."""
     nodes = getattr(vi_or_analysis, "nodes", None)
     if nodes is not None:
-        return [n for n in nodes.values() if n.kind.name in INPUT_TYPES + OUTPUT_TYPES]
-    return [b for b in vi_or_analysis.diagram.blocks if b.type in INPUT_TYPES + OUTPUT_TYPES]
+        return [n for n in nodes.values() if n.kind.device]
+    return [b for b in vi_or_analysis.diagram.blocks
+            if (kind := get_block_type(b.type)) is not None and kind.device]
 
 
 def needs_hardware(vi_or_analysis: Any) -> bool:
-    """Whether running this VI needs a HardwareLoop (it holds a DAQ or FieldPoint block)."""
+    """Whether running this VI trades values with devices (it holds a DAQ or FieldPoint block)."""
     return bool(hardware_blocks(vi_or_analysis))
+
+
+def provider(sim: Any, nodes: list[Any], on_warning: Callable[[str], None] | None = None) -> "HardwareLoop":
+    """The engine's device provider for the DAQ and FieldPoint families (engines.sim.devices)."""
+    return HardwareLoop(sim, nodes, on_warning=on_warning)
 
 
 @dataclass
@@ -73,9 +82,10 @@ class Reading:
 
 
 class HardwareLoop:
-    """Runs the device tasks of a Simulation's DAQ and FieldPoint blocks beside its chunks."""
+    """The device tasks of a run's DAQ and FieldPoint blocks (`nodes`; all of the run's when None),
+    opened, read and written by the run between its chunks (an engines.sim.devices.DeviceSession)."""
 
-    def __init__(self, sim: Any, *, on_warning: Callable[[str], None] | None = None,
+    def __init__(self, sim: Any, nodes: list[Any] | None = None, *, on_warning: Callable[[str], None] | None = None,
                  on_reading: Callable[[Reading], None] | None = None,
                  fieldpoint_client: Callable[[str, int], Any] | None = None) -> None:
         self.sim = sim
@@ -88,9 +98,9 @@ class HardwareLoop:
         self._clients: dict[tuple[str, int], Any] = {}
         self.inputs: list[_Binding] = []
         self.outputs: list[_Binding] = []
-        for node in hardware_blocks(sim.analysis):
+        for node in hardware_blocks(sim.analysis) if nodes is None else nodes:
             binding = _Binding(node.id, node.block.name, dict(node.params), node.kind.name)
-            (self.inputs if node.kind.name in INPUT_TYPES else self.outputs).append(binding)
+            (self.inputs if node.kind.device_input else self.outputs).append(binding)
         self._open = False
 
     # -- life cycle ---------------------------------------------------------------------------
@@ -121,25 +131,6 @@ class HardwareLoop:
                 pass
         self._clients.clear()
         self._open = False
-
-    def __enter__(self) -> "HardwareLoop":
-        self.open()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def chunks(self) -> Iterator[Any]:
-        """The Simulation's chunks, with inputs read before each and outputs written after each."""
-        self.open()
-        try:
-            self.read_inputs()
-            for chunk in self.sim.chunks():
-                self.write_outputs(chunk)
-                yield chunk
-                self.read_inputs()
-        finally:
-            self.close()
 
     # -- connecting ---------------------------------------------------------------------------
     def _connect(self, b: _Binding) -> None:

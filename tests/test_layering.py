@@ -24,7 +24,6 @@ LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
 KNOWN_CYCLES = {
     frozenset({"labpanel.app.launcher", "labpanel.app.vi_window"}),
     frozenset({"labpanel.engines.sim.compiler", "labpanel.engines.sim.interpreter"}),
-    frozenset({"labpanel.engines.sim.run", "labpanel.engines.sim.variable_step"}),
 }
 
 

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from labpanel.app.commands.run import _number, _parse_values, resolve_vi_path
+from labpanel.app.commands.run import _number, parse_values, resolve_vi_path
 from labpanel.app.errors import UserError
 
 
@@ -56,7 +56,7 @@ def compare_command(args: argparse.Namespace) -> int:
         raise UserError(f"--plot {args.plot}: give a file name ending in .png")
     if args.final_time is not None and not np.isfinite(args.final_time):
         raise UserError("--final-time must be finite to compare runs; give a time in seconds such as 0.1")
-    values = _parse_values(args.values)
+    values = parse_values(args.values)
     named = _named(args.vis)
     sims = [(text, _prepare(text, args.final_time)) for _, text in named]
     _apply(sims, values)

@@ -39,7 +39,8 @@ def _number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
-def _parse_values(pairs: list[str]) -> dict[str, float]:
+def parse_values(pairs: list[str]) -> dict[str, float]:
+    """`--set NAME=VALUE` pairs as a name -> number mapping; a UserError for a pair that is not one."""
     values = {}
     for pair in pairs:
         name, eq, text = pair.partition("=")
@@ -72,7 +73,6 @@ def run_command(args: argparse.Namespace) -> int:
     from labpanel.engines.datafiles import DataFileError, write_csv
     from labpanel.engines.diagram import VIFormatError
     from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
-    from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
 
     overrides = {}
     if args.final_time is not None:
@@ -92,23 +92,16 @@ def run_command(args: argparse.Namespace) -> int:
         raise UserError(f"--plot {args.plot}: give a file name ending in .png")
     if args.plot and not Path(args.plot).parent.exists():
         raise UserError(f"--plot {args.plot}: the folder {Path(args.plot).parent} does not exist; create it or choose another")
-    values = _parse_values(args.values)
+    values = parse_values(args.values)
     if args.supply is not None:
         _set_bench_supply(args.supply)
     try:
-        sim = Simulation(resolve_vi_path(args.vi), values=values, kernel=args.kernel, **overrides)
+        sim = Simulation(resolve_vi_path(args.vi), values=values, kernel=args.kernel,
+                         on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr), **overrides)
         for warning in sim.warnings:
             print(f"labpanel: warning: {warning}", file=sys.stderr)
-        if needs_hardware(sim.analysis):
-            # DAQ and FieldPoint blocks trade values with their devices between chunks.
-            with HardwareLoop(sim, on_warning=lambda m: print(f"labpanel: warning: {m}", file=sys.stderr)) as loop:
-                result = sim.collect(loop.chunks())
-        elif math.isinf(sim.params.final_time):
-            result = sim.collect(sim.chunks())  # until Ctrl+C
-        else:
-            result = sim.run()
-    except HilError as exc:
-        raise UserError(str(exc)) from None
+        # DAQ and FieldPoint blocks trade values with their devices inside the run's chunks.
+        result = sim.collect(sim.chunks())  # an Inf final time runs until Ctrl+C
     except Diverged as exc:
         if exc.result is not None and exc.result.t.size:
             write_csv(out, exc.result.t, exc.result.signals, exc.result.units)

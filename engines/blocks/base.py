@@ -167,6 +167,9 @@ class BlockType:
     panel_kind: str = ""
     #: Its value comes from a device each chunk (a DAQ or FieldPoint input), so it is not settable.
     device_input: bool = False
+    #: The device family it trades values with while running ("DAQ", "FieldPoint"); a run opens it
+    #: through the device provider installed for that family (engines.sim.devices), never on zeros.
+    device: str = ""
     #: The helper functions its generated code calls: 'name' from engines.sim.kernel_lib, or
     #: 'package.module:name' from another module.
     kernel_helpers: tuple[str, ...] = ()

@@ -16,6 +16,7 @@ INPUT_SIGNALS = ("Analog Input", "Digital Input")
 @register
 class DAQInput(BlockType):
     name = "DAQ Assistant"
+    device = "DAQ"
     device_input = True
     category = "Measurement I/O"
     description = ("Acquires one channel of a DAQ device (myDAQ AI0, AI1 or a digital line); while the VI runs "

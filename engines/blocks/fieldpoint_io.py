@@ -22,6 +22,7 @@ def _address_params():
 @register
 class FieldPointInput(BlockType):
     name = "FieldPoint Input"
+    device = "FieldPoint"
     device_input = True
     category = "Measurement I/O"
     description = "The Value pin of a Compact FieldPoint input point (analog, thermocouple or digital)."
@@ -47,6 +48,7 @@ class FieldPointInput(BlockType):
 @register
 class FieldPointOutput(BlockType):
     name = "FieldPoint Output"
+    device = "FieldPoint"
     category = "Measurement I/O"
     description = "The Value pin of a Compact FieldPoint output point (cFP-AO-210 volts or a cFP-DO-400 line)."
     panel_kind = "indicator"

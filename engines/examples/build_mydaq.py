@@ -4,7 +4,8 @@
 
 A DAQ Assistant block (myDAQ1/ai0, ±10 V, 1 Sample (On Demand)) feeds the driven electrical
 subsystem's Vapp; the Simulation Loop is synchronized to the timing source (real time), so
-`hardware.hil.HardwareLoop` reads AI0 once per ~20 ms chunk and turning the supply turns the motor.
+the run (any caller: `labpanel run`, the app, `simulate()`) reads AI0 once per ~20 ms chunk through the
+installed DAQ device provider (hardware.hil), and turning the supply turns the motor.
 """
 from __future__ import annotations
 

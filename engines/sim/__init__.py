@@ -4,14 +4,15 @@ Names are loaded on first use, so the diagram model can import the parameters wi
 """
 from labpanel.engines.sim.params import SOLVERS, SimulationParams
 
-_RUN_NAMES = {"Chunk", "Result", "Simulation", "SimulationError", "InvalidModel", "Diverged", "simulate"}
+_RUN_NAMES = {"Chunk", "Result", "Simulation", "SimulationError", "InvalidModel", "Diverged", "DeviceUnavailable",
+              "simulate", "run_errors", "register_device_provider"}
 
 
 def __getattr__(name):
     if name in _RUN_NAMES:
-        from labpanel.engines.sim import run
+        from labpanel.engines.sim import devices, run
 
-        return getattr(run, name)
+        return getattr(devices if name == "register_device_provider" else run, name)
     raise AttributeError(name)
 
 

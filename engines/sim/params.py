@@ -18,6 +18,8 @@ FIXED_STEP = {
 }
 VARIABLE_STEP = ("Runge-Kutta 23", "Runge-Kutta 45", "BDF", "Rosenbrock")
 SOLVERS = tuple(FIXED_STEP) + VARIABLE_STEP
+CHUNK_SECONDS = 0.025  # a run yields a chunk about this often (abort and live values act between chunks)
+STATE_LIMIT = 1e12  # a state beyond this counts as diverged (with the NaN/Inf check on)
 
 # Short names accepted on the command line and in files, as students type them.
 SOLVER_ALIASES = {

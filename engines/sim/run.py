@@ -1,12 +1,17 @@
-"""Run a VI: a generator of result chunks, collected by `simulate()`.
+"""Run a VI: the one run path of the CLI, the app's run and tuning workers and scripts.
 
-    sim = Simulation(vi, final_time=0.1, values={"Vapp": 2.0})
+    sim = Simulation(vi, final_time=0.1, values={"Vapp": 2.0})   # validates, compiles, finds devices
     for chunk in sim.chunks():      # the GUI worker streams these into charts
         ...
-    result = simulate(vi)           # the command line and the tests collect them
+    result = simulate(vi)           # the command line, scripts and the tests collect them
 
-Abort (`sim.abort()`) and live value changes (`sim.set(name, value)`) are honoured between
-chunks; chunks are sized to take about 25 ms each, so both act within that.
+Everything that decides whether and how a VI runs is here, so every caller runs it the same way:
+the Error List (the diagram's errors and the Simulation Loop's settings: `InvalidModel`), the
+kernel, and the devices of DAQ and FieldPoint blocks (engines.sim.devices: opened, read before and
+written after every chunk inside `chunks()`; a VI whose device is not there is refused with
+`DeviceUnavailable`, never run on zeros). Abort (`sim.abort()`) and live value changes
+(`sim.set(name, value)`) are honoured between chunks; chunks are sized to take about 25 ms each,
+so both act within that.
 """
 from __future__ import annotations
 
@@ -14,86 +19,86 @@ import math
 import os
 import threading
 import time
-from dataclasses import dataclass, field, fields
+from dataclasses import fields
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator, Mapping
 
 import numpy as np
 
 from labpanel.engines.diagram import VI, DiagramError, Node, analyse, load
 from labpanel.engines.sim.compiler import CompiledModel, compile_model
+from labpanel.engines.sim.devices import DeviceProvider, DeviceSession, device_nodes, providers_for
+from labpanel.engines.sim.params import (CHUNK_SECONDS, FIXED_STEP, SOLVERS, STATE_LIMIT, SimulationParams,
+                                         canonical_solver)
+from labpanel.engines.sim.results import (Chunk, DeviceUnavailable, Diverged, InvalidModel, Result,
+                                          SimulationError)
 from labpanel.engines.sim.tape import TapeUnsupported
-from labpanel.engines.sim.params import FIXED_STEP, SOLVERS, SimulationParams, canonical_solver
+from labpanel.engines.sim.variable_step import variable_chunks
 
-CHUNK_SECONDS = 0.025
+__all__ = ["CHUNK_SECONDS", "STATE_LIMIT", "Chunk", "DeviceUnavailable", "Diverged", "InvalidModel", "Result",
+           "Simulation", "SimulationError", "loop_errors", "run_errors", "simulate"]
+
 DEFAULT_MEMORY_BUDGET = int(os.environ.get("LABPANEL_MEMORY_BUDGET", 1 << 30))
-STATE_LIMIT = 1e12
+LOOP = "Simulation Loop"  # the Error List's name for the loop's settings
 # How far along the negative real axis each fixed-step method stays stable (|h*lambda| below this).
 _STABILITY_REACH = {1: 2.0, 2: 2.0, 3: 2.51, 4: 2.785}
 
 
-class SimulationError(Exception):
-    """A run that cannot start or could not finish; the message says why and what to do."""
-
-
-class InvalidModel(SimulationError):
-    def __init__(self, errors: list[DiagramError]):
-        self.errors = errors
-        lines = "; ".join(str(e) for e in errors[:5])
-        more = f" (and {len(errors) - 5} more)" if len(errors) > 5 else ""
-        super().__init__(f"the VI has {len(errors)} error(s): {lines}{more}")
-
-
-class Diverged(SimulationError):
-    def __init__(self, message: str, t: float, states: dict[str, float]):
-        super().__init__(message)
-        self.t = t
-        self.states = states
-        self.result: Result | None = None
-
-
-@dataclass
-class Chunk:
-    t: np.ndarray
-    values: np.ndarray  # (len(t), number of recorded signals)
-    names: list[str]
-
-    @property
-    def signals(self) -> dict[str, np.ndarray]:
-        return {name: self.values[:, k] for k, name in enumerate(self.names)}
-
-
-@dataclass
-class Result:
-    t: np.ndarray
-    signals: dict[str, np.ndarray]
-    params: SimulationParams
-    units: dict[str, str] = field(default_factory=dict)
-    charts: list[dict[str, Any]] = field(default_factory=list)  # chart configurations, for plots
-    aborted: bool = False
-    vi: VI | None = None  # the VI that ran (its values as run), for analyses such as the load-step time
-    warnings: list[str] = field(default_factory=list)  # what to know before trusting it (an unstable step)
-
-
 def simulate(vi_or_path: VI | str | os.PathLike[str], *, values: dict[str, float] | None = None,
-             memory_budget: int | None = None, kernel: str | None = None, **overrides: Any) -> Result:
-    """Run a VI to its final time and collect every chunk. Overrides name Simulation Loop fields;
-    `kernel` is "auto", "compiled" or "interpreted" (engines.sim.compiler.compile_model; None:
-    $LABPANEL_KERNEL, else auto)."""
-    sim = Simulation(vi_or_path, values=values, memory_budget=memory_budget, kernel=kernel, **overrides)
+             memory_budget: int | None = None, kernel: str | None = None,
+             devices: Mapping[str, DeviceProvider] | None = None, on_warning: Callable[[str], None] | None = None,
+             **overrides: Any) -> Result:
+    """Run a VI to its final time and collect every chunk: `Simulation(...).run()`, the same run as
+    `labpanel run` and the app's Run arrow, device blocks included. See `Simulation` for the arguments."""
+    sim = Simulation(vi_or_path, values=values, memory_budget=memory_budget, kernel=kernel, devices=devices,
+                     on_warning=on_warning, **overrides)
     return sim.run()
 
 
+def loop_errors(params: SimulationParams) -> list[DiagramError]:
+    """The Simulation Loop's invalid settings as Error List entries (the GUI shows them with the diagram's)."""
+    return [DiagramError(LOOP, None, f"{name.replace('_', ' ')} {message}",
+                         "right-click the Simulation Loop border and choose Configure Simulation Parameters",
+                         "simulation parameter") for name, message in params.problems()]
+
+
+def run_errors(vi: VI) -> list[DiagramError]:
+    """Everything that keeps a VI from running as it is: the diagram's Error List and the loop's
+    settings. Empty exactly when `Simulation(vi)` gets past validation (the broken Run arrow)."""
+    return analyse(vi).errors + loop_errors(vi.simulation)
+
+
 class Simulation:
+    """One VI ready to run: validated, compiled, its devices found. The entry point of every run.
+
+    vi_or_path  a VI (run as it is now: its values, structure and loop settings) or a .lpvi path
+    values      control or constant values by label, id or BLOCK_ID.PARAMETER, applied before the run
+    overrides   Simulation Loop fields (final_time=..., step_size=..., solver="rk4", ...)
+    kernel      "auto", "compiled" or "interpreted" (engines.sim.compiler.compile_model; None:
+                $LABPANEL_KERNEL, else auto)
+    devices     family -> device provider for DAQ / FieldPoint blocks (engines.sim.devices); None
+                takes the installed ones (the simulated or real myDAQ and FieldPoint)
+    on_warning  called on the run's thread with each device warning as it happens (an overrange, a
+                stale link); every warning also lands in `warnings` and the Result
+
+    Raises, before anything runs: InvalidModel (the Error List, `.errors`), DeviceUnavailable (a
+    device block without its device), SimulationError (a bad override or value). Then `run()`
+    collects a Result, `chunks()` streams chunks (devices opened at the first and closed after the
+    last), `set()` changes a value between chunks, `abort()` stops at the next chunk.
+    """
+
     def __init__(self, vi_or_path: VI | str | os.PathLike[str], *, values: dict[str, float] | None = None,
-                 memory_budget: int | None = None, kernel: str | None = None, **overrides: Any):
+                 memory_budget: int | None = None, kernel: str | None = None,
+                 devices: Mapping[str, DeviceProvider] | None = None,
+                 on_warning: Callable[[str], None] | None = None, **overrides: Any):
         vi = vi_or_path if isinstance(vi_or_path, VI) else load(Path(vi_or_path))
         self.vi = vi
         self.params = _with_overrides(vi.simulation, overrides)
         self.memory_budget = DEFAULT_MEMORY_BUDGET if memory_budget is None else memory_budget
         analysis = analyse(vi)
-        if analysis.errors:
-            raise InvalidModel(analysis.errors)
+        errors = analysis.errors + loop_errors(self.params)
+        if errors:
+            raise InvalidModel(errors)
         self.analysis = analysis
         for name, value in (values or {}).items():
             self._assign(name, value)
@@ -101,11 +106,21 @@ class Simulation:
             self.model: CompiledModel = compile_model(analysis, kernel)
         except (TapeUnsupported, ValueError) as exc:  # a model beyond the tape, an unknown kernel name
             raise SimulationError(str(exc)) from None
-        #: Things a student should know before trusting the result (an unstable step); the run goes on.
+        #: The device blocks by family, and the provider that opens each family's devices for a run.
+        self.device_nodes = device_nodes(analysis)
+        self._providers = providers_for(self.device_nodes, self.device_nodes, devices)
+        self.on_warning = on_warning
+        #: Things a student should know before trusting the result (an unstable step, a clipped
+        #: output); the run goes on.
         self.warnings: list[str] = self._step_warnings()
         self._abort = threading.Event()
         self._pending: list[tuple[Node, dict[str, Any]]] = []
         self._lock = threading.Lock()
+
+    @property
+    def needs_devices(self) -> bool:
+        """Whether a run trades values with devices (the VI holds DAQ or FieldPoint blocks)."""
+        return bool(self.device_nodes)
 
     # -- values ----------------------------------------------------------------------------
     def settable(self) -> list[str]:
@@ -191,7 +206,8 @@ class Simulation:
         with self._lock:
             self._pending.append((node, dict(changes)))
 
-    def _apply_pending(self) -> None:
+    def apply_pending(self) -> None:
+        """Apply the value changes asked for since the last chunk (solvers call it between chunks)."""
         with self._lock:
             pending, self._pending = self._pending, []
         for node, changes in pending:
@@ -261,14 +277,44 @@ class Simulation:
         return out
 
     def chunks(self) -> Iterator[Chunk]:
-        """Run, yielding the recorded signals chunk by chunk; raises Diverged after the last good chunk."""
-        self.check_memory()
-        if self.params.fixed_step:
-            yield from self._fixed_chunks()
-        else:
-            from labpanel.engines.sim.variable_step import variable_chunks
+        """Run, yielding the recorded signals chunk by chunk; raises Diverged after the last good chunk.
 
-            yield from variable_chunks(self)
+        The device blocks' devices are opened before the first step (DeviceUnavailable if one
+        refuses), their inputs read before and outputs written after every chunk, and closed at the end.
+        """
+        self.check_memory()
+        sessions = self._open_devices()
+        try:
+            for session in sessions:
+                session.read_inputs()
+            for chunk in self._fixed_chunks() if self.params.fixed_step else variable_chunks(self):
+                for session in sessions:
+                    session.write_outputs(chunk)
+                yield chunk
+                for session in sessions:
+                    session.read_inputs()
+        finally:
+            for session in sessions:
+                session.close()
+
+    def _open_devices(self) -> list[DeviceSession]:
+        sessions: list[DeviceSession] = []
+        try:
+            for family, provider in self._providers.items():
+                session = provider(self, self.device_nodes[family], self._device_warning)
+                sessions.append(session)
+                session.open()
+        except BaseException:
+            for session in sessions:
+                session.close()
+            raise
+        return sessions
+
+    def _device_warning(self, message: str) -> None:
+        if message not in self.warnings:
+            self.warnings.append(message)
+        if self.on_warning is not None:
+            self.on_warning(message)
 
     def _fixed_chunks(self) -> Iterator[Chunk]:
         prm, model = self.params, self.model
@@ -281,7 +327,7 @@ class Simulation:
         k = 0
         wall0 = time.perf_counter()
         while not self._abort.is_set():
-            self._apply_pending()
+            self.apply_pending()
             k_end = k + steps if n_total < 0 else min(k + steps, n_total + 1)
             if prm.synchronize_to_timing_source:
                 # 10 ms of simulated time a chunk, so paced charts can redraw at 60 frames/s and more
@@ -297,15 +343,15 @@ class Simulation:
             if n_rec:
                 yield Chunk(out_t[:n_rec], out_y[:n_rec], model.record_names)
             if status:
-                raise self._diverged(status, t0 + k_next * h, x)
+                raise self.diverged(status, t0 + k_next * h, x)
             k = k_next
             if n_total >= 0 and k > n_total:
                 return
             steps = int(min(max(steps * CHUNK_SECONDS / max(elapsed, 1e-6), 100), 5_000_000))
             if prm.synchronize_to_timing_source:
-                self._pace(wall0, (k * h) / prm.speed_factor)
+                self.pace(wall0, (k * h) / prm.speed_factor)
 
-    def _pace(self, wall0: float, due: float) -> None:
+    def pace(self, wall0: float, due: float) -> None:
         """Wait until the wall clock catches up with simulated time (synchronize to timing source)."""
         while not self._abort.is_set():
             ahead = due - (time.perf_counter() - wall0)
@@ -313,7 +359,8 @@ class Simulation:
                 return
             time.sleep(min(ahead, 0.02))
 
-    def _diverged(self, status: int, t: float, x: np.ndarray) -> Diverged:
+    def diverged(self, status: int, t: float, x: np.ndarray) -> Diverged:
+        """The Diverged error of a kernel status (1 NaN/Inf, 2 a state beyond STATE_LIMIT) at t."""
         names = self.model.state_names
         states = {n: float(v) for n, v in zip(names, x)}
         bad = [n for n, v in states.items() if not math.isfinite(v) or abs(v) > STATE_LIMIT]
@@ -399,7 +446,8 @@ def _with_overrides(params: SimulationParams, overrides: dict[str, Any]) -> Simu
             raise SimulationError(f"unknown solver {name!r}; choose one of: {', '.join(SOLVERS)}")
         overrides = dict(overrides, solver=solver)
     params = params.with_changes(**overrides)
-    problems = params.problems()
+    # A bad override is the caller's mistake, said as such; the VI's own bad settings are its Error List.
+    problems = [(name, what) for name, what in params.problems() if name in overrides]
     if problems:
         raise SimulationError("; ".join(f"{name.replace('_', ' ')} {what}" for name, what in problems))
     return params

@@ -7,23 +7,22 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING, Iterator
+from typing import Any, Iterator
 
 import numpy as np
 from scipy.integrate import BDF, RK23, RK45
 
+from labpanel.engines.sim.params import CHUNK_SECONDS, STATE_LIMIT
+from labpanel.engines.sim.results import Chunk, SimulationError
 from labpanel.engines.sim.rosenbrock import Rosenbrock
-
-if TYPE_CHECKING:
-    from labpanel.engines.sim.run import Chunk, Simulation
 
 METHODS = {"Runge-Kutta 23": RK23, "Runge-Kutta 45": RK45, "BDF": BDF, "Rosenbrock": Rosenbrock}
 HORIZON_STEPS = 10_000  # an Inf run restarts the solver every this many output steps
 
 
-def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
-    from labpanel.engines.sim.run import CHUNK_SECONDS, STATE_LIMIT, Chunk, SimulationError
-
+def variable_chunks(sim: Any) -> Iterator[Chunk]:
+    """The chunks of a variable-step run of `sim` (an engines.sim.run.Simulation: its params,
+    model, aborted, apply_pending, diverged, pace and stability_hint)."""
     prm, model = sim.params, sim.model
     kernel = model.kernel
     method = METHODS[prm.solver]
@@ -69,7 +68,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
     seg_start = t0
     started = False
     while not sim.aborted:
-        sim._apply_pending()
+        sim.apply_pending()
         horizon = tf if math.isfinite(tf) else seg_start + HORIZON_STEPS * dt_out
         bps = model.breakpoints(seg_start, horizon)
         seg_end = float(bps[0]) if bps.size and bps[0] < horizon else horizon
@@ -103,7 +102,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
                                           f"({prm.minimum_step_size:g} s): lower the minimum step size, loosen the "
                                           "tolerances, or choose BDF or Rosenbrock for a stiff model")
                 if prm.nan_inf_check and (not np.all(np.isfinite(solver.y)) or np.any(np.abs(solver.y) > STATE_LIMIT)):
-                    raise sim._diverged(1 if not np.all(np.isfinite(solver.y)) else 2, solver.t, solver.y)
+                    raise sim.diverged(1 if not np.all(np.isfinite(solver.y)) else 2, solver.t, solver.y)
                 dense = None
                 at_end = solver.t >= seg_end
                 while True:
@@ -120,7 +119,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
                     yield flush()
                     last_yield = time.perf_counter()
                     if prm.synchronize_to_timing_source:
-                        sim._pace(wall0, (rows_t[-1] if rows_t else solver.t - t0) / prm.speed_factor)
+                        sim.pace(wall0, (rows_t[-1] if rows_t else solver.t - t0) / prm.speed_factor)
                 if not np.array_equal(held, solver.y) and solver.t < seg_end:
                     restart_at = solver.t  # a state was held at a limit: go on from there
                     break

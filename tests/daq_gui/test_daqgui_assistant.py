@@ -9,7 +9,6 @@ from PySide6.QtCore import Qt
 from labpanel.engines.diagram import VI, validate
 from labpanel.engines.sim.params import SimulationParams
 from labpanel.engines.sim.run import Simulation
-from labpanel.hardware.hil import HardwareLoop
 from labpanel.widgets.daq import DAQAssistant
 
 LSB_10V = 20.0 / 65536
@@ -73,7 +72,7 @@ def test_ai0_on_demand_test_panel_shows_the_supply_then_ok_places_block_and_indi
                                                                              f"{placed.terminal.id}.in")]
     assert validate(vi) == []
     # and the VI runs with the hardware: the indicator records the supply
-    chunks = list(HardwareLoop(Simulation(vi)).chunks())
+    chunks = list(Simulation(vi).chunks())
     assert chunks[-1].signals[placed.terminal.name][-1] == pytest.approx(6.0, abs=LSB_10V / 2)
 
 

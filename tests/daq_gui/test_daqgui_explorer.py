@@ -8,7 +8,6 @@ from PySide6.QtWidgets import QApplication
 from labpanel.engines.diagram import VI, validate
 from labpanel.engines.sim.params import SimulationParams
 from labpanel.engines.sim.run import Simulation
-from labpanel.hardware.hil import HardwareLoop
 from labpanel.widgets.explorer import POINT_MIME, ConfigurationExplorer, FieldPointAddressDialog, decode_point_mime
 
 
@@ -100,7 +99,7 @@ def test_create_remote_system_test_channels_and_add_to_vi(qtbot, explorer, field
     assert placed.block.params["port"] == fieldpoint_server.port
     assert placed.terminal.type == "Indicator" and vi.panel.item(placed.terminal.id) is placed.panel_item
     assert validate(vi) == []
-    chunks = list(HardwareLoop(Simulation(vi)).chunks())  # and it runs, fed from the controller
+    chunks = list(Simulation(vi).chunks())  # and it runs, fed from the controller
     assert chunks[-1].signals[placed.terminal.name][-1] == pytest.approx(-1.5, abs=1e-6)
 
     # the same point dragged out carries its address

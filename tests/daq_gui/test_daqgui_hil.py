@@ -9,8 +9,9 @@ from labpanel.engines.diagram import VI, Block, Diagram, load
 from labpanel.engines.examples.build_mydaq import FOLDER, dc_motor_mydaq, text
 from labpanel.engines.plants.dc_motor import MANUAL
 from labpanel.engines.sim.params import SimulationParams
-from labpanel.engines.sim.run import Simulation
-from labpanel.hardware.hil import HardwareLoop, HilError, needs_hardware
+from labpanel.engines.sim import simulate
+from labpanel.engines.sim.run import DeviceUnavailable, Simulation
+from labpanel.hardware.hil import needs_hardware
 
 LSB_10V = 20.0 / 65536
 FAST = dict(final_time=0.05, synchronize_to_timing_source=False)
@@ -35,10 +36,9 @@ def test_motor_speed_follows_the_virtual_supply_changed_mid_run(mydaq):
     mydaq.bench.power_supply.voltage = 4.0
     sim = Simulation(load(FOLDER / "dc_motor_mydaq.lpvi"), speed_factor=2.0)  # still paced, twice real time
     assert sim.params.synchronize_to_timing_source
-    loop = HardwareLoop(sim)
     seen = []  # (t, AI0 reading, omega) at each chunk's end
     changed_at = None
-    for chunk in loop.chunks():
+    for chunk in sim.chunks():
         s = chunk.signals
         seen.append((chunk.t[-1], s["AI0 voltage"][-1], s["omega"][-1]))
         if changed_at is None and chunk.t[-1] >= 0.2:
@@ -58,18 +58,17 @@ def test_motor_speed_follows_the_virtual_supply_changed_mid_run(mydaq):
     # the reading changed within a chunk or two of the knob turning, not at the start nor never
     first_7 = next(t for t, v, _ in seen if v > 6.9)
     assert changed_at < first_7 <= changed_at + 0.05
-    assert loop.warnings == []
+    assert sim.warnings == []
 
 
 def test_thirty_volts_into_the_ten_volt_range_clips_with_a_warning(mydaq):
     mydaq.bench.power_supply.voltage = 30.0
     heard = []
-    sim = Simulation(dc_motor_mydaq(), **FAST)
-    loop = HardwareLoop(sim, on_warning=heard.append)
-    chunks = list(loop.chunks())
+    sim = Simulation(dc_motor_mydaq(), on_warning=heard.append, **FAST)
+    chunks = list(sim.chunks())
     v = chunks[-1].signals["AI0 voltage"]
     assert v[-1] == pytest.approx(10.0, abs=LSB_10V)  # clipped at the range edge, not 30
-    assert heard == loop.warnings and len(heard) == 1
+    assert heard == sim.warnings and len(heard) == 1
     assert "30.000 V" in heard[0] and "±10 V" in heard[0] and heard[0].startswith("DAQ Assistant:")
     omega = chunks[-1].signals["omega"][-1]
     assert omega < motor_steady(10.0) + 1e-6  # driven by the clipped 10 V, nowhere near 30 V's speed
@@ -78,9 +77,9 @@ def test_thirty_volts_into_the_ten_volt_range_clips_with_a_warning(mydaq):
 def test_a_channel_the_device_lacks_is_refused_before_the_run_with_the_valid_ones(mydaq):
     vi = dc_motor_mydaq()
     vi.diagram.block("daq").params["channel"] = "myDAQ1/ai7"
-    loop = HardwareLoop(Simulation(vi, **FAST))
-    with pytest.raises(HilError) as info:
-        loop.open()
+    sim = Simulation(vi, **FAST)
+    with pytest.raises(DeviceUnavailable) as info:
+        next(sim.chunks())  # refused as the devices open, before the first step
     assert "myDAQ1/ai7" in str(info.value) and "ai0" in str(info.value)
 
 
@@ -93,13 +92,11 @@ def _output_vi(block_type: str, params: dict, value: float, step=1e-3) -> VI:
 
 
 def test_daq_output_writes_ao0_and_clips_to_its_range(mydaq):
-    loop = HardwareLoop(Simulation(_output_vi("DAQ Assistant Output", {"channel": "myDAQ1/ao0"}, 3.3)))
-    list(loop.chunks())
+    simulate(_output_vi("DAQ Assistant Output", {"channel": "myDAQ1/ao0"}, 3.3))
     assert mydaq.analog_outputs[0].voltage_at([mydaq.now()])[0] == pytest.approx(3.3, abs=LSB_10V / 2)
-    loop = HardwareLoop(Simulation(_output_vi("DAQ Assistant Output", {"channel": "myDAQ1/ao0"}, 12.0)))
-    list(loop.chunks())
+    result = simulate(_output_vi("DAQ Assistant Output", {"channel": "myDAQ1/ao0"}, 12.0))
     assert mydaq.analog_outputs[0].voltage_at([mydaq.now()])[0] == pytest.approx(10.0, abs=LSB_10V)
-    assert any("clipped" in w and "12" in w for w in loop.warnings)
+    assert any("clipped" in w and "12" in w for w in result.warnings)
 
 
 def test_fieldpoint_points_in_the_loop(fieldpoint_server):
@@ -116,11 +113,10 @@ def test_fieldpoint_points_in_the_loop(fieldpoint_server):
     d.connect("fp.value", "gain.in")
     d.connect("gain.out", "fpo.value")
     vi = VI("fp", diagram=d, simulation=SimulationParams(final_time=0.02, step_size=1e-3, solver="Runge-Kutta 1 (Euler)"))
-    loop = HardwareLoop(Simulation(vi))
-    chunks = list(loop.chunks())
-    assert chunks[-1].signals["Reading"][-1] == pytest.approx(2.5, abs=1e-6)
+    result = simulate(vi)
+    assert result.signals["Reading"][-1] == pytest.approx(2.5, abs=1e-6)
     assert fieldpoint_server.backplane.output("cFP-AO-210@2/ch1") == pytest.approx(5.0, abs=1e-6)
-    assert loop.warnings == []
+    assert result.warnings == []
 
 
 def test_a_controller_that_does_not_answer_is_a_warning_not_a_crash(fieldpoint_server):
@@ -131,7 +127,6 @@ def test_a_controller_that_does_not_answer_is_a_warning_not_a_crash(fieldpoint_s
     d.add(Block("ind", "Indicator", {}, label="Reading"))
     d.connect("fp.value", "ind.in")
     vi = VI("fp", diagram=d, simulation=SimulationParams(final_time=0.01, step_size=1e-3, solver="Runge-Kutta 1 (Euler)"))
-    loop = HardwareLoop(Simulation(vi))
-    chunks = list(loop.chunks())
-    assert not math.isnan(chunks[-1].signals["Reading"][-1])
-    assert loop.warnings and all("FieldPoint" in w or "cannot reach" in w for w in loop.warnings)
+    result = simulate(vi)
+    assert not math.isnan(result.signals["Reading"][-1])
+    assert result.warnings and all("FieldPoint" in w or "cannot reach" in w for w in result.warnings)
