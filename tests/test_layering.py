@@ -23,7 +23,6 @@ LINT_IMPORTS = Path(sys.executable).with_name("lint-imports")
 # Module cycles that the architecture step (issue 16) is removing; this list only shrinks.
 KNOWN_CYCLES = {
     frozenset({"labpanel.app.launcher", "labpanel.app.vi_window"}),
-    frozenset({"labpanel.engines.sim.compiler", "labpanel.engines.sim.interpreter"}),
 }
 
 

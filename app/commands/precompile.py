@@ -13,7 +13,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def precompile_command(args: argparse.Namespace) -> int:
-    from labpanel.engines.sim.compiler import cache_dir
+    from labpanel.engines.sim.kernel_cache import cache_dir
     from labpanel.engines.sim.precompile import precompile
 
     def report(what: str, seconds: float) -> None:

@@ -522,7 +522,7 @@ def relocate_snapshot(state: dict[str, Any], old_folder: Path, new_folder: Path)
 def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)) -> list[str]:
     """Paste blocks copied by `copy_fragment` (new ids, shifted by `offset`); the new ids. Anything that
     is not such a fragment raises EditError and changes nothing."""
-    from labpanel.engines.diagram.vifile import VIFormatError, _Reader
+    from labpanel.engines.diagram.vifile import VIFormatError, fragment_from_json
 
     try:
         data = json.loads(text)
@@ -530,10 +530,8 @@ def paste_fragment(vi: VI, text: str, offset: tuple[float, float] = (30.0, 30.0)
         raise EditError("the clipboard holds no LabPanel blocks") from None
     if not isinstance(data, dict) or data.get("format") != FRAGMENT_FORMAT:
         raise EditError("the clipboard holds no LabPanel blocks")
-    reader = _Reader("clipboard")
     try:
-        blocks = [reader.block(reader.obj(b, "blocks"), "blocks") for b in reader.lst(data.get("blocks"), "blocks")]
-        wires = [reader.wire(reader.obj(w, "wires"), "wires") for w in reader.lst(data.get("wires", []), "wires")]
+        blocks, wires = fragment_from_json(data.get("blocks"), data.get("wires", []), "clipboard")
     except VIFormatError as exc:
         raise EditError(f"the clipboard's blocks cannot be pasted: {exc}") from None
     if any(get_block_type(b.type) is None for b in blocks):

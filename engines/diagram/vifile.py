@@ -74,6 +74,14 @@ def from_json(data: Any, source: str = "<VI>") -> VI:
     return r.vi(data)
 
 
+def fragment_from_json(blocks: Any, wires: Any, source: str) -> tuple[list[Block], list[Wire]]:
+    """Blocks and wires in a VI file's JSON form (a clipboard fragment's), checked as a file's are;
+    raises VIFormatError naming the entry that is wrong."""
+    r = _Reader(source)
+    return ([r.block(r.obj(b, "blocks"), "blocks") for b in r.lst(blocks, "blocks")],
+            [r.wire(r.obj(w, "wires"), "wires") for w in r.lst(wires, "wires")])
+
+
 class _Reader:
     """Typed access to the parsed JSON that reports the JSON path of any problem."""
 

@@ -10,14 +10,9 @@ written to the kernel cache folder so numba's on-disk cache serves any later pro
 """
 from __future__ import annotations
 
-import hashlib
-import re
-import importlib.util
 import os
-import sys
-import threading
+import re
 from dataclasses import dataclass, field
-from pathlib import Path
 from types import ModuleType
 from typing import Any
 
@@ -25,19 +20,15 @@ import numpy as np
 
 from labpanel.engines.blocks import Emit
 from labpanel.engines.diagram.validate import Analysis, Node
+from labpanel.engines.sim.interpreter import TapeKernel
+from labpanel.engines.sim.kernel_cache import CODEGEN_VERSION, helper_imports, kernel_key, load_kernel
+from labpanel.engines.sim import tape as tape_translator
+from labpanel.engines.sim.tape import TapeUnsupported
 
-CODEGEN_VERSION = "6"
 KERNELS = ("auto", "compiled", "interpreted")
 # Lines of block code above which "auto" interprets: about twice the fuzzy-PID motor (46 lines),
 # where numba's first compile would pass 4 s.
 INTERPRET_ABOVE = 80
-
-
-def cache_dir() -> Path:
-    """Where compiled kernels are kept: $LABPANEL_CACHE_DIR, else the user's cache folder."""
-    root = os.environ.get("LABPANEL_CACHE_DIR")
-    base = Path(root) if root else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "labpanel"
-    return base / "kernels"
 
 
 @dataclass
@@ -156,7 +147,7 @@ def generate(analysis: Analysis, layout: Layout, code: BlockCode | None = None) 
     nodes = analysis.nodes
     code = code or block_code(analysis, layout)
     outputs, derivs, update = code.outputs, code.derivatives, code.update
-    imports = _helper_imports(code.helpers)
+    imports = helper_imports(code.helpers)
     parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
              "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports,
              _function("outputs(t, tm, x, z, p, s)", outputs),
@@ -166,34 +157,6 @@ def generate(analysis: Analysis, layout: Layout, code: BlockCode | None = None) 
     record_slots = [slot for node_id in analysis.order for _, slot in _records_of(nodes[node_id], layout)]
     parts += [_run_fixed(order, outputs, derivs, update, record_slots) for order in (1, 2, 3, 4)]
     return "\n\n".join(parts) + "\n"
-
-
-def _helper_imports(helpers: set[str]) -> str:
-    """Import lines for the helpers blocks call: 'name' comes from engines.sim.kernel_lib and
-    'package.module:name' from that module (a block's own njit helpers, the compiled FIS).
-
-    Each line carries a hash of the helper module's source: numba's disk cache checks only the
-    kernel's own file, so without it a changed helper would keep running as its old machine code.
-    """
-    by_module: dict[str, set[str]] = {}
-    for entry in helpers:
-        module, _, name = entry.rpartition(":")
-        by_module.setdefault(module or "labpanel.engines.sim.kernel_lib", set()).add(name)
-    return "".join(f"from {module} import {', '.join(sorted(names))}  # source {_source_hash(module)}\n"
-                   for module, names in sorted(by_module.items()))
-
-
-def _source_hash(module: str) -> str:
-    """A module's `ABI_TAG` when it declares one (a hash covering the modules it compiles in, as the
-    compiled FIS does), else a hash of its own source."""
-    tag = getattr(sys.modules.get(module) or importlib.import_module(module), "ABI_TAG", None)
-    if isinstance(tag, str):
-        return tag
-    spec = importlib.util.find_spec(module)
-    origin = spec.origin if spec else None
-    if not origin or not os.path.isfile(origin):
-        return "unknown"
-    return hashlib.sha256(Path(origin).read_bytes()).hexdigest()[:12]
 
 
 def _function(signature: str, lines: list[str]) -> str:
@@ -348,37 +311,6 @@ def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, ou
 """
 
 
-_loaded: dict[str, ModuleType] = {}
-_lock = threading.Lock()
-
-
-def kernel_key(source: str) -> str:
-    return hashlib.sha256(source.encode()).hexdigest()[:20]
-
-
-def load_kernel(source: str) -> tuple[str, ModuleType]:
-    """The compiled kernel module for this source: from this process, from disk, or newly written."""
-    key = kernel_key(source)
-    with _lock:
-        if key in _loaded:
-            return key, _loaded[key]
-        folder = cache_dir()
-        folder.mkdir(parents=True, exist_ok=True)
-        path = folder / f"lpk_{key}.py"
-        if not path.exists() or path.read_text(encoding="utf-8") != source:
-            tmp = path.with_suffix(f".{os.getpid()}.tmp")
-            tmp.write_text(source, encoding="utf-8")
-            os.replace(tmp, path)
-        name = f"labpanel_kernel_{key}"
-        spec = importlib.util.spec_from_file_location(name, path)
-        assert spec and spec.loader
-        module = importlib.util.module_from_spec(spec)
-        sys.modules[name] = module
-        spec.loader.exec_module(module)  # codegen-ok: our own generated kernel, never a user's file
-        _loaded[key] = module
-        return key, module
-
-
 def default_kernel() -> str:
     """$LABPANEL_KERNEL if set (auto, compiled or interpreted), else "auto"."""
     return os.environ.get("LABPANEL_KERNEL", "").strip().lower() or "auto"
@@ -435,11 +367,8 @@ def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledMode
 
 def _tape_kernel(code: BlockCode, layout: Layout, record_slots: list[int], required: bool):
     """The model's tape on the interpreter, or None when its code is beyond the tape (numba then)."""
-    from labpanel.engines.sim.interpreter import TapeKernel
-    from labpanel.engines.sim.tape import TapeUnsupported, translate
-
     try:
-        tape = translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,
+        tape = tape_translator.translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,
                          n_params=layout.n_params, n_states=layout.n_states, n_memory=layout.n_memory)
     except TapeUnsupported as exc:
         if required:

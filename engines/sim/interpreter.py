@@ -3,7 +3,7 @@
 It offers what a generated kernel module offers (`outputs`, `rates`, `derivatives`, `update`,
 `run_fixed_1` .. `run_fixed_4`, same arguments, same results), so runs, solvers and hardware
 loops cannot tell the two apart. The interpreter's source below is loaded like a generated
-kernel (engines.sim.compiler.load_kernel) so its on-disk cache is named by the hash of its source
+kernel (engines.sim.kernel_cache.load_kernel) so its on-disk cache is named by the hash of its source
 and of the helpers it calls: a changed helper can never keep running as stale machine code.
 """
 from __future__ import annotations
@@ -12,6 +12,7 @@ from types import ModuleType
 
 import numpy as np
 
+from labpanel.engines.sim.kernel_cache import CODEGEN_VERSION, helper_imports, load_kernel
 from labpanel.engines.sim.tape import OP, OPCODES, Tape
 
 HELPERS = ("interp1", "pulse_value", "round_half_away", "labpanel.engines.fuzzy.compiled:evaluate_packed")
@@ -310,16 +311,12 @@ def evaluate(codes, t, tm, h, x, z, p, s, dx, reg, regions):
 
 def interpreter_source() -> str:
     """The interpreter module's source, with the helpers' hashes in its import lines."""
-    from labpanel.engines.sim.compiler import CODEGEN_VERSION, _helper_imports
-
     return (f"# LabPanel tape interpreter (codegen {CODEGEN_VERSION}, opcodes {len(OPCODES)}); do not edit.\n"
             "import math\n\nimport numpy as np\nfrom numba import njit\n\n"
-            + _helper_imports(set(HELPERS)) + "\n" + _OPCODE_CONSTANTS + "\n\n" + _INTERPRETER)
+            + helper_imports(set(HELPERS)) + "\n" + _OPCODE_CONSTANTS + "\n\n" + _INTERPRETER)
 
 
 def load_interpreter() -> ModuleType:
-    from labpanel.engines.sim.compiler import load_kernel
-
     return load_kernel(interpreter_source())[1]
 
 

@@ -160,7 +160,8 @@ def test_run_interpreted_writes_the_same_samples_and_a_bad_kernel_is_refused(tmp
 def test_precompile_fills_the_kernel_cache_for_every_example(capsys):
     from labpanel.engines.diagram import analyse, load
     from labpanel.engines.examples import examples
-    from labpanel.engines.sim.compiler import cache_dir, compile_model
+    from labpanel.engines.sim.compiler import compile_model
+    from labpanel.engines.sim.kernel_cache import cache_dir
 
     code, stdout, err = run(["precompile"], capsys)
     assert code == 0 and err == "" and stdout.rstrip().splitlines()[-1].startswith("done in")
