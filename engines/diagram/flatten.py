@@ -22,6 +22,7 @@ class FlatDiagram:
     errors: list[DiagramError] = field(default_factory=list)
     # ids of blocks that stand for something broken (a missing subsystem); not compiled
     broken: set[str] = field(default_factory=set)
+    files: list[Path] = field(default_factory=list)  # the subsystem files read, nested ones included
 
 
 def subsystem_ports(vi: VI) -> tuple[list[str], list[str]]:
@@ -100,11 +101,14 @@ def _expand(vi: VI, prefix: str, flat: FlatDiagram, ancestry: tuple[Path, ...]) 
             flat.blocks.append(Block(full, block.type, block.params, block.position, block.label))
             continue
         subsystems.add(block.id)
+        if child.path is not None and block.params.get("vi") is None:
+            flat.files.append(child.path)
         inner = FlatDiagram()
         child_ancestry = ancestry + ((child.path.resolve(),) if child.path else ())
         _expand(child, full + "/", inner, child_ancestry)
         flat.errors.extend(inner.errors)
         flat.broken |= inner.broken
+        flat.files.extend(inner.files)
         inputs, outputs = subsystem_ports(child)
         terminals = {b.id: b for b in child.diagram.blocks if b.type in ("Control", "Indicator")}
         wired_inputs = {w.target.port for w in d.wires if w.target.block == block.id}

@@ -7,6 +7,7 @@ once.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from labpanel.engines.blocks import BlockType, WidthError, get_block_type
@@ -39,6 +40,7 @@ class Analysis:
     nodes: dict[str, Node]
     order: list[str]  # output computation order (direct-feedthrough dependencies first)
     errors: list[DiagramError]
+    files: list[Path] = field(default_factory=list)  # the subsystem files it read (a cache checks their stamps)
 
     @property
     def ok(self) -> bool:
@@ -69,7 +71,7 @@ def analyse(vi: VI) -> Analysis:
         _propagate_widths(nodes, errors)
     if not errors:
         errors.extend(_duplicate_names(nodes))
-    return Analysis(nodes, order, errors)
+    return Analysis(nodes, order, errors, list(flat.files))
 
 
 def _resolve_nodes(flat: FlatDiagram, errors: list[DiagramError]) -> dict[str, Node]:

@@ -80,6 +80,16 @@ class CompiledModel:
         start = self.layout.p_offset[node.id]
         self.p[start:start + len(values)] = values
 
+    def reset_node(self, node: Node) -> None:
+        """Pack a node's values and its initial states and memory (before a run starts)."""
+        self.pack_node(node)
+        xs = node.kind.initial_states(node.params, node.in_widths)
+        start = self.layout.x_offset[node.id]
+        self.x0[start:start + len(xs)] = xs
+        zs = node.kind.initial_memory(node.params, node.in_widths)
+        start = self.layout.z_offset[node.id]
+        self.z0[start:start + len(zs)] = zs
+
     def breakpoints(self, t0: float, t1: float) -> np.ndarray:
         times: set[float] = set()
         for node in self.analysis.nodes.values():

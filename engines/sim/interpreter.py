@@ -334,6 +334,16 @@ class TapeKernel:
         for order in (1, 2, 3, 4):
             setattr(self, f"run_fixed_{order}", self._fixed(order))
 
+    def copy(self) -> "TapeKernel":
+        """The same tape and interpreter with registers of its own (for another run beside this one)."""
+        twin = object.__new__(TapeKernel)
+        twin.__dict__.update(self.__dict__)
+        twin._reg = self.tape.registers.initial()
+        twin._no_dx = np.zeros(self.tape.registers.n_states)
+        for order in (1, 2, 3, 4):
+            setattr(twin, f"run_fixed_{order}", twin._fixed(order))
+        return twin
+
     def _fixed(self, order: int):
         def run_fixed(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check):
             t = self.tape

@@ -28,6 +28,7 @@ import numpy as np
 from labpanel.engines.diagram import VI, DiagramError, Node, analyse, load
 from labpanel.engines.sim.compiler import CompiledModel, compile_model
 from labpanel.engines.sim.devices import DeviceProvider, DeviceSession, device_nodes, providers_for
+from labpanel.engines.sim.model_cache import prepare
 from labpanel.engines.sim.params import (CHUNK_SECONDS, FIXED_STEP, SOLVERS, STATE_LIMIT, SimulationParams,
                                          canonical_solver)
 from labpanel.engines.sim.results import (Chunk, DeviceUnavailable, Diverged, InvalidModel, Result,
@@ -95,17 +96,28 @@ class Simulation:
         self.vi = vi
         self.params = _with_overrides(vi.simulation, overrides)
         self.memory_budget = DEFAULT_MEMORY_BUDGET if memory_budget is None else memory_budget
-        analysis = analyse(vi)
-        errors = analysis.errors + loop_errors(self.params)
-        if errors:
-            raise InvalidModel(errors)
-        self.analysis = analysis
-        for name, value in (values or {}).items():
-            self._assign(name, value)
         try:
-            self.model: CompiledModel = compile_model(analysis, kernel)
+            analysis, model = prepare(vi, kernel)  # the structure's analysis and kernel, cached
         except (TapeUnsupported, ValueError) as exc:  # a model beyond the tape, an unknown kernel name
             raise SimulationError(str(exc)) from None
+        errors = analysis.errors + loop_errors(self.params)
+        if errors or model is None:
+            raise InvalidModel(errors)
+        self.analysis = analysis
+        self.model: CompiledModel = model
+        values = dict(values or {})
+        if any(node.kind.param(param).structural for node, param in (self._check(n, v) for n, v in values.items())):
+            # A value that changes the structure (rare: --set of a structural parameter) is compiled in.
+            self.analysis = analysis = analyse(vi)
+            for name, value in values.items():
+                self._assign(name, value)
+            try:
+                self.model = compile_model(analysis, kernel)
+            except (TapeUnsupported, ValueError) as exc:
+                raise SimulationError(str(exc)) from None
+        else:
+            for name, value in values.items():
+                self.model.reset_node(self._assign(name, value)[0])
         #: The device blocks by family, and the provider that opens each family's devices for a run.
         self.device_nodes = device_nodes(analysis)
         self._providers = providers_for(self.device_nodes, self.device_nodes, devices)
@@ -402,6 +414,9 @@ class Simulation:
         return f"{text}; tighten the tolerances or choose BDF or Rosenbrock for a stiff model"
 
 
+_time_constants: dict[tuple, float | None] = {}  # by structure and values: a re-run asks again
+
+
 def fastest_time_constant(model: CompiledModel) -> float | None:
     """1/max|λ| of the model's rate function linearised at its initial state (None without states).
 
@@ -410,6 +425,16 @@ def fastest_time_constant(model: CompiledModel) -> float | None:
     n = model.x0.size
     if n == 0:
         return None
+    key = (model.key, model.p.tobytes(), model.x0.tobytes(), model.z0.tobytes())
+    if key not in _time_constants:
+        if len(_time_constants) > 256:
+            _time_constants.clear()
+        _time_constants[key] = _linearised_time_constant(model)
+    return _time_constants[key]
+
+
+def _linearised_time_constant(model: CompiledModel) -> float | None:
+    n = model.x0.size
     rates = getattr(model.kernel.derivatives, "py_func", model.kernel.derivatives)
     s = np.zeros(max(1, model.layout.n_signals))
     x0 = model.x0.copy()
