@@ -47,7 +47,13 @@ def measure(name: str) -> dict[str, float]:
         loop(prm.initial_time, prm.step_size, 0, n_total + 1, n_total, x, z, model.p, bps, 1, out_t, out_y, True)
 
     kernel_s = _best(kernel_only)
-    return {"run": run_s, "kernel": kernel_s, "steps": n_total, **_fis_share(sim, n_total)}
+    from labpanel.engines.diagram import load
+    from labpanel.engines.sim import simulate
+
+    vi = load(example_path(name))
+    simulate(vi)  # the structure is prepared once; later calls reuse it
+    simulate_s = _best(lambda: simulate(vi))
+    return {"run": run_s, "kernel": kernel_s, "simulate": simulate_s, "steps": n_total, **_fis_share(sim, n_total)}
 
 
 def _fis_share(sim, n_total: int) -> dict[str, float]:
@@ -94,6 +100,7 @@ def main() -> None:
           "chunking and result arrays);\n  FIS: the model's FIS evaluations alone (evaluate_packed, as many as the "
           "kernel makes, on inputs spread over the universes)")
     print(f"  {'VI':<20} {'run':>9} {'kernel':>9} {'overhead':>9} {'FIS':>9} {'evals':>6} {'per step':>8}  target")
+    results = {}
     for name in VIS:
         m = measure(name)
         target = TARGETS_MS.get(name)
@@ -101,6 +108,12 @@ def main() -> None:
         fis = f"{m['fis'] * 1e3:6.2f} ms" if m["fis_evals"] else f"{'-':>9}"
         print(f"  {name:<20} {m['run'] * 1e3:6.2f} ms {m['kernel'] * 1e3:6.2f} ms {(m['run'] - m['kernel']) * 1e3:6.2f} ms "
               f"{fis} {m['fis_evals']:6d} {m['kernel'] / m['steps'] * 1e9:5.0f} ns  {verdict}")
+        results[name] = m
+    print("  simulate(vi) from a script, the VI object reused (values may change, the structure is cached):")
+    for name, m in results.items():
+        over = (m["simulate"] - m["kernel"]) * 1e3
+        print(f"  {name:<20} simulate {m['simulate'] * 1e3:6.2f} ms, its kernel {m['kernel'] * 1e3:6.2f} ms: "
+              f"{over:5.2f} ms over the kernel (goal < 0.5 ms {'met' if over < 0.5 else 'MISSED'})")
 
 
 if __name__ == "__main__":

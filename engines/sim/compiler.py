@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import os
 import re
+import threading
+import time
 from dataclasses import dataclass, field
 from types import ModuleType
 from typing import Any
@@ -319,6 +321,47 @@ def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, ou
                     return k + 1, n_rec, 2
     return k1_end, n_rec, 0
 """
+
+
+class KernelUpgrade:
+    """numba's compile of a model's own kernel on a background thread while its tape runs.
+
+    A run that started interpreted (a large diagram under "auto") checks `module` between chunks
+    and carries on with the compiled loop once it is there: both kernels compute every step with
+    the same operations in the same order, so the result is the same bit for bit.
+    """
+
+    def __init__(self, model: CompiledModel, order: int):
+        self.module: ModuleType | None = None
+        self.error: str = ""
+        self.seconds = 0.0
+        self._model, self._order = model, order
+        self._done = threading.Event()
+        self._thread = threading.Thread(target=self._compile, name="labpanel-kernel-compile", daemon=True)
+        self._thread.start()
+
+    def _compile(self) -> None:
+        started = time.perf_counter()
+        try:
+            _, module = load_kernel(self._model.source)
+            m = self._model
+            # A call that takes no step compiles run_fixed for the argument types of every real call.
+            getattr(module, f"run_fixed_{self._order}")(0.0, 1.0, 0, 0, 0, m.x0.copy(), m.z0.copy(), m.p.copy(),
+                                                         np.zeros(0), 1, np.empty(0), np.empty((0, len(m.records))),
+                                                         True)
+            self.module = module
+        except Exception as exc:  # noqa: BLE001 - the tape goes on; the reason is kept for whoever asks
+            self.error = f"{type(exc).__name__}: {exc}"
+        finally:
+            self.seconds = time.perf_counter() - started
+            self._done.set()
+
+    @property
+    def ready(self) -> bool:
+        return self._done.is_set()
+
+    def wait(self, timeout: float | None = None) -> bool:
+        return self._done.wait(timeout)
 
 
 def default_kernel() -> str:

@@ -174,7 +174,7 @@ def _leave(reg, z, z0):
         z[i] = reg[z0 + i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", nogil=True)  # nogil: a kernel compiling beside it gets the GIL
 def run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check,
               out_code, der_code, upd_code, reg, regions, rec):
     """The generated kernels' run_fixed_<order>, with the model's code run from its tape."""

@@ -26,7 +26,7 @@ from typing import Any, Callable, Iterator, Mapping
 import numpy as np
 
 from labpanel.engines.diagram import VI, DiagramError, Node, analyse, load
-from labpanel.engines.sim.compiler import CompiledModel, compile_model
+from labpanel.engines.sim.compiler import CompiledModel, KernelUpgrade, compile_model, default_kernel
 from labpanel.engines.sim.devices import DeviceProvider, DeviceSession, device_nodes, providers_for
 from labpanel.engines.sim.model_cache import prepare
 from labpanel.engines.sim.params import (CHUNK_SECONDS, FIXED_STEP, SOLVERS, STATE_LIMIT, SimulationParams,
@@ -118,6 +118,12 @@ class Simulation:
         else:
             for name, value in values.items():
                 self.model.reset_node(self._assign(name, value)[0])
+        #: numba compiling this model's own kernel while its tape runs (a large model under "auto"),
+        #: switched to between chunks when ready; None when the run starts on its final kernel.
+        self.kernel_upgrade: KernelUpgrade | None = None
+        if (self.model.interpreted and self.params.fixed_step and (kernel or default_kernel()) == "auto"
+                and os.environ.get("LABPANEL_BACKGROUND_COMPILE", "1") != "0"):
+            self.kernel_upgrade = KernelUpgrade(self.model, FIXED_STEP[self.params.solver])
         #: The device blocks by family, and the provider that opens each family's devices for a run.
         self.device_nodes = device_nodes(analysis)
         self._providers = providers_for(self.device_nodes, self.device_nodes, devices)
@@ -340,6 +346,12 @@ class Simulation:
         wall0 = time.perf_counter()
         while not self._abort.is_set():
             self.apply_pending()
+            upgrade = self.kernel_upgrade
+            if upgrade is not None and upgrade.ready:
+                self.kernel_upgrade = None
+                if upgrade.module is not None:  # the compiled loop carries on from the same state
+                    model.kernel = upgrade.module
+                    run_fixed = getattr(model.kernel, f"run_fixed_{order}")
             k_end = k + steps if n_total < 0 else min(k + steps, n_total + 1)
             if prm.synchronize_to_timing_source:
                 # 10 ms of simulated time a chunk, so paced charts can redraw at 60 frames/s and more
