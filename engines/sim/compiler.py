@@ -1,51 +1,42 @@
-"""Compile an analysed VI into one numba kernel for the whole model.
+"""The numba back end: a model's lowered form (engines.sim.lowering) as one kernel module.
 
 The generated module holds `outputs` (every signal, in feedthrough order), `derivatives` (every
 continuous state's rate), `update` (once per step: memories such as the Derivative block's last
 input), used by the variable-step solvers, and `run_fixed_1` .. `run_fixed_4`, the fixed-step
-Runge-Kutta loops with the model's code pasted into them (numba compiles only the one a run
-uses). Parameter values live in the array `p`: a change of a value never
-recompiles. The source depends only on the model's structure; its hash names the module, which is
-written to the kernel cache folder so numba's on-disk cache serves any later process.
+Runge-Kutta loops (engines.sim.fixed_step, the same loop the tape interpreter runs) with the
+model's statements pasted into them (numba compiles only the one a run uses). Arrays and signals
+are renamed by rewriting the statements' trees, never their text. Parameter values live in the
+array `p`: a change of a value never recompiles. The source depends only on the model's
+structure; its hash names the module, which is written to the kernel cache folder
+(engines.sim.kernel_cache) so numba's on-disk cache serves any later process.
+
+`compile_model` lowers an analysed model once and hands the lowered form to the back end chosen:
+this one, or the tape (engines.sim.tape) on the interpreter (engines.sim.interpreter).
 """
 from __future__ import annotations
 
+import ast
 import os
-import re
 import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import ModuleType
 from typing import Any
 
 import numpy as np
 
-from labpanel.engines.blocks import Emit
 from labpanel.engines.diagram.validate import Analysis, Node
+from labpanel.engines.sim import tape as tape_translator
+from labpanel.engines.sim.fixed_step import LoopHooks, Returning, fixed_step_source
 from labpanel.engines.sim.interpreter import TapeKernel
 from labpanel.engines.sim.kernel_cache import CODEGEN_VERSION, helper_imports, kernel_key, load_kernel
-from labpanel.engines.sim import tape as tape_translator
+from labpanel.engines.sim.lowering import Layout, LoweredModel, Part, lower, plan, records_of
 from labpanel.engines.sim.tape import TapeUnsupported
 
 KERNELS = ("auto", "compiled", "interpreted")
 # Lines of block code above which "auto" interprets: about twice the fuzzy-PID motor (46 lines),
 # where numba's first compile would pass 4 s.
 INTERPRET_ABOVE = 80
-
-
-@dataclass
-class Layout:
-    """Where each node's outputs, states, memory and packed values sit in the kernel's arrays."""
-
-    out_slots: dict[str, list[list[int]]] = field(default_factory=dict)
-    in_slots: dict[str, list[list[int]]] = field(default_factory=dict)
-    p_offset: dict[str, int] = field(default_factory=dict)
-    x_offset: dict[str, int] = field(default_factory=dict)
-    z_offset: dict[str, int] = field(default_factory=dict)
-    n_signals: int = 0
-    n_states: int = 0
-    n_memory: int = 0
-    n_params: int = 0
 
 
 @dataclass
@@ -99,228 +90,99 @@ class CompiledModel:
         return np.array(sorted(times), dtype=np.float64)
 
 
-def plan(analysis: Analysis) -> Layout:
-    layout = Layout()
-    nodes = analysis.nodes
-    for node_id in analysis.order:
-        node = nodes[node_id]
-        slots = []
-        for width in node.out_widths or []:
-            slots.append(list(range(layout.n_signals, layout.n_signals + width)))
-            layout.n_signals += width
-        layout.out_slots[node_id] = slots
-    for node_id in analysis.order:
-        node = nodes[node_id]
-        layout.in_slots[node_id] = [layout.out_slots[src][port] for src, port in node.sources]  # type: ignore[misc]
-        layout.p_offset[node_id] = layout.n_params
-        layout.n_params += len(node.kind.pack(node.params, node.in_widths))
-        layout.x_offset[node_id] = layout.n_states
-        layout.n_states += node.kind.n_states(node.params, node.in_widths)
-        layout.z_offset[node_id] = layout.n_memory
-        layout.n_memory += node.kind.n_memory(node.params, node.in_widths)
-    return layout
-
-
-@dataclass
-class BlockCode:
-    """The lines every block emitted, in feedthrough order, and the helpers they call."""
-
-    outputs: list[str]
-    derivatives: list[str]
-    update: list[str]
-    helpers: set[str]
-
-    @property
-    def n_lines(self) -> int:
-        """Lines of code, without the '# Block 'id'' headers."""
-        return sum(not line.lstrip().startswith("#") for part in (self.outputs, self.derivatives, self.update)
-                   for line in part)
-
-
-def block_code(analysis: Analysis, layout: Layout) -> BlockCode:
-    nodes = analysis.nodes
-    code = BlockCode([], [], [], set())
-    for node_id in analysis.order:
-        node = nodes[node_id]
-        code.helpers.update(node.kind.kernel_helpers)
-        for target, method in ((code.outputs, node.kind.emit_outputs), (code.derivatives, node.kind.emit_derivatives),
-                               (code.update, node.kind.emit_update)):
-            e = Emit(layout.in_slots[node_id], layout.out_slots[node_id], layout.p_offset[node_id],
-                     layout.x_offset[node_id], layout.z_offset[node_id])
-            method(e, node.params)
-            if e.lines:
-                target.append(f"# {node.kind.name} {node_id!r}")  # repr: never file text as code
-                target.extend(e.lines)
-    return code
-
-
-def generate(analysis: Analysis, layout: Layout, code: BlockCode | None = None) -> str:
+def generate(lowered: LoweredModel) -> str:
     """The kernel module's source for this model's structure."""
-    nodes = analysis.nodes
-    code = code or block_code(analysis, layout)
-    outputs, derivs, update = code.outputs, code.derivatives, code.update
-    imports = helper_imports(code.helpers)
+    outputs, derivs, update = lowered.outputs, lowered.derivatives, lowered.update
     parts = [f"# LabPanel kernel (codegen {CODEGEN_VERSION}); generated from a model's structure, do not edit.\n"
-             "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + imports,
-             _function("outputs(t, tm, x, z, p, s)", outputs),
-             _function("rates(t, tm, x, z, p, s, dx)", derivs),
-             _function("derivatives(t, tm, x, z, p, s, dx)", outputs + derivs),
-             _function("update(t, h, x, z, p, s)", update)]
-    record_slots = [slot for node_id in analysis.order for _, slot in _records_of(nodes[node_id], layout)]
-    parts += [_run_fixed(order, outputs, derivs, update, record_slots) for order in (1, 2, 3, 4)]
-    return "\n\n".join(parts) + "\n"
+             "import math\n\nimport numpy as np\nfrom numba import njit\n\n" + helper_imports(set(lowered.helpers)),
+             _function("outputs(t, tm, x, z, p, s)", _render(outputs)),
+             _function("rates(t, tm, x, z, p, s, dx)", _render(derivs)),
+             _function("derivatives(t, tm, x, z, p, s, dx)", _render(outputs + derivs)),
+             _function("update(t, h, x, z, p, s)", _render(update))]
+    hooks = _pasted_code(lowered)
+    parts += [fixed_step_source(order, hooks) for order in (1, 2, 3, 4)]
+    return "\n\n".join(p.rstrip("\n") for p in parts) + "\n"
 
 
 def _function(signature: str, lines: list[str]) -> str:
-    return f"@njit(cache=True, error_model=\"numpy\")\ndef {signature}:\n" + _indent(lines or ["pass"], 1)
+    return f"@njit(cache=True, error_model=\"numpy\")\ndef {signature}:\n" + "\n".join(
+        "    " + line for line in lines or ["pass"])
 
 
-def _indent(lines: list[str], level: int) -> str:
-    pad = "    " * level
-    return "\n".join(pad + line for line in lines)
+class _Rename(ast.NodeTransformer):
+    """Inside the fixed-step loop: signal slots as locals (`s[12]` -> `s_12`: numba compiles that
+    faster and LLVM keeps them in registers) and a stage's arrays by name (`x[` -> `xt[`)."""
+
+    def __init__(self, arrays: dict[str, str]):
+        self.arrays = arrays
+        self.slots: set[int] = set()
+
+    def visit_Subscript(self, node: ast.Subscript) -> ast.AST:
+        self.generic_visit(node)
+        if isinstance(node.value, ast.Name):
+            name = node.value.id
+            if name == "s" and isinstance(node.slice, ast.Constant) and type(node.slice.value) is int:
+                self.slots.add(node.slice.value)
+                return ast.copy_location(ast.Name(f"s_{node.slice.value}", node.ctx), node)
+            if name in self.arrays:
+                return ast.copy_location(ast.Subscript(ast.Name(self.arrays[name], ast.Load()), node.slice, node.ctx),
+                                         node)
+        return node
 
 
-def _stage(outputs: list[str], derivs: list[str], t_expr: str, x_name: str, dx_name: str,
-           compute_outputs: bool = True) -> list[str]:
-    """Lines evaluating the rates at (t_expr, x_name) into dx_name, with the block code pasted in.
-
-    The block code names `t`, `x[` and `dx[`; a stage rebinds them by name, so the whole model
-    sits in one function: no calls, nothing for numba to reference-count per step.
-    """
-    sub = lambda line: re.sub(r"\bdx\[", f"{dx_name}[", re.sub(r"\bx\[", f"{x_name}[", line))  # noqa: E731
-    lines = [f"t = {t_expr}"]
-    if compute_outputs:
-        lines += [sub(line) for line in outputs]
-    lines += [sub(line) for line in derivs]
+def _render(parts: list[Part], arrays: dict[str, str] | None = None, slots: set[int] | None = None) -> list[str]:
+    """Source lines of the parts' statements, each block's under a comment naming it; with `arrays`
+    the loop's renaming (signals as locals, arrays renamed), the slots it met added to `slots`."""
+    lines: list[str] = []
+    for part in parts:
+        lines.append(f"# {part.block}")
+        if arrays is None:
+            lines += part.source.splitlines()
+            continue
+        # A fresh tree to rewrite: the lowered form is shared and never changes.
+        rename = _Rename(arrays)
+        lines += ast.unparse(rename.visit(ast.parse(part.source))).splitlines()
+        if slots is not None:
+            slots |= rename.slots
     return lines
 
 
-def _advance(order: int, outputs: list[str], derivs: list[str]) -> list[str]:
-    """Lines taking one (sub)step of length hh from (ta, x) by Runge-Kutta of this order."""
-    lines = ["if fresh:"]
-    lines += ["    " + l for l in _stage([], derivs, "ta", "x", "ka", compute_outputs=False)]
-    lines += ["else:"]
-    lines += ["    " + l for l in _stage(outputs, derivs, "ta", "x", "ka")]
-    loop = lambda expr, target="xt": [f"for i in range(nx):", f"    {target}[i] = {expr}"]  # noqa: E731
-    if order == 1:
-        lines += loop("x[i] + hh * ka[i]", "x")
-    elif order == 2:
-        lines += loop("x[i] + hh * ka[i]")
-        lines += _stage(outputs, derivs, "ta + hh", "xt", "kb")
-        lines += loop("x[i] + 0.5 * hh * (ka[i] + kb[i])", "x")
-    elif order == 3:
-        lines += loop("x[i] + 0.5 * hh * ka[i]")
-        lines += _stage(outputs, derivs, "ta + 0.5 * hh", "xt", "kb")
-        lines += loop("x[i] - hh * ka[i] + 2.0 * hh * kb[i]")
-        lines += _stage(outputs, derivs, "ta + hh", "xt", "kc")
-        lines += loop("x[i] + hh * (ka[i] + 4.0 * kb[i] + kc[i]) / 6.0", "x")
-    else:
-        lines += loop("x[i] + 0.5 * hh * ka[i]")
-        lines += _stage(outputs, derivs, "ta + 0.5 * hh", "xt", "kb")
-        lines += loop("x[i] + 0.5 * hh * kb[i]")
-        lines += _stage(outputs, derivs, "ta + 0.5 * hh", "xt", "kc")
-        lines += loop("x[i] + hh * kc[i]")
-        lines += _stage(outputs, derivs, "ta + hh", "xt", "kd")
-        lines += loop("x[i] + hh * (ka[i] + 2.0 * kb[i] + 2.0 * kc[i] + kd[i]) / 6.0", "x")
-    return lines
+def _pasted_code(lowered: LoweredModel) -> LoopHooks:
+    """The hooks of the fixed-step loop with the model's statements pasted in."""
+    local = {}  # the loop's own names for the arrays
+    defined: set[int] = set()
+    step_outputs = ["t = tk", *_render(lowered.outputs, local, defined)]
+    records = lowered.record_slots
 
+    def record(returning: Returning) -> list[str]:
+        lines = ["out_t[n_rec] = tk", *(f"out_y[n_rec, {j}] = s_{slot}" for j, slot in enumerate(records))]
+        if records:
+            finite = " and ".join(f"math.isfinite(s_{slot})" for slot in records)
+            lines += [f"if check and not ({finite}):", *("    " + line for line in returning("k, n_rec + 1, 1"))]
+        return lines
 
-_SLOT = re.compile(r"\bs\[(\d+)\]")
+    rendered: dict[tuple, list[str]] = {}  # each program once per renaming: a 500-block model has many stages
 
+    def renamed(program: str, arrays: dict[str, str]) -> list[str]:
+        arrays = {name: to for name, to in arrays.items() if name != to and name in named[program]}
+        key = (program, tuple(sorted(arrays.items())))
+        if key not in rendered:
+            rendered[key] = _render(getattr(lowered, program), arrays)
+        return rendered[key]
 
-def _localise(lines: list[str]) -> list[str]:
-    """Signals as local variables (s_12) instead of array slots (s[12]) inside the loop: numba
-    compiles that faster and LLVM keeps them in registers."""
-    return [_SLOT.sub(r"s_\1", line) for line in lines]
+    named = {program: {n.id for part in getattr(lowered, program) for statement in part.statements
+                       for n in ast.walk(statement) if isinstance(n, ast.Name)} for program in ("outputs", "derivatives")}
 
+    def stage(t: str, x: str, k: str, with_outputs: bool) -> list[str]:
+        arrays = {"x": x, "dx": k}
+        return [f"t = {t}", *(renamed("outputs", arrays) if with_outputs else []), *renamed("derivatives", arrays)]
 
-def _record_lines(record_slots: list[int]) -> str:
-    lines = ["out_t[n_rec] = tk"]
-    for j, slot in enumerate(record_slots):
-        lines.append(f"out_y[n_rec, {j}] = s_{slot}")
-    if record_slots:
-        finite = " and ".join(f"math.isfinite(s_{slot})" for slot in record_slots)
-        lines += [f"if check and not ({finite}):", "    return k, n_rec + 1, 1"]
-    return _indent(lines, 3)
-
-
-def _run_fixed(order: int, outputs: list[str], derivs: list[str], update: list[str], record_slots: list[int]) -> str:
-    """The fixed-step loop of one Runge-Kutta order, the model's code pasted in."""
-    outputs, derivs, update = _localise(outputs), _localise(derivs), _localise(update)
-    step_outputs = ["t = tk"] + outputs
-    body = _indent(step_outputs, 2)
-    upd = _indent(["t = tk"] + update, 2) if update else ""
-    adv = _indent(_advance(order, outputs, derivs), 3)
-    fresh = "False" if update else "True"
-    n_signals = max([int(m) + 1 for line in outputs for m in re.findall(r"\bs_(\d+)", line)] or [0])
+    update = ["t = tk", *_render(lowered.update, local)] if lowered.update else []
     # Every signal defined before the loop: a block that reads a signal computed after it (it has
     # no direct feedthrough) sees 0.0 on the very first step, as the zeroed array used to give.
-    define = _indent([f"s_{k} = 0.0" for k in range(n_signals)], 1)
-    return _RUN_FIXED_TEMPLATE.format(order=order, outputs=body, update=upd, advance=adv, fresh=fresh,
-                                      record=_record_lines(record_slots), define=define)
-
-
-# numba's "numpy" error model: x/0 gives Inf or NaN, as LabVIEW does, and the NaN/Inf check
-# reports it, instead of an exception from inside the kernel.
-# Steps k0 .. k1_end-1 from t0 + k*h, recording every `every`-th step. Returns (next k, samples
-# recorded, status): status 1 NaN/Inf, 2 a state beyond 1e12. A step that a breakpoint (a Step's
-# edge) falls inside is split there; `tm`, the time the (sub)step started, is what jumping
-# signals read, so they are constant inside every (sub)step. `fresh` says the signals were just
-# computed at the step's start, so the first stage need not compute them again.
-_RUN_FIXED_TEMPLATE = """@njit(cache=True, error_model="numpy")
-def run_fixed_{order}(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check):
-    nx = x.shape[0]
-    ka = np.empty(nx)
-    kb = np.empty(nx)
-    kc = np.empty(nx)
-    kd = np.empty(nx)
-    xt = np.empty(nx)
-    nb = bps.shape[0]
-    eps = 1e-9 * h
-{define}
-    jb = 0
-    n_rec = 0
-    countdown = k0 % every
-    if countdown:
-        countdown = every - countdown
-    for k in range(k0, k1_end):
-        tk = t0 + k * h
-        tm = tk
-        while jb < nb and bps[jb] <= tk + eps:
-            if bps[jb] > tm:
-                tm = bps[jb]
-            jb += 1
-{outputs}
-        if countdown == 0:
-            countdown = every
-{record}
-            n_rec += 1
-        countdown -= 1
-        if k == n_total:
-            return k + 1, n_rec, 0
-{update}
-        fresh = {fresh}
-        t_end = t0 + (k + 1) * h
-        ta = tk
-        while True:
-            split = jb < nb and bps[jb] < t_end - eps
-            tb = bps[jb] if split else t_end
-            hh = tb - ta
-{advance}
-            if not split:
-                break
-            jb += 1
-            ta = tb
-            tm = tb
-            fresh = False
-        if check:
-            for i in range(nx):
-                if not math.isfinite(x[i]):
-                    return k + 1, n_rec, 1
-                if abs(x[i]) > 1e12:
-                    return k + 1, n_rec, 2
-    return k1_end, n_rec, 0
-"""
+    n_signals = max(defined) + 1 if defined else 0
+    return LoopHooks(prologue=[f"s_{k} = 0.0" for k in range(n_signals)], step_outputs=step_outputs, record=record,
+                     update=update, fresh="False" if lowered.update else "True", stage=stage, at_split=[], leave=[])
 
 
 class KernelUpgrade:
@@ -385,13 +247,12 @@ def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledMode
         raise ValueError(f"the kernel {kernel!r} is not one of {', '.join(KERNELS)}; "
                          "check --kernel or $LABPANEL_KERNEL")
     layout = plan(analysis)
-    code = block_code(analysis, layout)
-    source = generate(analysis, layout, code)
+    lowered = lower(analysis, layout)
+    source = generate(lowered)
     key = kernel_key(source)
-    records_all = [slot for node_id in analysis.order for _, slot in _records_of(analysis.nodes[node_id], layout)]
     backend: Any = None
-    if kernel == "interpreted" or (kernel == "auto" and code.n_lines > INTERPRET_ABOVE):
-        backend = _tape_kernel(code, layout, records_all, required=kernel == "interpreted")
+    if kernel == "interpreted" or (kernel == "auto" and lowered.n_lines > INTERPRET_ABOVE):
+        backend = _tape_kernel(lowered, required=kernel == "interpreted")
     if backend is None:
         key, backend = load_kernel(source)
     nodes = analysis.nodes
@@ -410,39 +271,24 @@ def compile_model(analysis: Analysis, kernel: str | None = None) -> CompiledMode
         state_names += [node_id if len(xs) == 1 else f"{node_id}[{k}]" for k in range(len(xs))]
         zs = node.kind.initial_memory(node.params, node.in_widths)
         z0[layout.z_offset[node_id]:layout.z_offset[node_id] + len(zs)] = zs
-        records += _records_of(node, layout)
-        for name, _ in _records_of(node, layout):
+        records += records_of(node, layout)
+        for name, _ in records_of(node, layout):
             unit = node.params.get("units") or node.params.get("unit") or ""
             if unit:
                 units[name] = unit
     return CompiledModel(analysis, layout, source, key, backend, p, x0, z0, records, state_names, units)
 
 
-def _tape_kernel(code: BlockCode, layout: Layout, record_slots: list[int], required: bool):
+def _tape_kernel(lowered: LoweredModel, required: bool):
     """The model's tape on the interpreter, or None when its code is beyond the tape (numba then)."""
     try:
-        tape = tape_translator.translate(code.outputs, code.derivatives, code.update, n_signals=layout.n_signals,
-                         n_params=layout.n_params, n_states=layout.n_states, n_memory=layout.n_memory)
+        tape = tape_translator.translate_lowered(lowered)
     except TapeUnsupported as exc:
         if required:
             raise TapeUnsupported(f"this model cannot run interpreted (its block code has {exc}); "
                                   "run it with the compiled kernel") from None
         return None
-    return TapeKernel(tape, record_slots)
-
-
-def _records_of(node: Node, layout: Layout) -> list[tuple[str, int]]:
-    kind = node.kind.panel_kind
-    if kind not in ("chart", "indicator"):
-        return []
-    names = node.inputs if kind == "chart" else [node.block.name]
-    out = []
-    for name, slots in zip(names, layout.in_slots[node.id]):
-        if len(slots) == 1:
-            out.append((name, slots[0]))
-        else:
-            out += [(f"{name} {k}", slot) for k, slot in enumerate(slots)]
-    return out
+    return TapeKernel(tape, lowered.record_slots)
 
 
 def structure_of(model: CompiledModel) -> dict[str, Any]:

@@ -2,7 +2,8 @@
 
 It offers what a generated kernel module offers (`outputs`, `rates`, `derivatives`, `update`,
 `run_fixed_1` .. `run_fixed_4`, same arguments, same results), so runs, solvers and hardware
-loops cannot tell the two apart. The interpreter's source below is loaded like a generated
+loops cannot tell the two apart. The fixed-step loops are the numba kernel's own
+(engines.sim.fixed_step), with hooks that run the tape where the kernel pastes the model's code. The interpreter's source below is loaded like a generated
 kernel (engines.sim.kernel_cache.load_kernel) so its on-disk cache is named by the hash of its source
 and of the helpers it calls: a changed helper can never keep running as stale machine code.
 """
@@ -12,6 +13,7 @@ from types import ModuleType
 
 import numpy as np
 
+from labpanel.engines.sim.fixed_step import LoopHooks, Returning, fixed_step_source
 from labpanel.engines.sim.kernel_cache import CODEGEN_VERSION, helper_imports, load_kernel
 from labpanel.engines.sim.tape import OP, OPCODES, Tape
 
@@ -174,118 +176,6 @@ def _leave(reg, z, z0):
         z[i] = reg[z0 + i]
 
 
-@njit(cache=True, error_model="numpy", nogil=True)  # nogil: a kernel compiling beside it gets the GIL
-def run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check,
-              out_code, der_code, upd_code, reg, regions, rec):
-    """The generated kernels' run_fixed_<order>, with the model's code run from its tape."""
-    s0, n_signals, p0, x0, dx0, z0 = regions[0], regions[1], regions[2], regions[3], regions[4], regions[5]
-    nx = x.shape[0]
-    ka = np.empty(nx)
-    kb = np.empty(nx)
-    kc = np.empty(nx)
-    kd = np.empty(nx)
-    xt = np.empty(nx)
-    nb = bps.shape[0]
-    n_out = rec.shape[0]
-    has_update = upd_code.shape[0] > 0
-    eps = 1e-9 * h
-    _enter(reg, x, z, p, s0, n_signals, p0, x0, z0)
-    reg[2] = h
-    jb = 0
-    n_rec = 0
-    countdown = k0 % every
-    if countdown:
-        countdown = every - countdown
-    for k in range(k0, k1_end):
-        tk = t0 + k * h
-        tm = tk
-        while jb < nb and bps[jb] <= tk + eps:
-            if bps[jb] > tm:
-                tm = bps[jb]
-            jb += 1
-        reg[0] = tk
-        reg[1] = tm
-        for i in range(nx):
-            reg[x0 + i] = x[i]
-        execute(out_code, reg)
-        if countdown == 0:
-            countdown = every
-            out_t[n_rec] = tk
-            finite = True
-            for j in range(n_out):
-                v = reg[rec[j]]
-                out_y[n_rec, j] = v
-                if not math.isfinite(v):
-                    finite = False
-            if check and not finite:
-                _leave(reg, z, z0)
-                return k, n_rec + 1, 1
-            n_rec += 1
-        countdown -= 1
-        if k == n_total:
-            _leave(reg, z, z0)
-            return k + 1, n_rec, 0
-        if has_update:
-            reg[0] = tk
-            execute(upd_code, reg)
-            for i in range(nx):
-                x[i] = reg[x0 + i]
-        fresh = not has_update
-        t_end = t0 + (k + 1) * h
-        ta = tk
-        while True:
-            split = jb < nb and bps[jb] < t_end - eps
-            tb = bps[jb] if split else t_end
-            hh = tb - ta
-            _stage(out_code, der_code, reg, x, ka, ta, not fresh, x0, dx0)
-            if order == 1:
-                for i in range(nx):
-                    x[i] = x[i] + hh * ka[i]
-            elif order == 2:
-                for i in range(nx):
-                    xt[i] = x[i] + hh * ka[i]
-                _stage(out_code, der_code, reg, xt, kb, ta + hh, True, x0, dx0)
-                for i in range(nx):
-                    x[i] = x[i] + 0.5 * hh * (ka[i] + kb[i])
-            elif order == 3:
-                for i in range(nx):
-                    xt[i] = x[i] + 0.5 * hh * ka[i]
-                _stage(out_code, der_code, reg, xt, kb, ta + 0.5 * hh, True, x0, dx0)
-                for i in range(nx):
-                    xt[i] = x[i] - hh * ka[i] + 2.0 * hh * kb[i]
-                _stage(out_code, der_code, reg, xt, kc, ta + hh, True, x0, dx0)
-                for i in range(nx):
-                    x[i] = x[i] + hh * (ka[i] + 4.0 * kb[i] + kc[i]) / 6.0
-            else:
-                for i in range(nx):
-                    xt[i] = x[i] + 0.5 * hh * ka[i]
-                _stage(out_code, der_code, reg, xt, kb, ta + 0.5 * hh, True, x0, dx0)
-                for i in range(nx):
-                    xt[i] = x[i] + 0.5 * hh * kb[i]
-                _stage(out_code, der_code, reg, xt, kc, ta + 0.5 * hh, True, x0, dx0)
-                for i in range(nx):
-                    xt[i] = x[i] + hh * kc[i]
-                _stage(out_code, der_code, reg, xt, kd, ta + hh, True, x0, dx0)
-                for i in range(nx):
-                    x[i] = x[i] + hh * (ka[i] + 2.0 * kb[i] + 2.0 * kc[i] + kd[i]) / 6.0
-            if not split:
-                break
-            jb += 1
-            ta = tb
-            reg[1] = tb
-            fresh = False
-        if check:
-            for i in range(nx):
-                if not math.isfinite(x[i]):
-                    _leave(reg, z, z0)
-                    return k + 1, n_rec, 1
-                if abs(x[i]) > 1e12:
-                    _leave(reg, z, z0)
-                    return k + 1, n_rec, 2
-    _leave(reg, z, z0)
-    return k1_end, n_rec, 0
-
-
 @njit(cache=True, error_model="numpy")
 def evaluate(codes, t, tm, h, x, z, p, s, dx, reg, regions):
     """Run the programs in `codes` in turn at (t, x): the signals start from s and end in s; dx
@@ -309,11 +199,37 @@ def evaluate(codes, t, tm, h, x, z, p, s, dx, reg, regions):
 '''
 
 
+def _record(returning: Returning) -> list[str]:
+    return ["out_t[n_rec] = tk", "finite = True", "for j in range(n_out):", "    v = reg[rec[j]]",
+            "    out_y[n_rec, j] = v", "    if not math.isfinite(v):", "        finite = False",
+            "if check and not finite:", *("    " + line for line in returning("k, n_rec + 1, 1"))]
+
+
+def _stage_call(t: str, x: str, k: str, with_outputs: bool) -> list[str]:
+    return [f"_stage(out_code, der_code, reg, {x}, {k}, {t}, {with_outputs}, x0, dx0)"]
+
+
+TAPE_HOOKS = LoopHooks(
+    prologue=["s0, n_signals, p0, x0, dx0, z0 = regions[0], regions[1], regions[2], regions[3], regions[4], regions[5]",
+              "n_out = rec.shape[0]", "has_update = upd_code.shape[0] > 0",
+              "_enter(reg, x, z, p, s0, n_signals, p0, x0, z0)", "reg[2] = h"],
+    step_outputs=["reg[0] = tk", "reg[1] = tm", "for i in range(nx):", "    reg[x0 + i] = x[i]",
+                  "execute(out_code, reg)"],
+    record=_record,
+    update=["if has_update:", "    reg[0] = tk", "    execute(upd_code, reg)", "    for i in range(nx):",
+            "        x[i] = reg[x0 + i]"],
+    fresh="not has_update", stage=_stage_call, at_split=["reg[1] = tb"], leave=["_leave(reg, z, z0)"],
+    extra_arguments="out_code, der_code, upd_code, reg, regions, rec",
+    # nogil: a model's own kernel compiling beside a run (engines.sim.compiler.KernelUpgrade) gets the GIL
+    decorator='@njit(cache=True, error_model="numpy", nogil=True)')
+
+
 def interpreter_source() -> str:
     """The interpreter module's source, with the helpers' hashes in its import lines."""
+    loops = "\n\n".join(fixed_step_source(order, TAPE_HOOKS) for order in (1, 2, 3, 4))
     return (f"# LabPanel tape interpreter (codegen {CODEGEN_VERSION}, opcodes {len(OPCODES)}); do not edit.\n"
             "import math\n\nimport numpy as np\nfrom numba import njit\n\n"
-            + helper_imports(set(HELPERS)) + "\n" + _OPCODE_CONSTANTS + "\n\n" + _INTERPRETER)
+            + helper_imports(set(HELPERS)) + "\n" + _OPCODE_CONSTANTS + "\n\n" + _INTERPRETER + "\n\n" + loops)
 
 
 def load_interpreter() -> ModuleType:
@@ -345,11 +261,12 @@ class TapeKernel:
         return twin
 
     def _fixed(self, order: int):
+        loop = getattr(self.vm, f"run_fixed_{order}")
+
         def run_fixed(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check):
             t = self.tape
-            return self.vm.run_fixed(order, t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check,
-                                     t.outputs, t.derivatives, t.update, self._reg, self.regions,
-                                     self.record_registers)
+            return loop(t0, h, k0, k1_end, n_total, x, z, p, bps, every, out_t, out_y, check,
+                        t.outputs, t.derivatives, t.update, self._reg, self.regions, self.record_registers)
         run_fixed.__name__ = f"run_fixed_{order}"
         return run_fixed
 

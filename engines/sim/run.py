@@ -118,12 +118,12 @@ class Simulation:
         else:
             for name, value in values.items():
                 self.model.reset_node(self._assign(name, value)[0])
-        #: numba compiling this model's own kernel while its tape runs (a large model under "auto"),
-        #: switched to between chunks when ready; None when the run starts on its final kernel.
+        #: numba compiling this model's own kernel while its tape runs (a large model under "auto"):
+        #: started after the first chunk, switched to between chunks when ready; None otherwise.
         self.kernel_upgrade: KernelUpgrade | None = None
-        if (self.model.interpreted and self.params.fixed_step and (kernel or default_kernel()) == "auto"
-                and os.environ.get("LABPANEL_BACKGROUND_COMPILE", "1") != "0"):
-            self.kernel_upgrade = KernelUpgrade(self.model, FIXED_STEP[self.params.solver])
+        self._upgrade_wanted = (self.model.interpreted and self.params.fixed_step
+                                and (kernel or default_kernel()) == "auto"
+                                and os.environ.get("LABPANEL_BACKGROUND_COMPILE", "1") != "0")
         #: The device blocks by family, and the provider that opens each family's devices for a run.
         self.device_nodes = device_nodes(analysis)
         self._providers = providers_for(self.device_nodes, self.device_nodes, devices)
@@ -202,7 +202,8 @@ class Simulation:
 
         Raises SimulationError when the change is invalid or would need a recompile.
         """
-        from labpanel.engines.sim.compiler import generate, plan
+        from labpanel.engines.sim.compiler import generate
+        from labpanel.engines.sim.lowering import lower, plan
 
         node = self.analysis.nodes.get(block_id)
         if node is None:
@@ -215,7 +216,7 @@ class Simulation:
         before = node.params
         node.params = trial
         try:
-            same = generate(self.analysis, plan(self.analysis)) == self.model.source
+            same = generate(lower(self.analysis, plan(self.analysis))) == self.model.source
         finally:
             node.params = before
         if not same:
@@ -364,6 +365,10 @@ class Simulation:
             k_next, n_rec, status = run_fixed(t0, h, k, k_end, n_total, x, z, p, bps, every, out_t, out_y,
                                               prm.nan_inf_check)
             elapsed = time.perf_counter() - started
+            if self._upgrade_wanted:
+                # Only now: numba compiles under one lock, and the tape's loop had to be loaded first.
+                self._upgrade_wanted = False
+                self.kernel_upgrade = KernelUpgrade(model, order)
             if n_rec:
                 yield Chunk(out_t[:n_rec], out_y[:n_rec], model.record_names)
             if status:

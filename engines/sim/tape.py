@@ -23,6 +23,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from labpanel.engines.sim.lowering import LoweredModel
+
 WIDTH = 7  # opcode + up to six operands (the FIS call has six)
 
 # Opcodes, numbered by how often models use them (the interpreter tests them in this order).
@@ -163,13 +165,9 @@ class _Translator:
         return (array, lo.value), (array, hi.value)  # type: ignore[union-attr]
 
     # -- statements ----------------------------------------------------------------------------------------
-    def program(self, lines: list[str]) -> list[list]:
+    def program(self, statements: list[ast.stmt]) -> list[list]:
         code: list[list] = []
-        try:
-            tree = ast.parse("\n".join(lines))
-        except SyntaxError as exc:
-            raise TapeUnsupported(f"block code does not parse: {exc}") from None
-        for statement in tree.body:
+        for statement in statements:
             self.statement(statement, code)
         return code
 
@@ -359,14 +357,31 @@ def _callee(node: ast.Call) -> str:
 
 def translate(outputs: list[str], derivatives: list[str], update: list[str], *, n_signals: int,
               n_params: int, n_states: int, n_memory: int) -> Tape:
-    """The tape of a model's three code lists (the lines Emit collected, `s[k]` slots not localised).
+    """The tape of three programs given as lines of block code (as Emit collects them).
 
     Raises TapeUnsupported for code outside what blocks emit today (then compile with numba)."""
+    programs = []
+    for lines in (outputs, derivatives, update):
+        try:
+            programs.append(ast.parse("\n".join(lines)).body)
+        except SyntaxError as exc:
+            raise TapeUnsupported(f"block code does not parse: {exc}") from None
+    return _translate(programs, n_signals, n_params, n_states, n_memory)
+
+
+def translate_lowered(lowered: LoweredModel) -> Tape:
+    """The tape of a lowered model (engines.sim.lowering): the statements the numba kernel pastes."""
+    lay = lowered.layout
+    programs = [lowered.statements(parts) for parts in (lowered.outputs, lowered.derivatives, lowered.update)]
+    return _translate(programs, lay.n_signals, lay.n_params, lay.n_states, lay.n_memory)
+
+
+def _translate(programs: list[list[ast.stmt]], n_signals: int, n_params: int, n_states: int, n_memory: int) -> Tape:
     tr = _Translator(n_signals, n_params, n_states, n_memory)
-    programs = [tr.program(lines) for lines in (outputs, derivatives, update)]
+    codes = [tr.program(statements) for statements in programs]
     constants = [0.0] * len(tr.constants)
     for value, k in tr.constants.items():
         constants[k] = float("nan") if value == "nan" else float(value)
     regs = Registers(n_signals, n_params, n_states, n_memory, constants, tr.temporaries)
-    out, der, upd = (tr.resolve(code, regs) for code in programs)
+    out, der, upd = (tr.resolve(code, regs) for code in codes)
     return Tape(out, der, upd, regs)

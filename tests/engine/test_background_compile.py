@@ -11,9 +11,10 @@ def test_a_run_switches_to_the_compiled_kernel_mid_run_with_the_same_bits(monkey
     monkeypatch.setattr(compiler, "INTERPRET_ABOVE", 0)  # the motor counts as large: auto interprets it
     settings = dict(final_time=0.2, step_size=1e-5)
     sim = Simulation(example_path("dc_motor_fuzzy_pid"), kernel="auto", **settings)
-    assert sim.model.interpreted and sim.kernel_upgrade is not None
+    assert sim.model.interpreted
     chunks = sim.chunks()
-    first = [next(chunks)]  # run on the tape
+    first = [next(chunks)]  # run on the tape; the compile starts beside the run from here
+    assert sim.kernel_upgrade is not None
     assert sim.kernel_upgrade.wait(120) and not sim.kernel_upgrade.error
     rest = list(chunks)
     assert not sim.model.interpreted  # it switched
@@ -27,4 +28,5 @@ def test_a_run_switches_to_the_compiled_kernel_mid_run_with_the_same_bits(monkey
 
 def test_an_explicit_choice_is_kept():
     sim = Simulation(example_path("dc_motor"), kernel="interpreted", final_time=0.01)
+    sim.run()
     assert sim.kernel_upgrade is None and sim.model.interpreted
