@@ -18,6 +18,7 @@ from typing import Any
 
 from labpanel.engines.blocks import BlockType, get_block_type
 from labpanel.engines.diagram import VI, Analysis, Node, analyse
+from labpanel.engines.sim import compiler
 from labpanel.engines.sim.compiler import CompiledModel, compile_model, default_kernel
 
 CAPACITY = 32  # structures kept (a tuning session, the examples a class opens, a batch study)
@@ -84,7 +85,8 @@ def structure_key(vi: VI, kernel: str) -> tuple[tuple, dict[str, dict[str, Any]]
         values[b.id] = {n: v for n, v in b.params.items() if n in plain}
     wires = tuple((w.source.block, w.source.port, w.target.block, w.target.port) for w in vi.diagram.wires)
     where = (str(vi.path) if vi.path else "", str(vi.folder))
-    return (kernel, where, vi.diagram.loop_bounds is None, tuple(blocks), wires), values
+    choice = (kernel, compiler.INTERPRET_ABOVE)  # what "auto" picks depends on the threshold too
+    return (choice, where, vi.diagram.loop_bounds is None, tuple(blocks), wires), values
 
 
 def _plain_values(kind: BlockType) -> frozenset[str]:

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from labpanel.engines.diagram import analyse, load
 from labpanel.engines.examples import example_path
-from labpanel.engines.sim import compiler, simulate
+from labpanel.engines.sim import compiler, model_cache, simulate
 from labpanel.engines.sim.compiler import compile_model
 from labpanel.engines.sim.interpreter import interpreter_source, load_interpreter
 from labpanel.engines.sim.run import Diverged, Simulation, SimulationError
@@ -174,8 +174,9 @@ def test_auto_falls_back_to_numba_when_the_tape_cannot_express_a_model(monkeypat
     def refuse(*args, **kwargs):
         raise TapeUnsupported("a statement the tape lacks")
 
-    monkeypatch.setattr("labpanel.engines.sim.tape.translate", refuse)
+    monkeypatch.setattr("labpanel.engines.sim.tape.translate_lowered", refuse)
     monkeypatch.setattr(compiler, "INTERPRET_ABOVE", 0)
+    model_cache.clear()  # models prepared by earlier tests were translated before the patch
     analysis = analyse(load(example_path("dc_motor")))
     assert not compile_model(analysis, "auto").interpreted
     with pytest.raises(SimulationError, match="cannot run interpreted"):
