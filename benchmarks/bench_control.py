@@ -65,7 +65,14 @@ def measure(name: str) -> dict[str, float]:
         setattr(kernel, attribute, loop)
     prm = sim.params
     n_total = int(round((prm.final_time - prm.initial_time) / prm.step_size))
-    return {"run": best_run, "kernel": best_kernel, "steps": n_total, **_fis_share(sim, n_total)}
+    from labpanel.engines.diagram import load
+    from labpanel.engines.sim import simulate
+
+    vi = load(example_path(name))
+    simulate(vi)  # the structure is prepared once; later calls reuse it
+    simulate_s = _best(lambda: simulate(vi))
+    return {"run": best_run, "kernel": best_kernel, "simulate": simulate_s, "steps": n_total,
+            **_fis_share(sim, n_total)}
 
 
 def _fis_inputs(sim, n_total: int) -> dict[tuple[int, int], list[np.ndarray]]:
@@ -141,6 +148,7 @@ def main() -> None:
           "inputs they had in the run; of kernel: FIS / kernel")
     print(f"  {'VI':<20} {'run':>9} {'kernel':>9} {'overhead':>9} {'FIS':>9} {'of kernel':>9} {'evals':>6} "
           f"{'per step':>8}  target")
+    results = {}
     for name in VIS:
         m = measure(name)
         target = TARGETS_MS.get(name)
@@ -149,6 +157,12 @@ def main() -> None:
         share = f"{m['fis'] / m['kernel']:9.0%}" if m["fis_evals"] else f"{'-':>9}"
         print(f"  {name:<20} {m['run'] * 1e3:6.2f} ms {m['kernel'] * 1e3:6.2f} ms {(m['run'] - m['kernel']) * 1e3:6.2f} ms "
               f"{fis} {share} {m['fis_evals']:6d} {m['kernel'] / m['steps'] * 1e9:5.0f} ns  {verdict}")
+        results[name] = m
+    print("  simulate(vi) from a script, the VI object reused (values may change, the structure is cached):")
+    for name, m in results.items():
+        over = (m["simulate"] - m["kernel"]) * 1e3
+        print(f"  {name:<20} simulate {m['simulate'] * 1e3:6.2f} ms, its kernel {m['kernel'] * 1e3:6.2f} ms: "
+              f"{over:5.2f} ms over the kernel (goal < 0.5 ms {'met' if over < 0.5 else 'MISSED'})")
 
 
 if __name__ == "__main__":

@@ -9,16 +9,15 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING, Iterator
+from typing import Any, Iterator
 
 import numpy as np
 from scipy.integrate import BDF, RK23, RK45
 
 from labpanel.engines.sim.events import CHATTER_EVENTS, EventLocator, event_slots
+from labpanel.engines.sim.params import CHUNK_SECONDS, STATE_LIMIT
+from labpanel.engines.sim.results import Chunk, SimulationError
 from labpanel.engines.sim.rosenbrock import Rosenbrock
-
-if TYPE_CHECKING:
-    from labpanel.engines.sim.run import Chunk, Simulation
 
 METHODS = {"Runge-Kutta 23": RK23, "Runge-Kutta 45": RK45, "BDF": BDF, "Rosenbrock": Rosenbrock}
 STIFF = ("BDF", "Rosenbrock")
@@ -41,9 +40,9 @@ def too_small_step_advice(solver: str) -> str:
     return "lower the minimum step size, loosen the tolerances, or choose BDF or Rosenbrock for a stiff model"
 
 
-def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
-    from labpanel.engines.sim.run import CHUNK_SECONDS, STATE_LIMIT, Chunk, SimulationError
-
+def variable_chunks(sim: Any) -> Iterator[Chunk]:
+    """The chunks of a variable-step run of `sim` (an engines.sim.run.Simulation: its params,
+    model, aborted, apply_pending, diverged, pace and stability_hint)."""
     prm, model = sim.params, sim.model
     kernel = model.kernel
     method = METHODS[prm.solver]
@@ -92,7 +91,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
     last_event, chatter, chattered, pause_until = -math.inf, 0, False, -math.inf
     first_step = prm.step_size
     while not sim.aborted:
-        sim._apply_pending()
+        sim.apply_pending()
         horizon = tf if math.isfinite(tf) else seg_start + HORIZON_STEPS * dt_out
         bps = model.breakpoints(seg_start, horizon)
         seg_end = float(bps[0]) if bps.size and bps[0] < horizon else horizon
@@ -144,7 +143,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
                                           f"t = {solver.t:.6g} s, below the minimum step size "
                                           f"({prm.minimum_step_size:g} s): {too_small_step_advice(prm.solver)}")
                 if prm.nan_inf_check and (not np.all(np.isfinite(solver.y)) or np.any(np.abs(solver.y) > STATE_LIMIT)):
-                    raise sim._diverged(1 if not np.all(np.isfinite(solver.y)) else 2, solver.t, solver.y)
+                    raise sim.diverged(1 if not np.all(np.isfinite(solver.y)) else 2, solver.t, solver.y)
                 dense = None
                 t_end, y_end = solver.t, solver.y
                 event_at = None
@@ -176,7 +175,7 @@ def variable_chunks(sim: "Simulation") -> Iterator["Chunk"]:
                     yield flush()
                     last_yield = time.perf_counter()
                     if prm.synchronize_to_timing_source:
-                        sim._pace(wall0, (rows_t[-1] if rows_t else t_end - t0) / prm.speed_factor)
+                        sim.pace(wall0, (rows_t[-1] if rows_t else t_end - t0) / prm.speed_factor)
                 # Not watching (the model chatters), the modes follow the model at each step's end.
                 switched = events.any and not watching and events.would_switch(t_end, tm, held)
                 if (event_at is not None or switched or not np.array_equal(held, y_end)) and t_end < seg_end:
