@@ -377,6 +377,22 @@ class Modes:
         self.e.line(f"{self.surface(j)} = {expression}")
 
 
+class LimitPerElement:
+    """Mixin for elementwise blocks whose only memory is one held mode and two surfaces per element
+    of the input (a Saturation's limits, a Dead Zone's edges, a Quantizer's rounding edges)."""
+
+    def zero_crossings(self, params: dict[str, Any], in_widths: Sequence[int]) -> ZeroCrossings:
+        return ZeroCrossings(modes=in_widths[0], surfaces=2 * in_widths[0])
+
+    def n_memory(self, params: dict[str, Any], in_widths: Sequence[int]) -> int:
+        return self.zero_crossings(params, in_widths).slots
+
+    @staticmethod
+    def modes(e: Emit) -> Modes:
+        width = e.out_width(0)
+        return Modes(e, 0, ZeroCrossings(width, 2 * width))
+
+
 class SingleInputBlock(BlockType):
     """A block with one input, 'in', and one output, 'out' (gains, limits, filters)."""
 

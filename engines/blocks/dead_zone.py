@@ -1,11 +1,11 @@
 """Dead Zone: zero output inside [start, end], the input shifted by the zone's edge outside it."""
-from labpanel.engines.blocks.base import Modes, Param, SingleInputBlock, ZeroCrossings, register
+from labpanel.engines.blocks.base import LimitPerElement, Param, SingleInputBlock, register
 
 INSIDE, ABOVE, BELOW = 1, 2, 3  # held modes of each element
 
 
 @register
-class DeadZone(SingleInputBlock):
+class DeadZone(LimitPerElement, SingleInputBlock):
     name = "Dead Zone"
     category = "Nonlinear"
     description = "Outputs 0 for inputs in [start, end], input - end above it and input - start below it."
@@ -20,16 +20,9 @@ class DeadZone(SingleInputBlock):
     def pack(self, params, in_widths):
         return [float(params["start"]), float(params["end"])]
 
-    def zero_crossings(self, params, in_widths):
-        # Per element: one mode (inside, above or below the zone) and a surface per edge.
-        return ZeroCrossings(modes=in_widths[0], surfaces=2 * in_widths[0])
-
-    def n_memory(self, params, in_widths):
-        return self.zero_crossings(params, in_widths).slots
-
     def emit_outputs(self, e, params):
         w = e.out_width(0)
-        modes = Modes(e, 0, ZeroCrossings(w, 2 * w))
+        modes = self.modes(e)
         start, end = e.p(0), e.p(1)
         for k in range(w):
             u = e.u(0, k)

@@ -1,9 +1,9 @@
 """Quantizer: rounds a signal to a multiple of the quantization interval."""
-from labpanel.engines.blocks.base import Modes, Param, SingleInputBlock, ZeroCrossings, register
+from labpanel.engines.blocks.base import LimitPerElement, Param, SingleInputBlock, register
 
 
 @register
-class Quantizer(SingleInputBlock):
+class Quantizer(LimitPerElement, SingleInputBlock):
     name = "Quantizer"
     category = "Nonlinear"
     description = "Outputs interval * round(input / interval) (halves away from zero)."
@@ -14,16 +14,9 @@ class Quantizer(SingleInputBlock):
     def pack(self, params, in_widths):
         return [float(params["interval"])]
 
-    def zero_crossings(self, params, in_widths):
-        # Per element: the held level, and a surface at each of its two rounding edges.
-        return ZeroCrossings(modes=in_widths[0], surfaces=2 * in_widths[0])
-
-    def n_memory(self, params, in_widths):
-        return self.zero_crossings(params, in_widths).slots
-
     def emit_outputs(self, e, params):
         w = e.out_width(0)
-        modes = Modes(e, 0, ZeroCrossings(w, 2 * w))
+        modes = self.modes(e)
         q = e.p(0)
         for k in range(w):
             u, m = e.u(0, k), modes.mode(k)

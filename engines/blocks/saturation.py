@@ -1,11 +1,11 @@
 """Saturation: limits a signal to [lower limit, upper limit] (a motor supply's rails)."""
-from labpanel.engines.blocks.base import Modes, Param, SingleInputBlock, ZeroCrossings, register
+from labpanel.engines.blocks.base import LimitPerElement, Param, SingleInputBlock, register
 
 LINEAR, UPPER, LOWER = 1, 2, 3  # held modes of each element
 
 
 @register
-class Saturation(SingleInputBlock):
+class Saturation(LimitPerElement, SingleInputBlock):
     name = "Saturation"
     category = "Nonlinear"
     description = "Passes the input through, clipped to [lower limit, upper limit]."
@@ -20,16 +20,9 @@ class Saturation(SingleInputBlock):
     def pack(self, params, in_widths):
         return [float(params["lower_limit"]), float(params["upper_limit"])]
 
-    def zero_crossings(self, params, in_widths):
-        # Per element: one mode (linear, at the upper or the lower limit) and a surface per limit.
-        return ZeroCrossings(modes=in_widths[0], surfaces=2 * in_widths[0])
-
-    def n_memory(self, params, in_widths):
-        return self.zero_crossings(params, in_widths).slots
-
     def emit_outputs(self, e, params):
         w = e.out_width(0)
-        modes = Modes(e, 0, ZeroCrossings(w, 2 * w))
+        modes = self.modes(e)
         lo, hi = e.p(0), e.p(1)
         for k in range(w):
             u = e.u(0, k)
