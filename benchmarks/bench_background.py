@@ -16,28 +16,27 @@ import sys
 import tempfile
 
 PROBE = r"""
-import json, sys, time
+import json, time
 import numba, numpy as np
 from benchmarks.bench_editor import generated_vi
 from labpanel.engines.sim import Simulation, simulate
 vi = generated_vi(500)
-settings = dict(final_time=float(sys.argv[1]), step_size=1e-5, solver="Runge-Kutta 1 (Euler)")
+settings = dict(step_size=1e-5, solver="Runge-Kutta 1 (Euler)", decimation=10)
 t0 = time.perf_counter()
-sim = Simulation(vi, kernel="auto", **settings)
-chunks = sim.chunks()
-got = [next(chunks)]
-first = time.perf_counter() - t0
-for chunk in chunks:
+sim = Simulation(vi, kernel="auto", final_time=float("inf"), **settings)  # runs until aborted
+got, first, switched_at = [], None, None
+for chunk in sim.chunks():
     got.append(chunk)
-    if sim.kernel_upgrade is None:
-        break
-switched_at = time.perf_counter() - t0
-got += list(chunks)
+    first = first or time.perf_counter() - t0
+    if switched_at is None and not sim.model.interpreted:
+        switched_at = time.perf_counter() - t0
+        after = len(got)
+    if switched_at is not None and len(got) >= after + 5 or time.perf_counter() - t0 > 600:
+        sim.abort()
 t = np.concatenate([c.t for c in got]); y = np.concatenate([c.values for c in got])
-ref = simulate(vi, kernel="compiled", **settings)
+ref = simulate(vi, kernel="compiled", final_time=float(t[-1]), **settings)
 same = bool(np.array_equal(t, ref.t) and all(np.array_equal(y[:, k], ref.signals[n]) for k, n in enumerate(got[0].names)))
-print(json.dumps({"first_chunk_s": first, "switched_s": switched_at, "interpreted_at_start": True,
-                  "switched": not sim.model.interpreted, "bit_identical": same}))
+print(json.dumps({"first_chunk_s": first, "switched_s": switched_at, "samples": int(t.size), "bit_identical": same}))
 """
 
 FOREGROUND = r"""
@@ -60,14 +59,16 @@ def _fresh(script: str, *args: str) -> dict:
 
 
 def main() -> None:
-    background = _fresh(PROBE, "60.0")
+    background = _fresh(PROBE)
     foreground = _fresh(FOREGROUND)
     print("500-block diagram, Euler 1e-5 s, kernel auto, fresh process, empty kernel cache:")
     print(f"  first chunk after            {background['first_chunk_s']:7.2f} s (tape interpreter)   "
           f"reference: numba compile in the foreground {foreground['ready_s']:7.2f} s")
-    print(f"  switched to the compiled kernel after {background['switched_s']:7.2f} s "
-          f"({'switched' if background['switched'] else 'NOT switched'}), result "
-          f"{'bit-identical' if background['bit_identical'] else 'DIFFERENT'} to the compiled kernel's")
+    switched = background["switched_s"]
+    print(f"  switched to the compiled kernel after {switched:7.2f} s" if switched is not None else
+          "  NOT switched within 600 s", end="")
+    print(f"; {background['samples']} samples, {'bit-identical' if background['bit_identical'] else 'DIFFERENT'} "
+          "to the compiled kernel's run of the same span")
 
 
 if __name__ == "__main__":

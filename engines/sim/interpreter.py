@@ -2,10 +2,11 @@
 
 It offers what a generated kernel module offers (`outputs`, `rates`, `derivatives`, `update`,
 `run_fixed_1` .. `run_fixed_4`, same arguments, same results), so runs, solvers and hardware
-loops cannot tell the two apart. The fixed-step loops are the numba kernel's own
-(engines.sim.fixed_step), with hooks that run the tape where the kernel pastes the model's code. The interpreter's source below is loaded like a generated
-kernel (engines.sim.kernel_cache.load_kernel) so its on-disk cache is named by the hash of its source
-and of the helpers it calls: a changed helper can never keep running as stale machine code.
+loops cannot tell the two apart. Its fixed-step loops are the numba kernel's own loop
+(engines.sim.fixed_step) with hooks that run the tape where the kernel pastes the model's code.
+The interpreter's source is loaded like a generated kernel (engines.sim.kernel_cache.load_kernel),
+so its on-disk cache is named by the hash of its source and of the helpers it calls: a changed
+helper can never keep running as stale machine code.
 """
 from __future__ import annotations
 
