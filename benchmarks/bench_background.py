@@ -1,7 +1,8 @@
 """Background compile benchmark: the editor's generated 500-block diagram under kernel "auto".
 
-In a fresh process with an empty kernel cache: the time to the first chunk (the tape interpreter
-runs at once) beside numba's cold compile of the model's own kernel on a background thread, which
+In a fresh process with a kernel cache that holds only the interpreter (as after `labpanel
+precompile`, once per install): the time to the first chunk (the tape interpreter runs at once)
+beside numba's cold compile of the model's own kernel on a background thread, which
 the run switches to between chunks; and whether the switched run equals the compiled kernel's run
 bit for bit. Reference: the same compile done in the foreground (kernel "compiled"), in the same run.
 
@@ -51,17 +52,26 @@ print(json.dumps({"ready_s": time.perf_counter() - t0}))
 """
 
 
-def _fresh(script: str, *args: str) -> dict:
+WARM_INTERPRETER = r"""
+from labpanel.engines.examples import example_path
+from labpanel.engines.sim import Simulation
+Simulation(example_path("dc_motor"), kernel="interpreted", final_time=2e-5, step_size=1e-5).run()
+"""
+
+
+def _fresh(script: str, *, warm: bool = False) -> dict:
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, LABPANEL_CACHE_DIR=cache)
-        out = subprocess.run([sys.executable, "-c", script, *args], env=env, capture_output=True, text=True, check=True)
+        if warm:
+            subprocess.run([sys.executable, "-c", WARM_INTERPRETER], env=env, capture_output=True, check=True)
+        out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 def main() -> None:
-    background = _fresh(PROBE)
+    background = _fresh(PROBE, warm=True)
     foreground = _fresh(FOREGROUND)
-    print("500-block diagram, Euler 1e-5 s, kernel auto, fresh process, empty kernel cache:")
+    print("500-block diagram, Euler 1e-5 s, kernel auto, fresh process, kernel cache with the interpreter only:")
     print(f"  first chunk after            {background['first_chunk_s']:7.2f} s (tape interpreter)   "
           f"reference: numba compile in the foreground {foreground['ready_s']:7.2f} s")
     switched = background["switched_s"]
