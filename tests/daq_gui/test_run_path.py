@@ -42,6 +42,7 @@ def test_the_app_worker_runs_the_same_samples(mydaq, qtbot):
     thread.chunkReady.connect(chunks.append)
     with qtbot.waitSignal(thread.finishedRun, timeout=20_000) as done:
         thread.start()
+    assert thread.wait(5_000)  # finishedRun comes just before the thread ends; a QThread dropped running aborts
     assert done.args[0].status == "done"
     qtbot.waitUntil(lambda: sum(len(c.t) for c in chunks) == done.args[0].samples)
     worker_vapp = np.concatenate([c.signals["Vapp"] for c in chunks])
