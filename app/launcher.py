@@ -109,6 +109,7 @@ class Launcher(QMainWindow):
         self.setObjectName("Launcher")
         self.setAcceptDrops(True)
         self.open_vis: list = []  # the VIControllers of open VIs
+        self.notebook_path = None  # the lab notebook's file; None: $LABPANEL_NOTEBOOK or the user data folder
         self.tree = QTreeWidget()
         self.tree.setObjectName("experiments")
         self.tree.setHeaderLabels(["Experiment", "Aim"])
@@ -151,12 +152,17 @@ class Launcher(QMainWindow):
         open_action = QAction("Open...", self)
         open_action.setShortcut(QKeySequence.StandardKey.Open)
         open_action.triggered.connect(lambda _=False: self.open_dialog())
+        record_action = QAction("Lab Record...", self)
+        record_action.setObjectName("Lab Record")
+        record_action.setToolTip("Your notebook: the records of your experiments, their tables, Check my table, export")
+        record_action.triggered.connect(lambda _=False: self.open_record())
         quit_action = QAction("Quit", self)
         quit_action.setShortcut(QKeySequence.StandardKey.Quit)
         quit_action.triggered.connect(lambda _=False: self.close())
         file_menu = self.menuBar().addMenu("&File")
         file_menu.addAction(new_action)
         file_menu.addAction(open_action)
+        file_menu.addAction(record_action)
         file_menu.addAction(quit_action)
         self._fill_tree()
         self.tree.resizeColumnToContents(0)  # every experiment's title in full
@@ -227,6 +233,38 @@ class Launcher(QMainWindow):
 
     # -- opening -----------------------------------------------------------------------------
     def _activated(self, item: QTreeWidgetItem, _column: int) -> None:
+        group = item.parent().text(0) if item.parent() is not None else None
+        self._open_item(item)
+        if group is not None:
+            self.start_procedure(group)
+
+    def open_record(self):
+        """File > Lab Record: the notebook's records and tables (Check my table, export)."""
+        from labpanel.app.record_window import RecordWindow
+
+        self.record_window = RecordWindow(self.notebook_path)
+        self.record_window.show()
+        return self.record_window
+
+    def start_procedure(self, group: str):
+        """Follow the group's procedure (its pane in every window of the experiment); None: it has none yet."""
+        from labpanel.app import procedure_session
+        from labpanel.app.procedure_session import PROCEDURE_OF_GROUP, ProcedureSession
+        from labpanel.app.vi_window import VIController
+
+        procedure_session.open_vi_controllers = lambda: VIController._open
+        procedure_id = PROCEDURE_OF_GROUP.get(group)
+        if procedure_id is None:
+            return None
+        session = getattr(self, "procedure_session", None)
+        if session is None or session.procedure.id != procedure_id:
+            if session is not None:
+                session.close()
+            self.procedure_session = ProcedureSession(procedure_id, notebook_path=self.notebook_path, parent=self)
+        self.procedure_session.refresh()
+        return self.procedure_session
+
+    def _open_item(self, item: QTreeWidgetItem) -> None:
         tool = item.data(0, ROLE_TOOL)
         if tool == "daq_assistant":
             self.open_daq_assistant()
