@@ -17,7 +17,7 @@ from types import ModuleType
 
 from labpanel.engines.places import kernel_cache_dir
 
-CODEGEN_VERSION = "6"
+CODEGEN_VERSION = "7"  # 7: the package rename to labpanel.* (kernels cached before it name modules that are gone)
 
 
 def cache_dir() -> Path:
