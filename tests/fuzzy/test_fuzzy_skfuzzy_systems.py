@@ -30,15 +30,20 @@ def test_random_mamdani_systems_agree_with_skfuzzy(data):
     # Only outputs whose set is clearly non-empty: a faint firing (a grade of 1e-6) may exist in
     # one system and not in the other, where antecedent grades are interpolated, and scikit-fuzzy
     # divides a set's moment by max(area, eps), which flattens sets of tiny area towards 0.
-    peaks = np.array([[d.aggregate.max() for d in fis.evaluate_detailed(row).output_details] for row in X])
-    assume((peaks >= 0.05).any())
+    # Likewise a sliver: a set whose area is under 1 % of its universe (a few of the 101 samples) has a
+    # centroid that depends on how each library interpolates those samples.
+    details = [fis.evaluate_detailed(row).output_details for row in X]
+    peaks = np.array([[d.aggregate.max() for d in row] for row in details])
+    areas = np.array([[d.aggregate.mean() for d in row] for row in details])  # area / span, on the sample grid
+    clear = (peaks >= 0.05) & (areas >= 0.01)
+    assume(clear.any())
     system = to_skfuzzy(fis)
-    for row, y, peak in zip(X, ours, peaks):
-        if not (peak >= 0.05).any():
+    for row, y, peak in zip(X, ours, clear):
+        if not peak.any():
             continue
         theirs = skfuzzy_evaluate(system, fis, row)
         for m, var in enumerate(fis.outputs):
-            if peak[m] >= 0.05:
+            if peak[m]:
                 event("compared an output")
                 span = var.range[1] - var.range[0]
                 assert abs(y[m] - theirs[m]) <= 0.01 * span, (row, m, y[m], theirs[m])
