@@ -30,12 +30,12 @@ def test_random_mamdani_systems_agree_with_skfuzzy(data):
     # Only outputs whose set is clearly non-empty: a faint firing (a grade of 1e-6) may exist in
     # one system and not in the other, where antecedent grades are interpolated, and scikit-fuzzy
     # divides a set's moment by max(area, eps), which flattens sets of tiny area towards 0.
-    # Likewise a sliver: a set whose area is under 1 % of its universe (a few of the 101 samples) has a
-    # centroid that depends on how each library interpolates those samples.
+    # MATLAB's dsigmf is |sigmf(a1, c1) - sigmf(a2, c2)|, scikit-fuzzy's the signed difference: where the
+    # difference goes negative the two libraries define different sets, so such systems are not compared.
+    assume(not any(_signed_dsigmf_goes_negative(mf, var.range) for var in fis.inputs + fis.outputs for mf in var.mfs))
     details = [fis.evaluate_detailed(row).output_details for row in X]
     peaks = np.array([[d.aggregate.max() for d in row] for row in details])
-    areas = np.array([[d.aggregate.mean() for d in row] for row in details])  # area / span, on the sample grid
-    clear = (peaks >= 0.05) & (areas >= 0.01)
+    clear = peaks >= 0.05
     assume(clear.any())
     system = to_skfuzzy(fis)
     for row, y, peak in zip(X, ours, clear):
@@ -47,6 +47,14 @@ def test_random_mamdani_systems_agree_with_skfuzzy(data):
                 event("compared an output")
                 span = var.range[1] - var.range[0]
                 assert abs(y[m] - theirs[m]) <= 0.01 * span, (row, m, y[m], theirs[m])
+
+
+def _signed_dsigmf_goes_negative(mf, universe) -> bool:
+    if mf.type != "dsigmf":
+        return False
+    a1, c1, a2, c2 = mf.params
+    x = np.linspace(universe[0], universe[1], 1001)
+    return bool(np.min(1 / (1 + np.exp(-a1 * (x - c1))) - 1 / (1 + np.exp(-a2 * (x - c2)))) < -1e-9)
 
 
 @pytest.mark.slow
